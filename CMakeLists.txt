@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.25)
+project(col VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(COL_WERROR "Treat warnings in col's own code as errors" ON)
+option(COL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(COL_BUILD_TESTS "Build tests and benchmarks" ON)
+
+if(COL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Dependencies: Debian 12 packages only (see deploy/install-deps.sh).
+find_package(fastcdr REQUIRED)
+find_package(fastrtps REQUIRED)
+find_package(Protobuf REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(box2d REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(Threads REQUIRED)
+
+# col_warnings(target): the warning set for col's own code (not generated code).
+function(col_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+  if(COL_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+# Every include is rooted at the repository: #include "replay/selectors/interface.h".
+include_directories(${CMAKE_SOURCE_DIR})
+
+add_subdirectory(idl)
+add_subdirectory(envsim)
+add_subdirectory(replay)
+add_subdirectory(learner)
+add_subdirectory(actors)
+
+if(COL_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,1 @@
+# envsim: see docs/architecture.md

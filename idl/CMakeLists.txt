@@ -1,0 +1,28 @@
+# col_base: the error type and logging every col library uses.
+add_library(col_base STATIC base/status.cc base/log.cc)
+target_link_libraries(col_base PUBLIC spdlog::spdlog Threads::Threads)
+col_warnings(col_base)
+
+# col_proto: the generated protobuf messages of every topic and file format.
+# Imports are rooted at the repository ("idl/proto/spec.proto"), so the
+# generated headers are included as "idl/proto/spec.pb.h".
+set(COL_PROTOS spec transitions weights replay demos stats control checkpoint)
+set(COL_PROTO_SRCS)
+foreach(name ${COL_PROTOS})
+  set(src ${CMAKE_CURRENT_SOURCE_DIR}/proto/${name}.proto)
+  set(out ${CMAKE_BINARY_DIR}/idl/proto/${name}.pb)
+  add_custom_command(
+    OUTPUT ${out}.cc ${out}.h
+    COMMAND protobuf::protoc --cpp_out=${CMAKE_BINARY_DIR} -I ${CMAKE_SOURCE_DIR} ${src}
+    DEPENDS ${src} protobuf::protoc
+    COMMENT "protoc idl/proto/${name}.proto"
+    VERBATIM)
+  list(APPEND COL_PROTO_SRCS ${out}.cc)
+endforeach()
+add_library(col_proto STATIC ${COL_PROTO_SRCS})
+target_include_directories(col_proto PUBLIC ${CMAKE_BINARY_DIR})
+target_link_libraries(col_proto PUBLIC protobuf::libprotobuf)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dds/CMakeLists.txt)
+  add_subdirectory(dds)
+endif()

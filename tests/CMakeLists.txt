@@ -1,0 +1,28 @@
+include(GoogleTest)
+
+# col_test(name SOURCES... LIBS...): one gtest binary registered with ctest.
+function(col_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main GTest::gmock)
+  col_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "COL_SOURCE_DIR=${CMAKE_SOURCE_DIR};COL_BINARY_DIR=${CMAKE_BINARY_DIR}")
+endfunction()
+
+# col_bench(name SOURCES... LIBS...): a Google Benchmark binary (not run by ctest).
+function(col_bench name)
+  cmake_parse_arguments(B "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${B_SOURCES})
+  target_link_libraries(${name} PRIVATE ${B_LIBS} benchmark::benchmark)
+  col_warnings(${name})
+endfunction()
+
+col_test(base_test SOURCES base/status_test.cc base/log_test.cc proto/roundtrip_test.cc
+  LIBS col_base col_proto)
+
+foreach(sub dds envsim replay learner actors integration bench)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
+    add_subdirectory(${sub})
+  endif()
+endforeach()
