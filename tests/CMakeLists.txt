@@ -10,11 +10,12 @@ function(col_test name)
     PROPERTIES ENVIRONMENT "COL_SOURCE_DIR=${CMAKE_SOURCE_DIR};COL_BINARY_DIR=${CMAKE_BINARY_DIR}")
 endfunction()
 
-# col_bench(name SOURCES... LIBS...): a Google Benchmark binary (not run by ctest).
+# col_bench(name SOURCES... LIBS...): a Google Benchmark binary (not run by ctest);
+# benchmark_main provides main(), so bench sources define no BENCHMARK_MAIN.
 function(col_bench name)
   cmake_parse_arguments(B "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${B_SOURCES})
-  target_link_libraries(${name} PRIVATE ${B_LIBS} benchmark::benchmark)
+  target_link_libraries(${name} PRIVATE ${B_LIBS} benchmark::benchmark_main)
   col_warnings(${name})
 endfunction()
 
