@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "idl/base/status.h"
 #include "idl/proto/replay.pb.h"
 
 namespace col::replay {
@@ -24,11 +25,21 @@ struct Batch {
   std::vector<BufferKind> buffer;  // size, BUFFER_EXPERT or BUFFER_AGENT
   std::vector<float> probability;  // size, probability each item was drawn with
   std::vector<float> weight;       // size, importance weights (1 when not prioritized)
+  std::vector<uint64_t> policy_version;  // size, policy that acted (0 for demonstrations)
 
   // Sizes every array for `n` rows of the given dims.
   void Resize(int n, int obs_dim_, int action_dim_);
   // Number of rows from the expert buffer.
   int CountExpert() const;
 };
+
+// Fills `out`'s data fields from `batch` (learner_id, request_id and the replay
+// totals are the caller's to set).
+void BatchToProto(const Batch& batch, SampleBatch* out);
+
+// Converts a received SampleBatch. InvalidArgument names the field whose length
+// does not match batch_size x dims, and a non-empty `error` comes back as
+// Unavailable carrying the replay's reason.
+Result<Batch> BatchFromProto(const SampleBatch& proto);
 
 }  // namespace col::replay

@@ -1,0 +1,97 @@
+#include "replay/storage.h"
+
+#include <algorithm>
+
+namespace col::replay {
+
+TransitionStorage::TransitionStorage(int obs_dim, int action_dim)
+    : obs_dim_(obs_dim), action_dim_(action_dim) {
+  COL_CHECK(obs_dim > 0 && action_dim > 0);
+}
+
+void TransitionStorage::Resize(int64_t rows) {
+  const auto n = static_cast<size_t>(rows);
+  obs_.resize(n * static_cast<size_t>(obs_dim_));
+  action_.resize(n * static_cast<size_t>(action_dim_));
+  reward_.resize(n);
+  next_obs_.resize(n * static_cast<size_t>(obs_dim_));
+  terminal_.resize(n);
+  truncated_.resize(n);
+  actor_id_.resize(n);
+  episode_id_.resize(n);
+  policy_version_.resize(n);
+  item_id_.resize(n);
+}
+
+void TransitionStorage::Write(int64_t slot, const RowSource& src, int64_t first, int64_t count,
+                              uint64_t first_id) {
+  COL_CHECK(slot >= 0 && count >= 0 && slot + count <= rows());
+  COL_CHECK(first >= 0 && first + count <= src.num_rows);
+  const auto s = static_cast<size_t>(slot);
+  const auto f = static_cast<size_t>(first);
+  const auto c = static_cast<size_t>(count);
+  const auto od = static_cast<size_t>(obs_dim_);
+  const auto ad = static_cast<size_t>(action_dim_);
+  std::copy_n(src.obs + f * od, c * od, obs_.begin() + static_cast<ptrdiff_t>(s * od));
+  std::copy_n(src.action + f * ad, c * ad, action_.begin() + static_cast<ptrdiff_t>(s * ad));
+  std::copy_n(src.reward + f, c, reward_.begin() + static_cast<ptrdiff_t>(s));
+  std::copy_n(src.next_obs + f * od, c * od, next_obs_.begin() + static_cast<ptrdiff_t>(s * od));
+  for (size_t i = 0; i < c; ++i) {
+    terminal_[s + i] = src.terminal[f + i] ? 1 : 0;
+    truncated_[s + i] = src.truncated[f + i] ? 1 : 0;
+    policy_version_[s + i] = src.policy_versions ? src.policy_versions[f + i] : src.policy_version;
+    actor_id_[s + i] = src.actor_ids ? src.actor_ids[f + i] : src.actor_id;
+    episode_id_[s + i] = src.episode_ids ? src.episode_ids[f + i] : src.episode_id;
+    item_id_[s + i] = src.item_ids ? src.item_ids[f + i] : first_id + i;
+  }
+}
+
+void TransitionStorage::CopyToBatch(int64_t slot, int row, Batch* b) const {
+  const auto s = static_cast<size_t>(slot);
+  const auto r = static_cast<size_t>(row);
+  const auto od = static_cast<size_t>(obs_dim_);
+  const auto ad = static_cast<size_t>(action_dim_);
+  std::copy_n(obs_.begin() + static_cast<ptrdiff_t>(s * od), od,
+              b->obs.begin() + static_cast<ptrdiff_t>(r * od));
+  std::copy_n(next_obs_.begin() + static_cast<ptrdiff_t>(s * od), od,
+              b->next_obs.begin() + static_cast<ptrdiff_t>(r * od));
+  std::copy_n(action_.begin() + static_cast<ptrdiff_t>(s * ad), ad,
+              b->action.begin() + static_cast<ptrdiff_t>(r * ad));
+  b->reward[r] = reward_[s];
+  b->terminal[r] = terminal_[s];
+  b->truncated[r] = truncated_[s];
+  b->item_id[r] = item_id_[s];
+  b->policy_version[r] = policy_version_[s];
+}
+
+void TransitionStorage::AppendToBlock(int64_t slot, TransitionBlock* block) const {
+  block->set_size(block->size() + 1);
+  block->add_item_id(item_id(slot));
+  for (int i = 0; i < obs_dim_; ++i) block->add_obs(obs(slot)[i]);
+  for (int i = 0; i < action_dim_; ++i) block->add_action(action(slot)[i]);
+  block->add_reward(reward(slot));
+  for (int i = 0; i < obs_dim_; ++i) block->add_next_obs(next_obs(slot)[i]);
+  block->add_terminal(terminal(slot));
+  block->add_truncated(truncated(slot));
+  block->add_actor_id(actor_id(slot));
+  block->add_episode_id(episode_id(slot));
+  block->add_policy_version(policy_version(slot));
+}
+
+RowSource RowSourceFromBlock(const TransitionBlock& block) {
+  RowSource src;
+  src.num_rows = block.size();
+  src.obs = block.obs().data();
+  src.action = block.action().data();
+  src.reward = block.reward().data();
+  src.next_obs = block.next_obs().data();
+  src.terminal = block.terminal().data();
+  src.truncated = block.truncated().data();
+  src.policy_versions = block.policy_version().data();
+  src.actor_ids = block.actor_id().data();
+  src.episode_ids = block.episode_id().data();
+  src.item_ids = block.item_id().data();
+  return src;
+}
+
+}  // namespace col::replay

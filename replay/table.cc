@@ -1,0 +1,483 @@
+#include "replay/table.h"
+
+#include <cmath>
+#include <sstream>
+
+#include <spdlog/spdlog.h>
+
+#include "replay/validation.h"
+
+namespace col::replay {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Waits on `cv` until `ready()` is ok or closed, up to `timeout`. Returns the
+// last readiness status (not ok on timeout) and adds the time waited to *waited_s.
+template <typename Ready>
+Status WaitUntil(std::condition_variable& cv, std::unique_lock<std::mutex>& lock,
+                 std::chrono::milliseconds timeout, const bool& closed, Ready ready,
+                 double* waited_s) {
+  Status st = ready();
+  if (st.ok() || closed || timeout.count() <= 0) return st;
+  const auto start = Clock::now();
+  auto pred = [&] {
+    st = ready();
+    return st.ok() || closed;
+  };
+  if (timeout == kWaitForever) {
+    cv.wait(lock, pred);
+  } else {
+    cv.wait_until(lock, start + timeout, pred);
+  }
+  *waited_s += std::chrono::duration<double>(Clock::now() - start).count();
+  return st;
+}
+
+Status CheckEnvSpec(const EnvSpec& env) {
+  if (env.name().empty()) return InvalidArgument("replay: env spec has no name");
+  if (env.obs_dim() == 0 || env.obs_dim() > 4096) {
+    return InvalidArgument("replay: env " + env.name() + " obs_dim " +
+                           std::to_string(env.obs_dim()) + " is outside 1..4096");
+  }
+  if (env.action_dim() == 0 || env.action_dim() > 256) {
+    return InvalidArgument("replay: env " + env.name() + " action_dim " +
+                           std::to_string(env.action_dim()) + " is outside 1..256");
+  }
+  return Status::Ok();
+}
+
+RowSource ChunkSource(const TransitionChunk& c) {
+  RowSource src;
+  src.num_rows = c.num_steps();
+  src.obs = c.obs().data();
+  src.action = c.action().data();
+  src.reward = c.reward().data();
+  src.next_obs = c.next_obs().data();
+  src.terminal = c.terminal().data();
+  src.truncated = c.truncated().data();
+  src.policy_versions = c.step_policy_version_size() ? c.step_policy_version().data() : nullptr;
+  src.policy_version = c.policy_version();
+  src.actor_id = c.actor_id();
+  src.episode_id = c.episode_id();
+  return src;
+}
+
+}  // namespace
+
+Result<std::unique_ptr<ReplayTable>> ReplayTable::Create(const EnvSpec& env,
+                                                         const ReplayTableConfig& config) {
+  COL_RETURN_IF_ERROR(CheckEnvSpec(env));
+  if (config.agent_capacity <= 0) {
+    return InvalidArgument("replay: agent_capacity " + std::to_string(config.agent_capacity) +
+                           " must be positive");
+  }
+  if (config.max_chunk_steps == 0 || config.max_demo_steps == 0 || config.max_batch_size <= 0) {
+    return InvalidArgument("replay: max_chunk_steps, max_demo_steps, max_batch_size must be positive");
+  }
+  COL_RETURN_IF_ERROR(ValidateRateLimiterConfig(config.rate_limiter));
+  COL_ASSIGN_OR_RETURN(auto selector, MakeSelector(config.selector));
+  return std::unique_ptr<ReplayTable>(new ReplayTable(env, config, std::move(selector)));
+}
+
+ReplayTable::ReplayTable(const EnvSpec& env, const ReplayTableConfig& config,
+                         std::unique_ptr<Selector> selector)
+    : env_(env),
+      config_(config),
+      log_every_(std::chrono::seconds(10)),
+      expert_(std::make_unique<ExpertBuffer>(env.obs_dim(), env.action_dim())),
+      agent_(std::make_unique<AgentBuffer>(env.obs_dim(), env.action_dim(), config.agent_capacity)),
+      selector_(std::move(selector)),
+      limiter_(config.rate_limiter),
+      rng_(config.seed),
+      last_stats_time_(Clock::now()) {}
+
+ReplayTable::~ReplayTable() { Close(); }
+
+void ReplayTable::Close() {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    closed_ = true;
+  }
+  can_sample_.notify_all();
+  can_insert_.notify_all();
+}
+
+void ReplayTable::Seed(uint64_t seed) {
+  std::lock_guard<std::mutex> lock(mu_);
+  rng_.seed(seed);
+}
+
+BufferSizes ReplayTable::Sizes() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return {expert_->size(), agent_->size()};
+}
+
+void ReplayTable::CountRejection(const std::string& reason, const Status& status) {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    ++rejected_[reason];
+  }
+  uint64_t suppressed = 0;
+  if (log_every_.ShouldLog(reason, &suppressed)) {
+    spdlog::warn("replay rejected input ({}): {} [{} more of this kind not logged]", reason,
+                 status.message(), suppressed);
+  }
+}
+
+Status ReplayTable::InsertChunk(const TransitionChunk& chunk, std::chrono::milliseconds timeout) {
+  std::string reason;
+  // Validation reads only the chunk and the immutable env: no lock needed.
+  if (Status st = ValidateChunk(env_, chunk, config_.max_chunk_steps, &reason); !st.ok()) {
+    CountRejection(reason, st);
+    return st;
+  }
+  const auto n = static_cast<int64_t>(chunk.num_steps());
+  {
+    std::unique_lock<std::mutex> lock(mu_);
+    if (limiter_.CanBlockInserts()) {
+      Status st = WaitUntil(
+          can_insert_, lock, timeout, closed_, [&] { return limiter_.CheckInsert(n); }, &wait_s_);
+      if (closed_) return Cancelled("replay is closed");
+      if (!st.ok()) return DeadlineExceeded(st.message());
+    } else if (closed_) {
+      return Cancelled("replay is closed");
+    }
+    const uint64_t first_id = next_item_id_;
+    next_item_id_ += static_cast<uint64_t>(n);
+    const AgentBuffer::Appended a = agent_->Append(ChunkSource(chunk), first_id);
+    const int64_t written = n - a.skipped;
+    const int64_t cap = agent_->capacity();
+    for (int64_t i = 0; i < written; ++i) {
+      selector_->Inserted(BUFFER_AGENT, (a.first_slot + i) % cap,
+                          first_id + static_cast<uint64_t>(a.skipped + i));
+    }
+    limiter_.Inserted(n);
+    inserts_total_ += static_cast<uint64_t>(n);
+    auto [it, fresh] = actor_next_sequence_.try_emplace(chunk.actor_id(), 0);
+    if (chunk.sequence() > it->second) sequence_gaps_ += chunk.sequence() - it->second;
+    it->second = chunk.sequence() + 1;
+  }
+  can_sample_.notify_all();
+  return Status::Ok();
+}
+
+void ReplayTable::AppendDemoLocked(const DemoEpisode& e) {
+  RowSource src;
+  src.num_rows = e.num_steps();
+  src.obs = e.obs().data();
+  src.action = e.action().data();
+  src.reward = e.reward().data();
+  src.next_obs = e.next_obs().data();
+  src.terminal = e.terminal().data();
+  src.truncated = e.truncated().data();
+  src.actor_id = kDemoActorId;
+  src.episode_id = next_demo_episode_++;
+  const uint64_t first_id = next_item_id_;
+  next_item_id_ += e.num_steps();
+  const int64_t slot = expert_->Append(src, first_id);
+  for (int64_t i = 0; i < src.num_rows; ++i) {
+    selector_->Inserted(BUFFER_EXPERT, slot + i, first_id + static_cast<uint64_t>(i));
+  }
+}
+
+Status ReplayTable::InsertDemoEpisodes(const std::vector<DemoEpisode>& episodes) {
+  for (size_t i = 0; i < episodes.size(); ++i) {
+    std::string reason;
+    Status st = ValidateDemoEpisode(env_, episodes[i], config_.max_demo_steps, &reason);
+    if (!st.ok()) {
+      CountRejection(reason, st);
+      return st.WithContext("demonstration episode " + std::to_string(i) + " of " +
+                            std::to_string(episodes.size()) + " (none loaded)");
+    }
+  }
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (closed_) return Cancelled("replay is closed");
+    for (const DemoEpisode& e : episodes) AppendDemoLocked(e);
+  }
+  can_sample_.notify_all();
+  return Status::Ok();
+}
+
+Status ReplayTable::InsertDemonstration(const Demonstration& demo) {
+  std::string reason;
+  if (Status st = ValidateDemonstration(env_, demo, config_.max_demo_steps, &reason); !st.ok()) {
+    CountRejection(reason, st);
+    return st;
+  }
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (closed_) return Cancelled("replay is closed");
+    AppendDemoLocked(demo.episode());
+    expert_inserts_runtime_ += demo.episode().num_steps();
+  }
+  can_sample_.notify_all();
+  return Status::Ok();
+}
+
+Status ReplayTable::CanSampleLocked(int batch_size, bool expert_only) const {
+  if (!expert_only) COL_RETURN_IF_ERROR(limiter_.CheckSample(batch_size));
+  return selector_->CheckReady(batch_size, expert_only, {expert_->size(), agent_->size()});
+}
+
+Result<Batch> ReplayTable::Sample(int batch_size, bool expert_only,
+                                  std::chrono::milliseconds timeout) {
+  Batch batch;
+  COL_RETURN_IF_ERROR(Sample(batch_size, expert_only, timeout, &batch));
+  return batch;
+}
+
+Status ReplayTable::Sample(int batch_size, bool expert_only, std::chrono::milliseconds timeout,
+                           Batch* out) {
+  if (batch_size <= 0 || batch_size > config_.max_batch_size) {
+    return InvalidArgument("replay: batch_size " + std::to_string(batch_size) +
+                           " is outside 1.." + std::to_string(config_.max_batch_size));
+  }
+  if (!expert_only) COL_RETURN_IF_ERROR(limiter_.CheckBatchFits(batch_size));
+  {
+    std::unique_lock<std::mutex> lock(mu_);
+    Status st = WaitUntil(
+        can_sample_, lock, timeout, closed_,
+        [&] { return CanSampleLocked(batch_size, expert_only); }, &wait_s_);
+    if (closed_) return Cancelled("replay is closed");
+    if (!st.ok()) {
+      return DeadlineExceeded("no batch of " + std::to_string(batch_size) + " within " +
+                              std::to_string(timeout.count()) + " ms: " + st.message());
+    }
+    const BufferSizes sizes{expert_->size(), agent_->size()};
+    selector_->Select(batch_size, expert_only, sizes, rng_, &selection_);
+    out->Resize(batch_size, static_cast<int>(env_.obs_dim()), static_cast<int>(env_.action_dim()));
+    for (int i = 0; i < batch_size; ++i) {
+      const Selection& s = selection_[static_cast<size_t>(i)];
+      const TransitionStorage& storage =
+          s.buffer == BUFFER_EXPERT ? expert_->storage() : agent_->storage();
+      storage.CopyToBatch(s.slot, i, out);
+      out->buffer[static_cast<size_t>(i)] = s.buffer;
+      out->probability[static_cast<size_t>(i)] = s.probability;
+      out->weight[static_cast<size_t>(i)] = s.weight;
+    }
+    if (!expert_only) limiter_.Sampled(batch_size);
+    samples_total_ += static_cast<uint64_t>(batch_size);
+    ++batches_served_;
+  }
+  if (limiter_.CanBlockInserts()) can_insert_.notify_all();
+  return Status::Ok();
+}
+
+Status ReplayTable::UpdatePriorities(std::span<const uint64_t> ids,
+                                     std::span<const float> priorities) {
+  if (ids.size() != priorities.size()) {
+    Status st = InvalidArgument("priority update: " + std::to_string(ids.size()) + " ids but " +
+                                std::to_string(priorities.size()) + " priorities");
+    CountRejection("priority_length", st);
+    return st;
+  }
+  for (size_t i = 0; i < priorities.size(); ++i) {
+    if (!std::isfinite(priorities[i]) || priorities[i] < 0.0f) {
+      Status st = InvalidArgument("priority update: priority " + std::to_string(i) + " of item " +
+                                  std::to_string(ids[i]) + " is " +
+                                  std::to_string(priorities[i]) + ", must be finite and >= 0");
+      CountRejection("priority_value", st);
+      return st;
+    }
+  }
+  std::lock_guard<std::mutex> lock(mu_);
+  for (size_t i = 0; i < ids.size(); ++i) {
+    if (auto slot = agent_->Find(ids[i])) {
+      selector_->UpdatePriority(BUFFER_AGENT, *slot, priorities[i]);
+    } else if (auto eslot = expert_->Find(ids[i])) {
+      selector_->UpdatePriority(BUFFER_EXPERT, *eslot, priorities[i]);
+    } else {
+      ++stale_priority_updates_;
+    }
+  }
+  return Status::Ok();
+}
+
+Status ReplayTable::UpdatePriorities(const PriorityUpdate& u) {
+  return UpdatePriorities(std::span<const uint64_t>(u.item_id().data(), u.item_id().size()),
+                          std::span<const float>(u.priority().data(), u.priority().size()));
+}
+
+ReplayStats ReplayTable::Stats() {
+  std::lock_guard<std::mutex> lock(mu_);
+  ReplayStats s;
+  s.set_expert_size(static_cast<uint64_t>(expert_->size()));
+  s.set_agent_size(static_cast<uint64_t>(agent_->size()));
+  s.set_agent_capacity(static_cast<uint64_t>(agent_->capacity()));
+  s.set_inserts_total(inserts_total_);
+  s.set_samples_total(samples_total_);
+  const auto now = Clock::now();
+  const double dt = std::chrono::duration<double>(now - last_stats_time_).count();
+  if (dt > 0.0) {
+    s.set_inserts_per_s(static_cast<double>(inserts_total_ - last_stats_inserts_) / dt);
+    s.set_samples_per_s(static_cast<double>(samples_total_ - last_stats_samples_) / dt);
+  }
+  last_stats_time_ = now;
+  last_stats_inserts_ = inserts_total_;
+  last_stats_samples_ = samples_total_;
+  s.set_rate_limiter_wait_s(wait_s_);
+  for (const auto& [reason, count] : rejected_) (*s.mutable_rejected())[reason] = count;
+  s.set_stale_priority_updates(stale_priority_updates_);
+  s.set_batches_served(batches_served_);
+  s.set_evicted_total(agent_->evicted() + evicted_before_restore_);
+  s.set_chunk_sequence_gaps(sequence_gaps_);
+  s.set_expert_inserts_runtime(expert_inserts_runtime_);
+  return s;
+}
+
+std::vector<ItemRef> ReplayTable::ItemsLocked() const {
+  std::vector<ItemRef> items;
+  items.reserve(static_cast<size_t>(expert_->size() + agent_->size()));
+  for (int64_t i = 0; i < expert_->size(); ++i) {
+    items.push_back({BUFFER_EXPERT, i, expert_->storage().item_id(i)});
+  }
+  for (int64_t i = 0; i < agent_->size(); ++i) {
+    const int64_t slot = agent_->SlotAt(i);
+    items.push_back({BUFFER_AGENT, slot, agent_->storage().item_id(slot)});
+  }
+  return items;
+}
+
+ReplayCheckpoint ReplayTable::ToCheckpoint() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  ReplayCheckpoint c;
+  *c.mutable_env() = env_;
+  for (int64_t i = 0; i < expert_->size(); ++i) {
+    expert_->storage().AppendToBlock(i, c.mutable_expert());
+  }
+  for (int64_t i = 0; i < agent_->size(); ++i) {
+    agent_->storage().AppendToBlock(agent_->SlotAt(i), c.mutable_agent());
+  }
+  c.set_agent_capacity(static_cast<uint32_t>(agent_->capacity()));
+  c.set_next_item_id(next_item_id_);
+  c.set_selector(std::string(selector_->name()));
+  selector_->SaveState(ItemsLocked(), c.mutable_priorities());
+  c.set_inserts_total(inserts_total_);
+  c.set_samples_total(samples_total_);
+  c.set_limiter_inserts(limiter_.inserts());
+  c.set_limiter_samples(limiter_.samples());
+  for (const auto& [actor, seq] : actor_next_sequence_) (*c.mutable_actor_next_sequence())[actor] = seq;
+  std::ostringstream rng;
+  rng << rng_;
+  c.set_rng_state(rng.str());
+  for (const auto& [reason, count] : rejected_) (*c.mutable_rejected())[reason] = count;
+  c.set_stale_priority_updates(stale_priority_updates_);
+  c.set_batches_served(batches_served_);
+  c.set_evicted_total(agent_->evicted() + evicted_before_restore_);
+  return c;
+}
+
+namespace {
+
+Status CheckBlock(const TransitionBlock& b, const EnvSpec& env, uint64_t next_item_id,
+                  const char* name) {
+  const uint64_t n = b.size(), od = env.obs_dim(), ad = env.action_dim();
+  auto bad = [&](const char* field, uint64_t got, uint64_t want) {
+    return DataLoss(std::string("replay checkpoint: ") + name + " block " + field + " has " +
+                    std::to_string(got) + " values, expected " + std::to_string(want));
+  };
+  if (static_cast<uint64_t>(b.item_id_size()) != n) return bad("item_id", b.item_id_size(), n);
+  if (static_cast<uint64_t>(b.obs_size()) != n * od) return bad("obs", b.obs_size(), n * od);
+  if (static_cast<uint64_t>(b.action_size()) != n * ad) {
+    return bad("action", b.action_size(), n * ad);
+  }
+  if (static_cast<uint64_t>(b.reward_size()) != n) return bad("reward", b.reward_size(), n);
+  if (static_cast<uint64_t>(b.next_obs_size()) != n * od) {
+    return bad("next_obs", b.next_obs_size(), n * od);
+  }
+  if (static_cast<uint64_t>(b.terminal_size()) != n) return bad("terminal", b.terminal_size(), n);
+  if (static_cast<uint64_t>(b.truncated_size()) != n) {
+    return bad("truncated", b.truncated_size(), n);
+  }
+  if (static_cast<uint64_t>(b.actor_id_size()) != n) return bad("actor_id", b.actor_id_size(), n);
+  if (static_cast<uint64_t>(b.episode_id_size()) != n) {
+    return bad("episode_id", b.episode_id_size(), n);
+  }
+  if (static_cast<uint64_t>(b.policy_version_size()) != n) {
+    return bad("policy_version", b.policy_version_size(), n);
+  }
+  for (int i = 0; i < b.item_id_size(); ++i) {
+    if (b.item_id(i) >= next_item_id || (i > 0 && b.item_id(i) <= b.item_id(i - 1))) {
+      return DataLoss(std::string("replay checkpoint: ") + name + " block item ids are not " +
+                      "ascending below next_item_id at row " + std::to_string(i));
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Status ReplayTable::Restore(const ReplayCheckpoint& c) {
+  const EnvSpec& e = c.env();
+  if (e.name() != env_.name() || e.obs_dim() != env_.obs_dim() ||
+      e.action_dim() != env_.action_dim()) {
+    return FailedPrecondition("replay checkpoint is for env '" + e.name() + "' (obs_dim " +
+                              std::to_string(e.obs_dim()) + ", action_dim " +
+                              std::to_string(e.action_dim()) + "); this replay serves '" +
+                              env_.name() + "' (obs_dim " + std::to_string(env_.obs_dim()) +
+                              ", action_dim " + std::to_string(env_.action_dim()) + ")");
+  }
+  COL_RETURN_IF_ERROR(CheckBlock(c.expert(), env_, c.next_item_id(), "expert"));
+  COL_RETURN_IF_ERROR(CheckBlock(c.agent(), env_, c.next_item_id(), "agent"));
+  Rng rng;
+  {
+    std::istringstream in(c.rng_state());
+    in >> rng;
+    if (c.rng_state().empty() || in.fail()) {
+      return DataLoss("replay checkpoint: rng_state is missing or unreadable");
+    }
+  }
+  COL_ASSIGN_OR_RETURN(auto selector, MakeSelector(config_.selector));
+  auto expert = std::make_unique<ExpertBuffer>(env_.obs_dim(), env_.action_dim());
+  auto agent = std::make_unique<AgentBuffer>(env_.obs_dim(), env_.action_dim(),
+                                             config_.agent_capacity);
+  if (c.expert().size() > 0) expert->Append(RowSourceFromBlock(c.expert()), 0);
+  if (c.agent().size() > 0) agent->Append(RowSourceFromBlock(c.agent()), 0);
+  if (agent->evicted() > 0) {
+    spdlog::warn("replay restore: agent_capacity {} < {} checkpointed items, dropped the oldest {}",
+                 config_.agent_capacity, c.agent().size(), agent->evicted());
+  }
+
+  std::unique_lock<std::mutex> lock(mu_);
+  expert_ = std::move(expert);
+  agent_ = std::move(agent);
+  selector_ = std::move(selector);
+  const std::vector<ItemRef> items = ItemsLocked();
+  for (const ItemRef& item : items) selector_->Inserted(item.buffer, item.slot, item.item_id);
+  if (c.selector() == selector_->name()) {
+    selector_->RestoreState(items, c.priorities());
+  } else {
+    spdlog::warn("replay restore: checkpoint used selector '{}', this replay uses '{}'; "
+                 "selector state starts fresh", c.selector(), selector_->name());
+    selector_->RestoreState(items, PrioritySelectorState());
+  }
+  next_item_id_ = c.next_item_id();
+  next_demo_episode_ = 0;
+  for (int64_t i = 0; i < expert_->size(); ++i) {
+    next_demo_episode_ = std::max(next_demo_episode_, expert_->storage().episode_id(i) + 1);
+  }
+  actor_next_sequence_.clear();
+  for (const auto& [actor, seq] : c.actor_next_sequence()) actor_next_sequence_[actor] = seq;
+  limiter_.Restore(c.limiter_inserts(), c.limiter_samples());
+  rng_ = rng;
+  inserts_total_ = c.inserts_total();
+  samples_total_ = c.samples_total();
+  batches_served_ = c.batches_served();
+  stale_priority_updates_ = c.stale_priority_updates();
+  // agent_->evicted() already counts what a smaller capacity dropped.
+  evicted_before_restore_ = c.evicted_total();
+  rejected_.clear();
+  for (const auto& [reason, count] : c.rejected()) rejected_[reason] = count;
+  last_stats_inserts_ = inserts_total_;
+  last_stats_samples_ = samples_total_;
+  last_stats_time_ = Clock::now();
+  lock.unlock();
+  can_sample_.notify_all();
+  can_insert_.notify_all();
+  return Status::Ok();
+}
+
+}  // namespace col::replay
