@@ -33,6 +33,13 @@ AgentBuffer::Appended AgentBuffer::Append(const RowSource& src, uint64_t first_i
   return out;
 }
 
+void AgentBuffer::StartAt(int64_t head) {
+  COL_CHECK(size_ == 0 && head >= 0 && head < capacity_);
+  head_ = head;
+  // Rows before the head are written only after a wrap: allocate the whole ring.
+  if (head > 0) storage_.Resize(capacity_);
+}
+
 std::optional<int64_t> AgentBuffer::Find(uint64_t item_id) const {
   // Ids ascend from the oldest row to the newest: binary search in ring order.
   int64_t lo = 0, hi = size_;

@@ -32,6 +32,11 @@ class AgentBuffer {
   // evicting the oldest rows when full. REQUIRES: ids ascend past every stored id.
   Appended Append(const RowSource& src, uint64_t first_id);
 
+  // Makes the next Append start at slot `head` (checkpoint restore keeps the
+  // ring's layout). REQUIRES: size() == 0, 0 <= head < capacity().
+  void StartAt(int64_t head);
+  int64_t head() const { return head_; }
+
   // Slot of the i-th stored row, 0 = oldest. REQUIRES: 0 <= i < size().
   int64_t SlotAt(int64_t i) const { return (head_ + i) % capacity_; }
 

@@ -18,7 +18,7 @@ using Clock = std::chrono::steady_clock;
 template <typename Ready>
 Status WaitUntil(std::condition_variable& cv, std::unique_lock<std::mutex>& lock,
                  std::chrono::milliseconds timeout, const bool& closed, Ready ready,
-                 double* waited_s) {
+                 int* waiters, double* waited_s) {
   Status st = ready();
   if (st.ok() || closed || timeout.count() <= 0) return st;
   const auto start = Clock::now();
@@ -26,11 +26,13 @@ Status WaitUntil(std::condition_variable& cv, std::unique_lock<std::mutex>& lock
     st = ready();
     return st.ok() || closed;
   };
+  ++*waiters;
   if (timeout == kWaitForever) {
     cv.wait(lock, pred);
   } else {
     cv.wait_until(lock, start + timeout, pred);
   }
+  --*waiters;
   *waited_s += std::chrono::duration<double>(Clock::now() - start).count();
   return st;
 }
@@ -109,6 +111,11 @@ void ReplayTable::Seed(uint64_t seed) {
   rng_.seed(seed);
 }
 
+ReplayTable::Waiters ReplayTable::Waiting() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return {sample_waiters_, insert_waiters_};
+}
+
 BufferSizes ReplayTable::Sizes() const {
   std::lock_guard<std::mutex> lock(mu_);
   return {expert_->size(), agent_->size()};
@@ -138,7 +145,8 @@ Status ReplayTable::InsertChunk(const TransitionChunk& chunk, std::chrono::milli
     std::unique_lock<std::mutex> lock(mu_);
     if (limiter_.CanBlockInserts()) {
       Status st = WaitUntil(
-          can_insert_, lock, timeout, closed_, [&] { return limiter_.CheckInsert(n); }, &wait_s_);
+          can_insert_, lock, timeout, closed_, [&] { return limiter_.CheckInsert(n); }, &insert_waiters_,
+          &wait_s_);
       if (closed_) return Cancelled("replay is closed");
       if (!st.ok()) return DeadlineExceeded(st.message());
     } else if (closed_) {
@@ -240,7 +248,7 @@ Status ReplayTable::Sample(int batch_size, bool expert_only, std::chrono::millis
     std::unique_lock<std::mutex> lock(mu_);
     Status st = WaitUntil(
         can_sample_, lock, timeout, closed_,
-        [&] { return CanSampleLocked(batch_size, expert_only); }, &wait_s_);
+        [&] { return CanSampleLocked(batch_size, expert_only); }, &sample_waiters_, &wait_s_);
     if (closed_) return Cancelled("replay is closed");
     if (!st.ok()) {
       return DeadlineExceeded("no batch of " + std::to_string(batch_size) + " within " +
@@ -352,6 +360,7 @@ ReplayCheckpoint ReplayTable::ToCheckpoint() const {
     agent_->storage().AppendToBlock(agent_->SlotAt(i), c.mutable_agent());
   }
   c.set_agent_capacity(static_cast<uint32_t>(agent_->capacity()));
+  c.set_agent_head(static_cast<uint32_t>(agent_->head()));
   c.set_next_item_id(next_item_id_);
   c.set_selector(std::string(selector_->name()));
   selector_->SaveState(ItemsLocked(), c.mutable_priorities());
@@ -435,6 +444,9 @@ Status ReplayTable::Restore(const ReplayCheckpoint& c) {
   auto agent = std::make_unique<AgentBuffer>(env_.obs_dim(), env_.action_dim(),
                                              config_.agent_capacity);
   if (c.expert().size() > 0) expert->Append(RowSourceFromBlock(c.expert()), 0);
+  if (c.agent_capacity() == config_.agent_capacity && c.agent_head() < c.agent_capacity()) {
+    agent->StartAt(c.agent_head());
+  }
   if (c.agent().size() > 0) agent->Append(RowSourceFromBlock(c.agent()), 0);
   if (agent->evicted() > 0) {
     spdlog::warn("replay restore: agent_capacity {} < {} checkpointed items, dropped the oldest {}",

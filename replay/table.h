@@ -115,6 +115,12 @@ class ReplayTable {
   const EnvSpec& env() const { return env_; }
   const ReplayTableConfig& config() const { return config_; }
   BufferSizes Sizes() const;
+  // Calls blocked on the rate limiter or selector right now.
+  struct Waiters {
+    int samplers = 0;
+    int inserters = 0;
+  };
+  Waiters Waiting() const;
 
  private:
   ReplayTable(const EnvSpec& env, const ReplayTableConfig& config,
@@ -137,6 +143,8 @@ class ReplayTable {
   std::condition_variable can_sample_;  // signalled on inserts and Close
   std::condition_variable can_insert_;  // signalled on samples and Close
   bool closed_ = false;                          // GUARDED_BY(mu_)
+  int sample_waiters_ = 0;                       // GUARDED_BY(mu_)
+  int insert_waiters_ = 0;                       // GUARDED_BY(mu_)
   std::unique_ptr<ExpertBuffer> expert_;         // GUARDED_BY(mu_)
   std::unique_ptr<AgentBuffer> agent_;           // GUARDED_BY(mu_)
   std::unique_ptr<Selector> selector_;           // GUARDED_BY(mu_)

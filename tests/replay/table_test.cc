@@ -1,0 +1,164 @@
+#include <cmath>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "tests/replay/test_util.h"
+
+namespace col::replay {
+namespace {
+
+using std::chrono::milliseconds;
+using testing::IndexedChunk;
+
+TEST(ReplayTableTest, CreateRefusesBadSpecsAndConfigs) {
+  EnvSpec spec = LanderSpec();
+  spec.set_obs_dim(0);
+  EXPECT_NE(ReplayTable::Create(spec, {}).status().message().find("obs_dim 0"), std::string::npos);
+  ReplayTableConfig c;
+  c.agent_capacity = 0;
+  EXPECT_NE(ReplayTable::Create(LanderSpec(), c).status().message().find("agent_capacity"),
+            std::string::npos);
+  c = ReplayTableConfig();
+  c.selector.name = "lifo";
+  EXPECT_EQ(ReplayTable::Create(LanderSpec(), c).status().code(), StatusCode::kInvalidArgument);
+}
+
+TEST(ReplayTableTest, FixedRatioBatchesCarryTheStoredRows) {
+  auto table = testing::MakeTable(testing::OpenConfig("fixed_ratio", 100000));
+  ASSERT_TRUE(table->InsertDemoEpisodes({testing::IndexedEpisode(30, 0)}).ok());
+  for (uint64_t i = 0; i < 10; ++i) ASSERT_TRUE(table->InsertChunk(IndexedChunk(64, 64 * i)).ok());
+  for (int n : {512, 511, 1, 3}) {
+    auto batch = table->Sample(n, false, milliseconds(0));
+    ASSERT_TRUE(batch.ok()) << batch.status().ToString();
+    EXPECT_EQ(batch->size, n);
+    EXPECT_EQ(batch->CountExpert(), static_cast<int>(std::lround(0.25 * n)));
+    testing::ExpectRowsConsistent(*batch);
+    for (int r = 0; r < n; ++r) {
+      const auto i = static_cast<size_t>(r);
+      const float index = batch->obs[i * 8];
+      // Ids: demonstrations 1..30, then agent rows 31.. in insertion order.
+      if (batch->buffer[i] == BUFFER_EXPERT) {
+        EXPECT_EQ(batch->item_id[i], static_cast<uint64_t>(index) + 1);
+        EXPECT_FLOAT_EQ(batch->probability[i], 1.0f / 30);
+        EXPECT_EQ(batch->policy_version[i], 0u);
+      } else {
+        EXPECT_EQ(batch->item_id[i], static_cast<uint64_t>(index) + 31);
+        EXPECT_FLOAT_EQ(batch->probability[i], 1.0f / 640);
+        EXPECT_EQ(batch->policy_version[i], 7u);
+      }
+      EXPECT_EQ(batch->weight[i], 1.0f);
+    }
+  }
+  EXPECT_EQ(table->Sample(0, false, milliseconds(0)).status().code(), StatusCode::kInvalidArgument);
+}
+
+TEST(ReplayTableTest, PriorityUpdatesByIdStaleIdsAreCountedBadOnesRejected) {
+  ReplayTableConfig config = testing::OpenConfig("prioritized", 8);
+  config.selector.prioritized.alpha = 1.0;
+  auto table = testing::MakeTable(config);
+  ASSERT_TRUE(table->InsertChunk(IndexedChunk(8, 0)).ok());  // ids 1..8
+  std::vector<uint64_t> ids = {1, 2, 3, 4, 5, 6, 7, 8};
+  std::vector<float> p = {0, 0, 0, 0, 0, 0, 0, 100};
+  ASSERT_TRUE(table->UpdatePriorities(ids, p).ok());
+  auto batch = table->Sample(64, false, milliseconds(0));
+  ASSERT_TRUE(batch.ok());
+  int top = 0;
+  for (uint64_t id : batch->item_id) top += id == 8;
+  EXPECT_GE(top, 63);  // others have probability ~1e-8 each
+  // Evict ids 1..4; updating them is stale and changes nothing.
+  ASSERT_TRUE(table->InsertChunk(IndexedChunk(4, 8)).ok());
+  ASSERT_TRUE(table->UpdatePriorities(std::vector<uint64_t>{1, 2, 3, 4, 8},
+                                      std::vector<float>{5, 5, 5, 5, 100})
+                  .ok());
+  EXPECT_EQ(table->Stats().stale_priority_updates(), 4u);
+  EXPECT_EQ(table->UpdatePriorities(std::vector<uint64_t>{8}, std::vector<float>{1, 2}).code(),
+            StatusCode::kInvalidArgument);
+  EXPECT_EQ(table->UpdatePriorities(std::vector<uint64_t>{8}, std::vector<float>{-1}).code(),
+            StatusCode::kInvalidArgument);
+  EXPECT_EQ(table->UpdatePriorities(std::vector<uint64_t>{8}, std::vector<float>{NAN}).code(),
+            StatusCode::kInvalidArgument);
+  const ReplayStats stats = table->Stats();
+  EXPECT_EQ(stats.rejected().at("priority_length"), 1u);
+  EXPECT_EQ(stats.rejected().at("priority_value"), 2u);
+  // The proto form does the same.
+  PriorityUpdate u;
+  u.add_item_id(2);
+  u.add_priority(1.0f);
+  ASSERT_TRUE(table->UpdatePriorities(u).ok());
+  EXPECT_EQ(table->Stats().stale_priority_updates(), 5u);
+}
+
+TEST(ReplayTableTest, PrioritizedDrawsTheWholeBatchFromOnePool) {
+  auto table = testing::MakeTable(testing::OpenConfig("prioritized", 1000));
+  ASSERT_TRUE(table->InsertDemoEpisodes({testing::IndexedEpisode(100, 0)}).ok());
+  ASSERT_TRUE(table->InsertChunk(IndexedChunk(300, 0)).ok());
+  int expert = 0;
+  const int batches = 200;
+  for (int b = 0; b < batches; ++b) {
+    auto batch = table->Sample(100, false, milliseconds(0));
+    ASSERT_TRUE(batch.ok());
+    testing::ExpectRowsConsistent(*batch);
+    expert += batch->CountExpert();
+  }
+  // Equal priorities: expert share 100/400; stratified draws have no more
+  // variance than Binomial(20000, 0.25), std 61.
+  EXPECT_NEAR(expert, batches * 25, 5 * 61);
+}
+
+TEST(ReplayTableTest, QueueServesEachAgentItemOnceInOrder) {
+  auto table = testing::MakeTable(testing::OpenConfig("queue", 1000));
+  ASSERT_TRUE(table->InsertChunk(IndexedChunk(10, 0)).ok());
+  ASSERT_TRUE(table->InsertChunk(IndexedChunk(10, 10)).ok());
+  std::vector<float> seen;
+  for (int b = 0; b < 4; ++b) {
+    auto batch = table->Sample(5, false, milliseconds(0));
+    ASSERT_TRUE(batch.ok());
+    seen.insert(seen.end(), batch->reward.begin(), batch->reward.end());
+  }
+  for (size_t i = 0; i < seen.size(); ++i) EXPECT_FLOAT_EQ(seen[i], static_cast<float>(i));
+  const auto empty = table->Sample(5, false, milliseconds(0));
+  EXPECT_EQ(empty.status().code(), StatusCode::kDeadlineExceeded);
+  EXPECT_NE(empty.status().message().find("0 unsampled"), std::string::npos);
+}
+
+TEST(ReplayTableTest, StatsCountSequenceGapsAndBatchConversionRoundTrips) {
+  auto table = testing::MakeTable(testing::OpenConfig("fixed_ratio", 1000));
+  ASSERT_TRUE(table->InsertDemoEpisodes({testing::IndexedEpisode(10, 0)}).ok());
+  ASSERT_TRUE(table->InsertChunk(IndexedChunk(4, 0, /*actor=*/1, /*sequence=*/0)).ok());
+  ASSERT_TRUE(table->InsertChunk(IndexedChunk(4, 4, 1, 3)).ok());  // 1 and 2 lost
+  ASSERT_TRUE(table->InsertChunk(IndexedChunk(4, 8, 2, 0)).ok());
+  auto batch = table->Sample(16, false, milliseconds(0));
+  ASSERT_TRUE(batch.ok());
+  const ReplayStats s = table->Stats();
+  EXPECT_EQ(s.chunk_sequence_gaps(), 2u);
+  EXPECT_EQ(s.inserts_total(), 12u);
+  EXPECT_EQ(s.samples_total(), 16u);
+  EXPECT_EQ(s.batches_served(), 1u);
+  EXPECT_EQ(s.agent_capacity(), 1000u);
+
+  SampleBatch proto;
+  BatchToProto(*batch, &proto);
+  auto back = BatchFromProto(proto);
+  ASSERT_TRUE(back.ok()) << back.status().ToString();
+  EXPECT_EQ(back->obs, batch->obs);
+  EXPECT_EQ(back->action, batch->action);
+  EXPECT_EQ(back->reward, batch->reward);
+  EXPECT_EQ(back->next_obs, batch->next_obs);
+  EXPECT_EQ(back->terminal, batch->terminal);
+  EXPECT_EQ(back->truncated, batch->truncated);
+  EXPECT_EQ(back->item_id, batch->item_id);
+  EXPECT_EQ(back->buffer, batch->buffer);
+  EXPECT_EQ(back->probability, batch->probability);
+  EXPECT_EQ(back->weight, batch->weight);
+  EXPECT_EQ(back->policy_version, batch->policy_version);
+  EXPECT_EQ(back->CountExpert(), 4);
+  proto.mutable_reward()->RemoveLast();
+  EXPECT_NE(BatchFromProto(proto).status().message().find("reward has 15"), std::string::npos);
+  SampleBatch error;
+  error.set_error("rate limiter: waiting");
+  EXPECT_EQ(BatchFromProto(error).status().code(), StatusCode::kUnavailable);
+}
+
+}  // namespace
+}  // namespace col::replay
