@@ -41,6 +41,14 @@ void AgentBuffer::StartAt(int64_t head) {
 }
 
 std::optional<int64_t> AgentBuffer::Find(uint64_t item_id) const {
+  if (size_ == 0) return std::nullopt;
+  // Without demonstrations inserted in between, ids are consecutive in ring
+  // order: try the direct position first.
+  const uint64_t oldest = storage_.item_id(head_);
+  if (item_id >= oldest && item_id - oldest < static_cast<uint64_t>(size_)) {
+    const int64_t slot = SlotAt(static_cast<int64_t>(item_id - oldest));
+    if (storage_.item_id(slot) == item_id) return slot;
+  }
   // Ids ascend from the oldest row to the newest: binary search in ring order.
   int64_t lo = 0, hi = size_;
   while (lo < hi) {

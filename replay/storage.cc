@@ -13,14 +13,10 @@ void TransitionStorage::Resize(int64_t rows) {
   const auto n = static_cast<size_t>(rows);
   obs_.resize(n * static_cast<size_t>(obs_dim_));
   action_.resize(n * static_cast<size_t>(action_dim_));
-  reward_.resize(n);
   next_obs_.resize(n * static_cast<size_t>(obs_dim_));
-  terminal_.resize(n);
-  truncated_.resize(n);
+  hot_.resize(n);
   actor_id_.resize(n);
   episode_id_.resize(n);
-  policy_version_.resize(n);
-  item_id_.resize(n);
 }
 
 void TransitionStorage::Write(int64_t slot, const RowSource& src, int64_t first, int64_t count,
@@ -34,15 +30,16 @@ void TransitionStorage::Write(int64_t slot, const RowSource& src, int64_t first,
   const auto ad = static_cast<size_t>(action_dim_);
   std::copy_n(src.obs + f * od, c * od, obs_.begin() + static_cast<ptrdiff_t>(s * od));
   std::copy_n(src.action + f * ad, c * ad, action_.begin() + static_cast<ptrdiff_t>(s * ad));
-  std::copy_n(src.reward + f, c, reward_.begin() + static_cast<ptrdiff_t>(s));
   std::copy_n(src.next_obs + f * od, c * od, next_obs_.begin() + static_cast<ptrdiff_t>(s * od));
   for (size_t i = 0; i < c; ++i) {
-    terminal_[s + i] = src.terminal[f + i] ? 1 : 0;
-    truncated_[s + i] = src.truncated[f + i] ? 1 : 0;
-    policy_version_[s + i] = src.policy_versions ? src.policy_versions[f + i] : src.policy_version;
+    HotRow& h = hot_[s + i];
+    h.item_id = src.item_ids ? src.item_ids[f + i] : first_id + i;
+    h.policy_version = src.policy_versions ? src.policy_versions[f + i] : src.policy_version;
+    h.reward = src.reward[f + i];
+    h.terminal = src.terminal[f + i] ? 1 : 0;
+    h.truncated = src.truncated[f + i] ? 1 : 0;
     actor_id_[s + i] = src.actor_ids ? src.actor_ids[f + i] : src.actor_id;
     episode_id_[s + i] = src.episode_ids ? src.episode_ids[f + i] : src.episode_id;
-    item_id_[s + i] = src.item_ids ? src.item_ids[f + i] : first_id + i;
   }
 }
 
@@ -57,11 +54,12 @@ void TransitionStorage::CopyToBatch(int64_t slot, int row, Batch* b) const {
               b->next_obs.begin() + static_cast<ptrdiff_t>(r * od));
   std::copy_n(action_.begin() + static_cast<ptrdiff_t>(s * ad), ad,
               b->action.begin() + static_cast<ptrdiff_t>(r * ad));
-  b->reward[r] = reward_[s];
-  b->terminal[r] = terminal_[s];
-  b->truncated[r] = truncated_[s];
-  b->item_id[r] = item_id_[s];
-  b->policy_version[r] = policy_version_[s];
+  const HotRow& h = hot_[s];
+  b->reward[r] = h.reward;
+  b->terminal[r] = h.terminal;
+  b->truncated[r] = h.truncated;
+  b->item_id[r] = h.item_id;
+  b->policy_version[r] = h.policy_version;
 }
 
 void TransitionStorage::AppendToBlock(int64_t slot, TransitionBlock* block) const {

@@ -1,7 +1,9 @@
-// TransitionStorage: the structure-of-arrays rows the expert and agent buffers
-// keep (obs, action, reward, next_obs, flags, actor, episode, policy version,
-// item id), addressed by slot. Not thread-safe: one owner (a buffer, inside a
-// ReplayTable's lock).
+// TransitionStorage: the rows the expert and agent buffers keep, addressed by
+// slot, in structure-of-arrays form: one array each for obs, action, next_obs,
+// actor id and episode id, and one array of 32-byte records for the per-row
+// scalars a batch needs (item id, policy version, reward, flags), so that a
+// random row costs four cache lines rather than eight (batch gathers are memory
+// bound). Not thread-safe: one owner (a buffer, inside a ReplayTable's lock).
 #pragma once
 
 #include <cstdint>
@@ -38,7 +40,7 @@ class TransitionStorage {
   int obs_dim() const { return obs_dim_; }
   int action_dim() const { return action_dim_; }
   // Rows allocated.
-  int64_t rows() const { return static_cast<int64_t>(reward_.size()); }
+  int64_t rows() const { return static_cast<int64_t>(hot_.size()); }
   // Grows or shrinks the allocation to `rows`; kept rows keep their contents.
   void Resize(int64_t rows);
 
@@ -51,20 +53,29 @@ class TransitionStorage {
   // buffer, probability and weight are the caller's). REQUIRES: batch sized.
   void CopyToBatch(int64_t slot, int row, Batch* batch) const;
 
+  // Hints the CPU to start loading slot's row (batch gathers are memory bound).
+  void Prefetch(int64_t slot) const {
+    const auto s = static_cast<size_t>(slot);
+    __builtin_prefetch(&obs_[s * static_cast<size_t>(obs_dim_)]);
+    __builtin_prefetch(&next_obs_[s * static_cast<size_t>(obs_dim_)]);
+    __builtin_prefetch(&action_[s * static_cast<size_t>(action_dim_)]);
+    __builtin_prefetch(&hot_[s]);
+  }
+
   // Appends slot's row to a checkpoint block.
   void AppendToBlock(int64_t slot, TransitionBlock* block) const;
 
-  uint64_t item_id(int64_t slot) const { return item_id_[static_cast<size_t>(slot)]; }
+  uint64_t item_id(int64_t slot) const { return hot_[static_cast<size_t>(slot)].item_id; }
   const float* obs(int64_t slot) const { return &obs_[Index(slot, obs_dim_)]; }
   const float* action(int64_t slot) const { return &action_[Index(slot, action_dim_)]; }
-  float reward(int64_t slot) const { return reward_[static_cast<size_t>(slot)]; }
+  float reward(int64_t slot) const { return hot_[static_cast<size_t>(slot)].reward; }
   const float* next_obs(int64_t slot) const { return &next_obs_[Index(slot, obs_dim_)]; }
-  bool terminal(int64_t slot) const { return terminal_[static_cast<size_t>(slot)] != 0; }
-  bool truncated(int64_t slot) const { return truncated_[static_cast<size_t>(slot)] != 0; }
+  bool terminal(int64_t slot) const { return hot_[static_cast<size_t>(slot)].terminal != 0; }
+  bool truncated(int64_t slot) const { return hot_[static_cast<size_t>(slot)].truncated != 0; }
   uint32_t actor_id(int64_t slot) const { return actor_id_[static_cast<size_t>(slot)]; }
   uint64_t episode_id(int64_t slot) const { return episode_id_[static_cast<size_t>(slot)]; }
   uint64_t policy_version(int64_t slot) const {
-    return policy_version_[static_cast<size_t>(slot)];
+    return hot_[static_cast<size_t>(slot)].policy_version;
   }
 
  private:
@@ -72,18 +83,23 @@ class TransitionStorage {
     return static_cast<size_t>(slot) * static_cast<size_t>(dim);
   }
 
+  // The scalars a batch copies, one cache line-aligned record per row.
+  struct alignas(32) HotRow {
+    uint64_t item_id = 0;
+    uint64_t policy_version = 0;
+    float reward = 0.0f;
+    uint8_t terminal = 0;
+    uint8_t truncated = 0;
+  };
+
   const int obs_dim_;
   const int action_dim_;
-  std::vector<float> obs_;
-  std::vector<float> action_;
-  std::vector<float> reward_;
-  std::vector<float> next_obs_;
-  std::vector<uint8_t> terminal_;
-  std::vector<uint8_t> truncated_;
-  std::vector<uint32_t> actor_id_;
-  std::vector<uint64_t> episode_id_;
-  std::vector<uint64_t> policy_version_;
-  std::vector<uint64_t> item_id_;
+  std::vector<float> obs_;       // rows * obs_dim
+  std::vector<float> action_;    // rows * action_dim
+  std::vector<float> next_obs_;  // rows * obs_dim
+  std::vector<HotRow> hot_;      // rows
+  std::vector<uint32_t> actor_id_;    // rows (checkpoints only)
+  std::vector<uint64_t> episode_id_;  // rows (checkpoints only)
 };
 
 // A RowSource over a checkpoint block. REQUIRES: the block's array lengths were

@@ -28,6 +28,11 @@ class SumTree {
   // value. REQUIRES: total() > 0, mass >= 0.
   int64_t Find(double mass) const;
 
+  // Find for n masses at once: the descents run in lockstep with prefetching so
+  // their cache misses overlap (a batch of 512 over 1e6 leaves is memory bound).
+  // Same results as n calls of Find.
+  void FindBatch(const double* masses, int n, int64_t* leaves) const;
+
  private:
   int64_t size_ = 0;
   int64_t capacity_ = 0;       // leaves allocated, a power of two

@@ -1,5 +1,6 @@
 #include "replay/table.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -257,7 +258,18 @@ Status ReplayTable::Sample(int batch_size, bool expert_only, std::chrono::millis
     const BufferSizes sizes{expert_->size(), agent_->size()};
     selector_->Select(batch_size, expert_only, sizes, rng_, &selection_);
     out->Resize(batch_size, static_cast<int>(env_.obs_dim()), static_cast<int>(env_.action_dim()));
+    constexpr int kAhead = 8;  // rows prefetched ahead of the copy
+    auto storage_of = [&](const Selection& s) -> const TransitionStorage& {
+      return s.buffer == BUFFER_EXPERT ? expert_->storage() : agent_->storage();
+    };
+    for (int i = 0; i < std::min(kAhead, batch_size); ++i) {
+      storage_of(selection_[static_cast<size_t>(i)]).Prefetch(selection_[static_cast<size_t>(i)].slot);
+    }
     for (int i = 0; i < batch_size; ++i) {
+      if (i + kAhead < batch_size) {
+        const Selection& ahead = selection_[static_cast<size_t>(i + kAhead)];
+        storage_of(ahead).Prefetch(ahead.slot);
+      }
       const Selection& s = selection_[static_cast<size_t>(i)];
       const TransitionStorage& storage =
           s.buffer == BUFFER_EXPERT ? expert_->storage() : agent_->storage();

@@ -10,9 +10,8 @@ namespace {
 // Appends `count` uniform draws over [0, size) of `buffer`.
 void DrawUniform(BufferKind buffer, int64_t size, int count, Rng& rng,
                  std::vector<Selection>* out) {
-  std::uniform_int_distribution<int64_t> dist(0, size - 1);
   const float p = 1.0f / static_cast<float>(size);
-  for (int i = 0; i < count; ++i) out->push_back({buffer, dist(rng), p, 1.0f});
+  for (int i = 0; i < count; ++i) out->push_back({buffer, UniformIndex(rng, size), p, 1.0f});
 }
 
 }  // namespace

@@ -21,6 +21,13 @@ namespace col::replay {
 // The random engine every selector draws from (seeded by the table, checkpointed).
 using Rng = std::mt19937_64;
 
+// A uniform index in [0, n) from one engine draw (Lemire's multiply-shift; the
+// bias, at most n / 2^64, is far below sampling error). REQUIRES: n > 0.
+__extension__ typedef unsigned __int128 Uint128;  // GCC/Clang builtin
+inline int64_t UniformIndex(Rng& rng, int64_t n) {
+  return static_cast<int64_t>((static_cast<Uint128>(rng()) * static_cast<uint64_t>(n)) >> 64);
+}
+
 // Items stored when a batch is selected.
 struct BufferSizes {
   int64_t expert = 0;

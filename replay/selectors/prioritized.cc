@@ -76,32 +76,41 @@ void PrioritizedSelector::Select(int batch_size, bool expert_only, const BufferS
   const double beta = CurrentBeta();
   const double segment = total / batch_size;
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  out->resize(static_cast<size_t>(batch_size));
-  double max_weight = 0.0;
-  std::vector<double> weights(static_cast<size_t>(batch_size));
-  for (int i = 0; i < batch_size; ++i) {
-    const double mass = (i + unit(rng)) * segment;
-    Selection& s = (*out)[static_cast<size_t>(i)];
-    double leaf;
-    if (mass < expert_mass || agent_mass <= 0.0) {
-      s.buffer = BUFFER_EXPERT;
-      s.slot = expert_tree_.Find(std::min(mass, expert_mass));
-      leaf = expert_tree_.Get(s.slot);
+  const auto n = static_cast<size_t>(batch_size);
+  out->resize(n);
+  // Stratified masses, split by pool: expert masses first (they are the lower
+  // ones), then agent masses relative to the agent tree.
+  masses_.resize(n);
+  slots_.resize(n);
+  size_t n_expert = 0;
+  for (size_t i = 0; i < n; ++i) {
+    masses_[i] = (static_cast<double>(i) + unit(rng)) * segment;
+    if (masses_[i] < expert_mass || agent_mass <= 0.0) {
+      masses_[i] = std::min(masses_[i], expert_mass);
+      n_expert = i + 1;
     } else {
-      s.buffer = BUFFER_AGENT;
-      s.slot = agent_tree_.Find(mass - expert_mass);
-      leaf = agent_tree_.Get(s.slot);
+      masses_[i] -= expert_mass;
     }
+  }
+  if (n_expert > 0) expert_tree_.FindBatch(masses_.data(), static_cast<int>(n_expert), slots_.data());
+  if (n_expert < n) {
+    agent_tree_.FindBatch(masses_.data() + n_expert, static_cast<int>(n - n_expert),
+                          slots_.data() + n_expert);
+  }
+  double max_weight = 0.0;
+  for (size_t i = 0; i < n; ++i) {
+    Selection& s = (*out)[i];
+    s.buffer = i < n_expert ? BUFFER_EXPERT : BUFFER_AGENT;
+    s.slot = slots_[i];
+    const double leaf = (i < n_expert ? expert_tree_ : agent_tree_).Get(s.slot);
     const double p = leaf / total;
     s.probability = static_cast<float>(p);
-    const double w = std::pow(pool * p, -beta);
-    weights[static_cast<size_t>(i)] = w;
+    // Keep the unnormalised weight in masses_ (no longer needed) until the max is known.
+    const double w = beta == 1.0 ? 1.0 / (pool * p) : std::pow(pool * p, -beta);
+    masses_[i] = w;
     max_weight = std::max(max_weight, w);
   }
-  for (int i = 0; i < batch_size; ++i) {
-    (*out)[static_cast<size_t>(i)].weight =
-        static_cast<float>(weights[static_cast<size_t>(i)] / max_weight);
-  }
+  for (size_t i = 0; i < n; ++i) (*out)[i].weight = static_cast<float>(masses_[i] / max_weight);
   ++batches_drawn_;
 }
 

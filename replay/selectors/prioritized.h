@@ -64,6 +64,8 @@ class PrioritizedSelector final : public Selector {
   double max_priority_;
   double max_leaf_;  // max_priority_^alpha
   uint64_t batches_drawn_ = 0;
+  std::vector<double> masses_;  // per-batch scratch
+  std::vector<int64_t> slots_;  // per-batch scratch
 };
 
 }  // namespace col::replay

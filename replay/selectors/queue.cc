@@ -33,9 +33,8 @@ void QueueSelector::Select(int batch_size, bool expert_only, const BufferSizes& 
                            std::vector<Selection>* out) {
   out->resize(static_cast<size_t>(batch_size));
   if (expert_only) {
-    std::uniform_int_distribution<int64_t> dist(0, sizes.expert - 1);
     const float p = 1.0f / static_cast<float>(sizes.expert);
-    for (auto& s : *out) s = {BUFFER_EXPERT, dist(rng), p, 1.0f};
+    for (auto& s : *out) s = {BUFFER_EXPERT, UniformIndex(rng, sizes.expert), p, 1.0f};
     return;
   }
   for (auto& s : *out) {

@@ -16,11 +16,10 @@ Status UniformSelector::CheckReady(int batch_size, bool expert_only,
 void UniformSelector::Select(int batch_size, bool expert_only, const BufferSizes& sizes, Rng& rng,
                              std::vector<Selection>* out) {
   const int64_t pool = expert_only ? sizes.expert : sizes.expert + sizes.agent;
-  std::uniform_int_distribution<int64_t> dist(0, pool - 1);
   const float p = 1.0f / static_cast<float>(pool);
   out->resize(static_cast<size_t>(batch_size));
   for (auto& s : *out) {
-    const int64_t i = dist(rng);
+    const int64_t i = UniformIndex(rng, pool);
     // The pool is expert slots [0, E) followed by agent slots [0, A).
     s = i < sizes.expert ? Selection{BUFFER_EXPERT, i, p, 1.0f}
                          : Selection{BUFFER_AGENT, i - sizes.expert, p, 1.0f};

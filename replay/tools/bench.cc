@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <random>
 #include <vector>
 
@@ -16,9 +17,22 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double Seconds(Clock::time_point since) {
-  return std::chrono::duration<double>(Clock::now() - since).count();
-}
+// Wall or thread-CPU seconds since construction.
+class Stopwatch {
+ public:
+  explicit Stopwatch(bool cpu) : cpu_(cpu), start_(Now()) {}
+  double Seconds() const { return Now() - start_; }
+
+ private:
+  double Now() const {
+    if (!cpu_) return std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  }
+  const bool cpu_;
+  const double start_;
+};
 
 double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -59,15 +73,20 @@ Result<BenchResult> RunBench(const BenchConfig& b) {
   BenchResult r;
 
   std::vector<double> insert;
-  for (int run = 0; run < b.runs; ++run) {
-    COL_ASSIGN_OR_RETURN(auto table,
-                         ReplayTable::Create(env, TableConfig(b, "fixed_ratio", 500000)));
-    const auto start = Clock::now();
-    for (int64_t done = 0, i = 0; done < b.insert_transitions; done += b.chunk_steps, ++i) {
-      COL_RETURN_IF_ERROR(table->InsertChunk(chunks[static_cast<size_t>(i) % chunks.size()]));
+  {
+    // Steady state: the ring is full, so every insert also evicts.
+    COL_ASSIGN_OR_RETURN(auto table, ReplayTable::Create(env, TableConfig(b, "fixed_ratio",
+                                                                          b.fixed_ratio_items)));
+    COL_RETURN_IF_ERROR(Fill(table.get(), chunks, b.fixed_ratio_items));
+    for (int run = 0; run < b.runs; ++run) {
+      const Stopwatch watch(b.cpu_time);
+      for (int64_t done = 0, i = 0; done < b.insert_transitions; done += b.chunk_steps, ++i) {
+        COL_RETURN_IF_ERROR(table->InsertChunk(chunks[static_cast<size_t>(i) % chunks.size()]));
+      }
+      insert.push_back(static_cast<double>(b.insert_transitions) / watch.Seconds());
+      spdlog::info("insert run {}: {:.3g} transitions/s (chunks of {}, full ring of {})", run,
+                   insert.back(), b.chunk_steps, b.fixed_ratio_items);
     }
-    insert.push_back(static_cast<double>(b.insert_transitions) / Seconds(start));
-    spdlog::info("insert run {}: {:.3g} transitions/s", run, insert.back());
   }
   r.insert_per_s = Median(insert);
 
@@ -78,11 +97,11 @@ Result<BenchResult> RunBench(const BenchConfig& b) {
     Batch batch;
     std::vector<double> us;
     for (int run = 0; run < b.runs; ++run) {
-      const auto start = Clock::now();
+      const Stopwatch watch(b.cpu_time);
       for (int i = 0; i < b.iterations; ++i) {
         COL_RETURN_IF_ERROR(table->Sample(b.batch_size, false, kWaitForever, &batch));
       }
-      us.push_back(Seconds(start) * 1e6 / b.iterations);
+      us.push_back(watch.Seconds() * 1e6 / b.iterations);
       spdlog::info("fixed_ratio sample run {}: {:.2f} us per batch of {}", run, us.back(),
                    b.batch_size);
     }
@@ -107,13 +126,13 @@ Result<BenchResult> RunBench(const BenchConfig& b) {
     for (int run = 0; run < b.runs; ++run) {
       double sample_s = 0.0, update_s = 0.0;
       for (int i = 0; i < b.iterations; ++i) {
-        auto start = Clock::now();
+        const Stopwatch sample_watch(b.cpu_time);
         COL_RETURN_IF_ERROR(table->Sample(b.batch_size, false, kWaitForever, &batch));
-        sample_s += Seconds(start);
+        sample_s += sample_watch.Seconds();
         for (float& p : priorities) p = td(rng);
-        start = Clock::now();
+        const Stopwatch update_watch(b.cpu_time);
         COL_RETURN_IF_ERROR(table->UpdatePriorities(batch.item_id, priorities));
-        update_s += Seconds(start);
+        update_s += update_watch.Seconds();
       }
       sample_us.push_back(sample_s * 1e6 / b.iterations);
       update_us.push_back(update_s * 1e6 / b.iterations);

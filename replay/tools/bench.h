@@ -11,7 +11,8 @@ namespace col::replay {
 struct BenchConfig {
   // Repetitions of each measurement; the median is reported.
   int runs = 5;
-  // Transitions inserted per insert run, in chunks of chunk_steps.
+  // Transitions inserted per insert run, in chunks of chunk_steps, into a
+  // fixed-ratio table whose ring (fixed_ratio_items) is already full.
   int64_t insert_transitions = 2000000;
   // Steps per TransitionChunk (actors send 64).
   uint32_t chunk_steps = 64;
@@ -25,8 +26,12 @@ struct BenchConfig {
   int iterations = 2000;
   // Seed of the data and the tables.
   uint64_t seed = 1;
+  // Report thread CPU time instead of wall time (on a shared machine CPU time
+  // shows what the code costs; wall time also counts waiting for a core).
+  bool cpu_time = false;
 };
 
+// Each figure uses the clock BenchConfig::cpu_time chose.
 struct BenchResult {
   double insert_per_s = 0.0;       // transitions per second into a fixed-ratio table
   double sample512_us = 0.0;       // one fixed-ratio batch, microseconds

@@ -47,6 +47,8 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--batch-size", bench.batch_size, "Batch size");
   bench_cmd->add_option("--iterations", bench.iterations, "Batches per run");
   bench_cmd->add_option("--seed", bench.seed, "Seed of data and tables");
+  bench_cmd->add_flag("--cpu-time", bench.cpu_time,
+                      "Report thread CPU time instead of wall time (shared machines)");
 
   CLI11_PARSE(app, argc, argv);
   if (col::Status st = col::SetupLogging("col-replay", log_level); !st.ok()) {
