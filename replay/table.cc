@@ -1,6 +1,7 @@
 #include "replay/table.h"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <sstream>
 
@@ -284,6 +285,26 @@ Status ReplayTable::Sample(int batch_size, bool expert_only, std::chrono::millis
   }
   if (limiter_.CanBlockInserts()) can_insert_.notify_all();
   return Status::Ok();
+}
+
+void ReplayTable::Answer(const SampleRequest& request, SampleBatch* out) {
+  out->Clear();
+  out->set_learner_id(request.learner_id());
+  out->set_request_id(request.request_id());
+  Batch batch;
+  const Status st = Sample(static_cast<int>(std::min<uint32_t>(request.batch_size(),
+                                                                static_cast<uint32_t>(INT32_MAX))),
+                           request.expert_only(), std::chrono::milliseconds(request.timeout_ms()),
+                           &batch);
+  if (!st.ok()) {
+    out->set_error(st.ToString());
+  } else {
+    BatchToProto(batch, out);
+  }
+  std::lock_guard<std::mutex> lock(mu_);
+  out->set_expert_size(static_cast<uint64_t>(expert_->size()));
+  out->set_agent_size(static_cast<uint64_t>(agent_->size()));
+  out->set_inserts_total(inserts_total_);
 }
 
 Status ReplayTable::UpdatePriorities(std::span<const uint64_t> ids,

@@ -88,6 +88,12 @@ class ReplayTable {
   // Same, reusing `out`'s allocations.
   Status Sample(int batch_size, bool expert_only, std::chrono::milliseconds timeout, Batch* out);
 
+  // Answers a learner's SampleRequest (what the DDS service does per request):
+  // echoes learner_id and request_id, fills the batch and the replay totals, or
+  // sets `error` (and leaves the arrays empty) when no batch could be made.
+  // batch_size 0 or a timeout_ms of 0 are answered at once.
+  void Answer(const SampleRequest& request, SampleBatch* out);
+
   // Sets priorities of sampled items by id (prioritized selector; others ignore
   // them). Ids no longer stored are skipped and counted as stale.
   // InvalidArgument (counted) for mismatched lengths or a negative / non-finite

@@ -45,7 +45,11 @@ void BM_InsertChunk(benchmark::State& state) {
                                                                                   : "fixed_ratio",
                                                                   500000)))
                    .value();
+  // Steady state: fill the ring first, so the loop measures inserts that evict.
   size_t i = 0;
+  for (int64_t done = 0; done < 500000; done += steps) {
+    COL_CHECK(table->InsertChunk(chunks[i++ % chunks.size()]).ok());
+  }
   for (auto _ : state) {
     COL_CHECK(table->InsertChunk(chunks[i++ % chunks.size()]).ok());
   }

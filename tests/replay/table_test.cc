@@ -160,5 +160,33 @@ TEST(ReplayTableTest, StatsCountSequenceGapsAndBatchConversionRoundTrips) {
   EXPECT_EQ(BatchFromProto(error).status().code(), StatusCode::kUnavailable);
 }
 
+TEST(ReplayTableTest, AnswerEchoesTheRequestAndCarriesErrors) {
+  auto table = testing::MakeTable(testing::OpenConfig("fixed_ratio", 1000));
+  SampleRequest request;
+  request.set_learner_id(3);
+  request.set_request_id(77);
+  request.set_batch_size(8);
+  SampleBatch reply;
+  table->Answer(request, &reply);  // empty replay, timeout 0
+  EXPECT_EQ(reply.learner_id(), 3u);
+  EXPECT_EQ(reply.request_id(), 77u);
+  EXPECT_NE(reply.error().find("DEADLINE_EXCEEDED"), std::string::npos) << reply.error();
+  EXPECT_EQ(reply.obs_size(), 0);
+  ASSERT_TRUE(table->InsertDemoEpisodes({testing::IndexedEpisode(10, 0)}).ok());
+  ASSERT_TRUE(table->InsertChunk(IndexedChunk(10, 0)).ok());
+  request.set_request_id(78);
+  table->Answer(request, &reply);
+  EXPECT_TRUE(reply.error().empty()) << reply.error();
+  EXPECT_EQ(reply.request_id(), 78u);
+  EXPECT_EQ(reply.batch_size(), 8u);
+  EXPECT_EQ(reply.expert_size(), 10u);
+  EXPECT_EQ(reply.agent_size(), 10u);
+  EXPECT_EQ(reply.inserts_total(), 10u);
+  auto batch = BatchFromProto(reply);
+  ASSERT_TRUE(batch.ok());
+  EXPECT_EQ(batch->CountExpert(), 2);
+  testing::ExpectRowsConsistent(*batch);
+}
+
 }  // namespace
 }  // namespace col::replay
