@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages col needs to build, test and run. Idempotent:
+# when everything is present it prints one line and touches nothing.
+# Usage: deploy/install-deps.sh [--quiet]
+set -euo pipefail
+
+# Build toolchain and the libraries of the fixed dependency list (see README).
+PACKAGES=(
+  g++ cmake ninja-build pkg-config
+  libfastrtps-dev libfastcdr-dev fastdds-tools   # Fast DDS 2.9.1 and its CLI (shm clean, discovery server)
+  libeigen3-dev                                  # neural networks
+  libbox2d-dev                                   # LunarLander physics
+  libprotobuf-dev protobuf-compiler              # every schema on the wire and on disk
+  libcli11-dev                                   # flags and TOML configs
+  libspdlog-dev                                  # the one logging facility
+  libgtest-dev libgmock-dev googletest           # unit and integration tests
+  libbenchmark-dev                               # benchmarks
+  python3 python3-matplotlib                     # deploy/plot.py figures
+  iproute2 procps                                # network namespaces for multi-host tests; pgrep/ps
+)
+
+quiet=0
+[[ "${1:-}" == "--quiet" ]] && quiet=1
+
+if [[ $(id -u) -ne 0 ]]; then
+  SUDO=sudo
+else
+  SUDO=
+fi
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [[ ${#missing[@]} -eq 0 ]]; then
+  [[ $quiet -eq 1 ]] || echo "install-deps: all ${#PACKAGES[@]} packages present"
+  exit 0
+fi
+
+echo "install-deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+echo "install-deps: done"

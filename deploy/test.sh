@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Installs what is missing, builds col and runs every test with ctest.
+# Usage: deploy/test.sh [--sanitize] [ctest args...]
+#   --sanitize   build and test the ASan+UBSan preset instead of Release
+# Exits non-zero on any build or test failure.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+preset=release
+if [[ "${1:-}" == "--sanitize" ]]; then
+  preset=asan
+  shift
+fi
+
+deploy/install-deps.sh --quiet
+
+jobs=$(nproc)
+echo "test.sh: configuring preset '$preset'"
+cmake --preset "$preset" >/dev/null
+echo "test.sh: building with $jobs jobs"
+start=$(date +%s)
+cmake --build --preset "$preset" -j "$jobs"
+echo "test.sh: build took $(( $(date +%s) - start )) s"
+
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+start=$(date +%s)
+ctest --preset "$preset" -j "$jobs" --timeout 600 "$@"
+echo "test.sh: tests took $(( $(date +%s) - start )) s"
