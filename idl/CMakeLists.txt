@@ -23,6 +23,11 @@ add_library(col_proto STATIC ${COL_PROTO_SRCS})
 target_include_directories(col_proto PUBLIC ${CMAKE_BINARY_DIR})
 target_link_libraries(col_proto PUBLIC protobuf::libprotobuf)
 
+# col_files: checksummed checkpoint envelopes shared by the replay and the learner.
+add_library(col_files STATIC checkpoint_file.cc)
+target_link_libraries(col_files PUBLIC col_base col_proto)
+col_warnings(col_files)
+
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dds/CMakeLists.txt)
   add_subdirectory(dds)
 endif()

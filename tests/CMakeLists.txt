@@ -19,8 +19,9 @@ function(col_bench name)
   col_warnings(${name})
 endfunction()
 
-col_test(base_test SOURCES base/status_test.cc base/log_test.cc proto/roundtrip_test.cc
-  LIBS col_base col_proto)
+col_test(base_test
+  SOURCES base/status_test.cc base/log_test.cc base/checkpoint_file_test.cc proto/roundtrip_test.cc
+  LIBS col_base col_proto col_files)
 
 foreach(sub dds envsim replay learner actors integration bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
