@@ -54,6 +54,8 @@ class ChunkAdder {
   Status Flush();
 
   uint64_t chunks_sent() const { return sequence_; }
+  // Continues the chunk sequence after a restart (the replay drops repeated sequences).
+  void set_next_sequence(uint64_t sequence) { sequence_ = sequence; }
   uint64_t steps_sent() const { return steps_sent_; }
 
  private:

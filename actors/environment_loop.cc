@@ -1,0 +1,154 @@
+#include "actors/environment_loop.h"
+
+#include <algorithm>
+#include <chrono>
+
+#include "actors/noise/interface.h"
+
+namespace col::actors {
+namespace {
+
+uint64_t SplitMix64(uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+double WallTime() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+void Clip(std::span<float> a, const envsim::EnvironmentSpec& spec) {
+  for (size_t i = 0; i < a.size(); ++i) a[i] = std::clamp(a[i], spec.action_low[i], spec.action_high[i]);
+}
+
+}  // namespace
+
+uint64_t EpisodeSeed(uint64_t base_seed, uint32_t actor_id, uint64_t episode_index) {
+  const uint64_t h = SplitMix64(SplitMix64(base_seed) ^ SplitMix64(actor_id + 0x1234567ULL) ^
+                                SplitMix64(episode_index * 0x9e3779b97f4a7c15ULL + 17));
+  return h & 0x7fffffffULL;
+}
+
+EnvironmentLoop::EnvironmentLoop(std::vector<std::unique_ptr<envsim::Environment>> envs,
+                                 Policy* policy,
+                                 std::vector<std::unique_ptr<ExplorationNoise>> noise,
+                                 ChunkAdder* adder, LoopConfig config,
+                                 EpisodeObserver on_episode)
+    : envs_(std::move(envs)),
+      policy_(policy),
+      noise_(std::move(noise)),
+      adder_(adder),
+      config_(config),
+      on_episode_(std::move(on_episode)),
+      slots_(envs_.size()) {
+  COL_CHECK(!envs_.empty());
+  COL_CHECK(policy_ != nullptr);
+  COL_CHECK(noise_.empty() || noise_.size() == envs_.size());
+  const auto& spec = envs_.front()->spec();
+  for (auto& s : slots_) {
+    s.obs.resize(static_cast<size_t>(spec.obs_dim));
+    s.next_obs.resize(static_cast<size_t>(spec.obs_dim));
+    s.action.resize(static_cast<size_t>(spec.action_dim));
+  }
+}
+
+EnvironmentLoop::~EnvironmentLoop() = default;
+
+void EnvironmentLoop::StartEpisode(size_t i) {
+  Slot& s = slots_[i];
+  s.episode_id = episodes_++;
+  s.seed = EpisodeSeed(config_.seed, config_.actor_id, s.episode_id);
+  s.length = 0;
+  s.episode_return = 0.0;
+  envs_[i]->Reset(s.seed, s.obs);
+  if (!noise_.empty()) noise_[i]->Reset(s.seed ^ 0x5bd1e995ULL);
+  s.running = true;
+}
+
+EpisodeSummary EnvironmentLoop::Summary(const Slot& s, EndReason end, bool evaluation) const {
+  EpisodeSummary e;
+  e.set_actor_id(config_.actor_id);
+  e.set_episode_id(s.episode_id);
+  e.set_episode_return(s.episode_return);
+  e.set_length(s.length);
+  e.set_end(end);
+  e.set_policy_version(policy_->version());
+  e.set_evaluation(evaluation);
+  e.set_seed(s.seed);
+  e.set_env_name(spec().name);
+  e.set_actor_env_steps(env_steps_);
+  e.set_wall_time(WallTime());
+  e.set_learner_step(learner_step_);
+  return e;
+}
+
+Status EnvironmentLoop::StepAll() {
+  Status first_error;
+  for (size_t i = 0; i < envs_.size(); ++i) {
+    Slot& s = slots_[i];
+    if (!s.running) StartEpisode(i);
+    policy_->Act(s.obs, s.action);
+    if (!noise_.empty()) {
+      noise_[i]->Apply(s.action);
+      Clip(s.action, spec());
+    }
+    const envsim::StepResult r = envs_[i]->Step(s.action, s.next_obs);
+    ++env_steps_;
+    ++s.length;
+    s.episode_return += r.reward;
+    if (adder_ != nullptr) {
+      Step step{s.obs, s.action, r.reward, s.next_obs, r.terminated, r.truncated,
+                policy_->version()};
+      Status st = adder_->Add(static_cast<int>(i), s.episode_id, step);
+      if (!st.ok() && first_error.ok()) first_error = st;
+    }
+    std::swap(s.obs, s.next_obs);
+    if (r.terminated || r.truncated) {
+      s.running = false;
+      if (on_episode_) on_episode_(Summary(s, r.end, /*evaluation=*/false));
+    }
+  }
+  return first_error;
+}
+
+std::vector<EpisodeSummary> EnvironmentLoop::Evaluate(std::span<const uint64_t> seeds) {
+  std::vector<EpisodeSummary> out;
+  envsim::Environment& env = *envs_.front();
+  Slot& s = slots_.front();
+  if (s.running && adder_ != nullptr) (void)adder_->Flush();
+  s.running = false;
+  Slot e;
+  e.obs.resize(s.obs.size());
+  e.next_obs.resize(s.next_obs.size());
+  e.action.resize(s.action.size());
+  for (uint64_t seed : seeds) {
+    e.seed = seed;
+    e.episode_id = seed;
+    e.length = 0;
+    e.episode_return = 0.0;
+    env.Reset(seed, e.obs);
+    for (;;) {
+      policy_->Act(e.obs, e.action);
+      const envsim::StepResult r = env.Step(e.action, e.next_obs);
+      ++e.length;
+      e.episode_return += r.reward;
+      std::swap(e.obs, e.next_obs);
+      if (r.terminated || r.truncated) {
+        out.push_back(Summary(e, r.end, /*evaluation=*/true));
+        if (on_episode_) on_episode_(out.back());
+        break;
+      }
+    }
+  }
+  return out;
+}
+
+Status EnvironmentLoop::AbortEpisodes() {
+  for (auto& s : slots_) s.running = false;
+  return adder_ != nullptr ? adder_->Flush() : Status::Ok();
+}
+
+}  // namespace col::actors

@@ -1,0 +1,93 @@
+// EnvironmentLoop (Acme's name) steps K environments with one policy plus
+// exploration noise, feeds every step to an adder and reports every finished
+// episode. The same loop serves col-train (in-process replay sink) and
+// col-actor (DDS sink), and evaluation (no noise, no adder, fixed seeds).
+// Not thread-safe: one owner.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "actors/adder.h"
+#include "actors/policy.h"
+#include "envsim/environment.h"
+#include "idl/proto/transitions.pb.h"
+
+namespace col::actors {
+
+class ExplorationNoise;
+
+struct LoopConfig {
+  uint32_t actor_id = 0;  // tags transitions and episode summaries
+  uint64_t seed = 0;      // base of this actor's episode seed stream and noise seeds
+};
+
+// Deterministic, well-spread episode seed for (base seed, actor, episode index),
+// below 2^31 so every environment's seeding accepts it.
+uint64_t EpisodeSeed(uint64_t base_seed, uint32_t actor_id, uint64_t episode_index);
+
+class EnvironmentLoop {
+ public:
+  using EpisodeObserver = std::function<void(const EpisodeSummary&)>;
+
+  // `envs` must be non-empty and share one spec. `noise` is empty (no noise) or
+  // one per env. `adder` may be null (evaluation). `policy` outlives the loop.
+  EnvironmentLoop(std::vector<std::unique_ptr<envsim::Environment>> envs, Policy* policy,
+                  std::vector<std::unique_ptr<ExplorationNoise>> noise, ChunkAdder* adder,
+                  LoopConfig config, EpisodeObserver on_episode);
+  ~EnvironmentLoop();
+  EnvironmentLoop(const EnvironmentLoop&) = delete;
+  EnvironmentLoop& operator=(const EnvironmentLoop&) = delete;
+
+  // Steps every environment once, resetting those that have no running episode.
+  // Returns the adder's error (the step itself has happened).
+  Status StepAll();
+
+  // Runs one complete episode per seed on the first environment with the
+  // deterministic policy (no noise, no adder): evaluation. Aborts any episode
+  // that environment had running.
+  std::vector<EpisodeSummary> Evaluate(std::span<const uint64_t> seeds);
+
+  // Ends every running episode without an end step (partial chunks are flushed).
+  Status AbortEpisodes();
+
+  const envsim::EnvironmentSpec& spec() const { return envs_.front()->spec(); }
+  uint64_t env_steps() const { return env_steps_; }
+  uint64_t episodes() const { return episodes_; }
+  // Continues counting from a checkpoint: the next episode gets index `episodes`,
+  // so episode seeds continue the same stream.
+  void SetCounters(uint64_t env_steps, uint64_t episodes) {
+    env_steps_ = env_steps;
+    episodes_ = episodes;
+  }
+  // Learner step of the weights acting now (for episode summaries); set by the owner.
+  void set_learner_step(uint64_t step) { learner_step_ = step; }
+
+ private:
+  struct Slot {
+    bool running = false;
+    uint64_t episode_id = 0;
+    uint64_t seed = 0;
+    uint32_t length = 0;
+    double episode_return = 0.0;
+    std::vector<float> obs, next_obs, action;
+  };
+  void StartEpisode(size_t i);
+  EpisodeSummary Summary(const Slot& s, EndReason end, bool evaluation) const;
+
+  std::vector<std::unique_ptr<envsim::Environment>> envs_;
+  Policy* policy_;
+  std::vector<std::unique_ptr<ExplorationNoise>> noise_;
+  ChunkAdder* adder_;
+  const LoopConfig config_;
+  EpisodeObserver on_episode_;
+  std::vector<Slot> slots_;
+  uint64_t env_steps_ = 0;
+  uint64_t episodes_ = 0;     // started episodes (the next episode id)
+  uint64_t learner_step_ = 0;
+};
+
+}  // namespace col::actors

@@ -1,0 +1,30 @@
+#include "actors/network_policy.h"
+
+#include <algorithm>
+
+#include "learner/nn/policy.h"
+
+namespace col::actors {
+
+NetworkPolicy::NetworkPolicy() = default;
+NetworkPolicy::~NetworkPolicy() = default;
+
+void NetworkPolicy::Act(std::span<const float> obs, std::span<float> action) {
+  if (net_ == nullptr) {
+    std::fill(action.begin(), action.end(), 0.0f);
+    return;
+  }
+  net_->Act(obs, action);
+}
+
+Status NetworkPolicy::LoadWeights(const WeightSnapshot& snapshot) {
+  if (net_ == nullptr) {
+    COL_ASSIGN_OR_RETURN(net_, learner::nn::PolicyNetwork::FromSnapshot(snapshot));
+  } else {
+    COL_RETURN_IF_ERROR(net_->Load(snapshot));
+  }
+  version_ = snapshot.version();
+  return Status::Ok();
+}
+
+}  // namespace col::actors

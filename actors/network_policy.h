@@ -1,0 +1,31 @@
+// NetworkPolicy: the actor-side Policy backed by the learner's policy network,
+// built from the first weight snapshot it is given. Not thread-safe: one owner.
+#pragma once
+
+#include <memory>
+
+#include "actors/policy.h"
+
+namespace col::learner::nn {
+class PolicyNetwork;
+}
+
+namespace col::actors {
+
+class NetworkPolicy : public Policy {
+ public:
+  NetworkPolicy();
+  ~NetworkPolicy() override;
+
+  // Before the first snapshot: writes zeros (callers wait for weights first).
+  void Act(std::span<const float> obs, std::span<float> action) override;
+  Status LoadWeights(const WeightSnapshot& snapshot) override;
+  uint64_t version() const override { return version_; }
+  bool has_weights() const { return net_ != nullptr; }
+
+ private:
+  std::unique_ptr<learner::nn::PolicyNetwork> net_;
+  uint64_t version_ = 0;
+};
+
+}  // namespace col::actors

@@ -1,0 +1,84 @@
+#include "learner/train/metrics.h"
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+
+#include <fmt/format.h>
+
+namespace col::learner {
+
+const char* RunWriter::kMetricsHeader =
+    "env_steps,updates,phase,wall_s,train_return_mean,eval_return_mean,eval_return_stderr,"
+    "loss_q,loss_actor,loss_bc,q_mean,updates_per_s,env_steps_per_s";
+const char* RunWriter::kEpisodesHeader =
+    "wall_time,actor_id,episode_id,evaluation,seed,return,length,end,policy_version,"
+    "learner_step,actor_env_steps";
+
+const char* EndName(EndReason end) {
+  switch (end) {
+    case END_LANDED: return "landed";
+    case END_CRASHED: return "crashed";
+    case END_OUT_OF_BOUNDS: return "out_of_bounds";
+    case END_TIME_LIMIT: return "time_limit";
+    case END_UNSTABLE: return "unstable";
+    case END_ABORTED: return "aborted";
+    default: return "";
+  }
+}
+
+Result<std::unique_ptr<CsvFile>> CsvFile::Open(const std::string& path, const std::string& header,
+                                               bool append) {
+  std::error_code ec;
+  const bool exists = std::filesystem::exists(path, ec) && std::filesystem::file_size(path, ec) > 0;
+  std::FILE* f = std::fopen(path.c_str(), append ? "a" : "w");
+  if (f == nullptr) {
+    return Unavailable(fmt::format("cannot open {} for writing: {}", path, std::strerror(errno)));
+  }
+  auto file = std::unique_ptr<CsvFile>(new CsvFile(f, path));
+  if (!(append && exists)) COL_RETURN_IF_ERROR(file->WriteLine(header));
+  return file;
+}
+
+CsvFile::~CsvFile() { std::fclose(f_); }
+
+Status CsvFile::WriteLine(const std::string& line) {
+  if (std::fputs(line.c_str(), f_) < 0 || std::fputc('\n', f_) < 0 || std::fflush(f_) != 0) {
+    return Unavailable(fmt::format("write to {} failed: {}", path_, std::strerror(errno)));
+  }
+  return Status::Ok();
+}
+
+Result<std::unique_ptr<RunWriter>> RunWriter::Open(const std::string& dir, bool resume) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) return Unavailable(fmt::format("cannot create run folder {}: {}", dir, ec.message()));
+  auto w = std::unique_ptr<RunWriter>(new RunWriter());
+  COL_ASSIGN_OR_RETURN(w->metrics_, CsvFile::Open(dir + "/metrics.csv", kMetricsHeader, resume));
+  COL_ASSIGN_OR_RETURN(w->episodes_, CsvFile::Open(dir + "/episodes.csv", kEpisodesHeader, resume));
+  return w;
+}
+
+namespace {
+std::string Opt(const std::optional<double>& v) {
+  return v ? fmt::format("{:.4f}", *v) : std::string();
+}
+}  // namespace
+
+Status RunWriter::WriteMetrics(const MetricsRow& r) {
+  return metrics_->WriteLine(fmt::format(
+      "{},{},{},{:.3f},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.2f},{:.2f}", r.env_steps, r.updates,
+      r.phase, r.wall_s, Opt(r.train_return_mean), Opt(r.eval_return_mean),
+      Opt(r.eval_return_stderr), r.loss_q, r.loss_actor, r.loss_bc, r.q_mean, r.updates_per_s,
+      r.env_steps_per_s));
+}
+
+Status RunWriter::WriteEpisode(const EpisodeSummary& e) {
+  return episodes_->WriteLine(fmt::format("{:.3f},{},{},{},{},{:.4f},{},{},{},{},{}", e.wall_time(),
+                                          e.actor_id(), e.episode_id(), e.evaluation() ? 1 : 0,
+                                          e.seed(), e.episode_return(), e.length(),
+                                          EndName(e.end()), e.policy_version(), e.learner_step(),
+                                          e.actor_env_steps()));
+}
+
+}  // namespace col::learner

@@ -1,0 +1,74 @@
+#include "learner/train/progress.h"
+
+#include <cstdio>
+
+#include <fmt/format.h>
+
+namespace col::learner {
+namespace {
+
+std::string Duration(double s) {
+  if (!(s >= 0) || s > 1e7) return "?";
+  const int64_t t = static_cast<int64_t>(s + 0.5);
+  if (t >= 3600) return fmt::format("{}h{:02}m", t / 3600, (t / 60) % 60);
+  if (t >= 60) return fmt::format("{}m{:02}s", t / 60, t % 60);
+  return fmt::format("{}s", t);
+}
+
+}  // namespace
+
+ProgressLine::ProgressLine(double period_seconds, bool interactive)
+    : period_(period_seconds),
+      interactive_(interactive),
+      start_(std::chrono::steady_clock::now()),
+      last_(start_) {}
+
+std::string ProgressLine::Format(const ProgressState& s, double env_steps_per_s,
+                                 double updates_per_s, double elapsed_s) {
+  std::string eta = "?";
+  if (s.phase == "pretrain" && s.pretrain_total > 0 && updates_per_s > 0) {
+    eta = Duration(static_cast<double>(s.pretrain_total - std::min(s.pretrain_done, s.pretrain_total)) /
+                   updates_per_s);
+  } else if (s.env_steps_total > 0 && env_steps_per_s > 0) {
+    eta = Duration(static_cast<double>(s.env_steps_total - std::min(s.env_steps, s.env_steps_total)) /
+                   env_steps_per_s);
+  }
+  std::string line = fmt::format("{:<8} | env {}", s.phase, s.env_steps);
+  if (s.env_steps_total > 0) line += fmt::format("/{}", s.env_steps_total);
+  line += fmt::format(" | upd {}", s.updates);
+  if (s.phase == "pretrain" && s.pretrain_total > 0) {
+    line += fmt::format(" (pre {}/{})", s.pretrain_done, s.pretrain_total);
+  }
+  line += s.last_eval ? fmt::format(" | eval {:.1f}", *s.last_eval) : " | eval -";
+  line += fmt::format(" | {:.0f} st/s | {:.0f} upd/s", env_steps_per_s, updates_per_s);
+  if (!s.extra.empty()) line += " | " + s.extra;
+  line += fmt::format(" | {} | ETA {}", Duration(elapsed_s), eta);
+  return line;
+}
+
+void ProgressLine::Update(const ProgressState& s, bool force) {
+  const auto now = std::chrono::steady_clock::now();
+  const double dt = std::chrono::duration<double>(now - last_).count();
+  if (!force && dt < period_) return;
+  const double steps_rate = dt > 0 ? static_cast<double>(s.env_steps - last_env_steps_) / dt : 0;
+  const double upd_rate = dt > 0 ? static_cast<double>(s.updates - last_updates_) / dt : 0;
+  const std::string line =
+      Format(s, steps_rate, upd_rate, std::chrono::duration<double>(now - start_).count());
+  if (interactive_) {
+    std::fprintf(stderr, "\r\033[K%s", line.c_str());
+    drawn_ = true;
+  } else {
+    std::fprintf(stderr, "%s\n", line.c_str());
+  }
+  std::fflush(stderr);
+  last_ = now;
+  last_env_steps_ = s.env_steps;
+  last_updates_ = s.updates;
+}
+
+void ProgressLine::Finish() {
+  if (interactive_ && drawn_) std::fprintf(stderr, "\n");
+  drawn_ = false;
+}
+
+}  // namespace col::learner
