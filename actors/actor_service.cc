@@ -1,0 +1,264 @@
+#include "actors/actor_service.h"
+
+#include <algorithm>
+#include <chrono>
+#include <thread>
+#include <vector>
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include "actors/environment_loop.h"
+#include "actors/network_policy.h"
+#include "actors/noise/interface.h"
+#include "envsim/environment.h"
+#include "idl/dds/reader.h"
+#include "idl/dds/topics.h"
+#include "idl/dds/writer.h"
+#include "idl/proto/control.pb.h"
+#include "idl/proto/stats.pb.h"
+
+namespace col::actors {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Now() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+class ActorProcess {
+ public:
+  ActorProcess(const ActorServiceConfig& c, const std::atomic<bool>& stop) : c_(c), stop_(stop) {}
+  Status Run();
+
+ private:
+  Status Open();
+  // Takes every waiting snapshot and swaps the newest in. True when one arrived.
+  Result<bool> PollWeights();
+  // Applies CONTROL_SHUTDOWN.
+  Status PollControl();
+  Status PublishStats();
+  Status RunTraining();
+  Status RunEvaluator();
+  bool Stopping() const { return stop_.load() || shutdown_; }
+  std::string Name() const {
+    return fmt::format("col-actor/{}{}", c_.actor_id, c_.evaluator ? " (evaluator)" : "");
+  }
+
+  const ActorServiceConfig& c_;
+  const std::atomic<bool>& stop_;
+  bool shutdown_ = false;
+  std::unique_ptr<dds::Participant> participant_;
+  std::optional<dds::Writer<TransitionChunk>> transitions_;
+  std::optional<dds::Writer<EpisodeSummary>> episodes_;
+  std::optional<dds::Writer<Stats>> stats_;
+  std::optional<dds::Reader<WeightSnapshot>> weights_;
+  std::optional<dds::Reader<Control>> control_;
+  NetworkPolicy policy_;
+  std::unique_ptr<ChunkAdder> adder_;
+  std::unique_ptr<EnvironmentLoop> loop_;
+  uint64_t newest_version_ = 0;
+  uint64_t learner_step_ = 0;
+  uint64_t weights_received_ = 0;
+  double last_latency_ms_ = 0;
+  std::vector<double> latencies_ms_;
+  Clock::time_point stats_t0_ = Clock::now();
+  uint64_t stats_steps0_ = 0;
+};
+
+Status ActorProcess::Open() {
+  dds::ParticipantConfig pc = c_.dds;
+  pc.name = Name();
+  COL_ASSIGN_OR_RETURN(participant_, dds::Participant::Create(pc));
+  COL_ASSIGN_OR_RETURN(auto t, dds::Writer<TransitionChunk>::Create(*participant_, dds::kTransitions));
+  transitions_.emplace(std::move(t));
+  COL_ASSIGN_OR_RETURN(auto e, dds::Writer<EpisodeSummary>::Create(*participant_, dds::kEpisodes));
+  episodes_.emplace(std::move(e));
+  COL_ASSIGN_OR_RETURN(auto s, dds::Writer<Stats>::Create(*participant_, dds::kStats));
+  stats_.emplace(std::move(s));
+  COL_ASSIGN_OR_RETURN(auto w, dds::Reader<WeightSnapshot>::Create(*participant_, dds::kWeights));
+  weights_.emplace(std::move(w));
+  COL_ASSIGN_OR_RETURN(auto k, dds::Reader<Control>::Create(*participant_, dds::kControl));
+  control_.emplace(std::move(k));
+
+  std::vector<std::unique_ptr<envsim::Environment>> envs;
+  std::vector<std::unique_ptr<ExplorationNoise>> noise;
+  const int n = c_.evaluator ? 1 : c_.num_envs;
+  for (int i = 0; i < n; ++i) {
+    COL_ASSIGN_OR_RETURN(auto env, envsim::MakeEnvironment(c_.env));
+    if (!c_.evaluator && c_.noise != "none") {
+      COL_ASSIGN_OR_RETURN(auto nz, MakeNoise(c_.noise, env->spec().action_dim, c_.noise_sigma,
+                                              c_.ou_theta));
+      noise.push_back(std::move(nz));
+    }
+    envs.push_back(std::move(env));
+  }
+  const envsim::EnvironmentSpec spec = envs.front()->spec();
+  if (!c_.evaluator) {
+    adder_ = std::make_unique<ChunkAdder>(c_.actor_id, spec, n, c_.adder,
+                                          [this](TransitionChunk&& chunk) {
+                                            return transitions_->Write(chunk);
+                                          });
+  }
+  auto on_episode = [this](const EpisodeSummary& e) {
+    Status s = episodes_->Write(e);
+    if (!s.ok()) spdlog::warn("episode summary not sent: {}", s.ToString());
+  };
+  loop_ = std::make_unique<EnvironmentLoop>(std::move(envs), &policy_, std::move(noise),
+                                            adder_.get(), LoopConfig{c_.actor_id, c_.seed},
+                                            on_episode);
+  return Status::Ok();
+}
+
+Result<bool> ActorProcess::PollWeights() {
+  COL_ASSIGN_OR_RETURN(auto snapshots, weights_->Take());
+  if (snapshots.empty()) return false;
+  const WeightSnapshot& w = snapshots.back();
+  newest_version_ = std::max(newest_version_, w.version());
+  if (policy_.has_weights() && w.version() <= policy_.version()) return false;
+  Status s = policy_.LoadWeights(w);
+  if (!s.ok()) {
+    spdlog::error("weights version {} refused: {}", w.version(), s.ToString());
+    return false;
+  }
+  learner_step_ = w.learner_step();
+  loop_->set_learner_step(learner_step_);
+  ++weights_received_;
+  if (w.publish_time() > 0) {
+    last_latency_ms_ = (Now() - w.publish_time()) * 1e3;
+    latencies_ms_.push_back(last_latency_ms_);
+  }
+  return true;
+}
+
+Status ActorProcess::PollControl() {
+  COL_ASSIGN_OR_RETURN(auto commands, control_->Take());
+  for (const Control& k : commands) {
+    if (k.command() == CONTROL_SHUTDOWN &&
+        (k.target().empty() || k.target() == Name() || k.target() == "col-actor")) {
+      spdlog::info("shutdown requested by {}", k.sender());
+      shutdown_ = true;
+    }
+  }
+  return Status::Ok();
+}
+
+Status ActorProcess::PublishStats() {
+  const auto now = Clock::now();
+  const double dt = Seconds(now - stats_t0_);
+  if (dt < c_.stats_seconds) return Status::Ok();
+  Stats s;
+  s.set_source(Name());
+  s.set_wall_time(Now());
+  ActorStats* a = s.mutable_actor();
+  a->set_actor_id(c_.actor_id);
+  a->set_env_steps(loop_->env_steps());
+  a->set_episodes(loop_->episodes());
+  a->set_policy_version(policy_.version());
+  a->set_policy_lag(newest_version_ - std::min(newest_version_, policy_.version()));
+  a->set_env_steps_per_s(static_cast<double>(loop_->env_steps() - stats_steps0_) / dt);
+  a->set_chunks_sent(adder_ ? adder_->chunks_sent() : 0);
+  a->set_evaluator(c_.evaluator);
+  a->set_weights_received(weights_received_);
+  a->set_weights_latency_ms(last_latency_ms_);
+  if (!latencies_ms_.empty()) {
+    std::vector<double> v = latencies_ms_;
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    a->set_weights_latency_p50_ms(v[v.size() / 2]);
+  }
+  stats_t0_ = now;
+  stats_steps0_ = loop_->env_steps();
+  return stats_->Write(s);
+}
+
+Status ActorProcess::RunTraining() {
+  auto last_wait_log = Clock::now() - std::chrono::hours(1);
+  while (!Stopping()) {
+    COL_RETURN_IF_ERROR(PollControl());
+    COL_RETURN_IF_ERROR(PollWeights().status());
+    const bool no_replay = transitions_->matched_readers() == 0;
+    if (!policy_.has_weights() || no_replay) {
+      if (Seconds(Clock::now() - last_wait_log) >= c_.wait_log_seconds) {
+        spdlog::info("waiting for {} (domain {})",
+                     !policy_.has_weights() ? "weights from col-learner on col/weights"
+                                            : "col-replay to subscribe to col/transitions",
+                     participant_->domain_id());
+        last_wait_log = Clock::now();
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      continue;
+    }
+    Status s = loop_->StepAll();
+    if (!s.ok()) spdlog::warn("transitions not delivered: {}", s.ToString());
+    COL_RETURN_IF_ERROR(adder_->FlushIfDue());
+    COL_RETURN_IF_ERROR(PublishStats());
+    if (c_.max_env_steps > 0 && loop_->env_steps() >= c_.max_env_steps) break;
+  }
+  COL_RETURN_IF_ERROR(adder_->Flush());
+  return transitions_->WaitForAcknowledgments(std::chrono::seconds(5));
+}
+
+Status ActorProcess::RunEvaluator() {
+  std::optional<uint64_t> last_eval_step;
+  auto last_eval_time = Clock::now();
+  auto last_wait_log = Clock::now() - std::chrono::hours(1);
+  std::vector<uint64_t> seeds;
+  for (int i = 0; i < c_.eval_episodes; ++i) seeds.push_back(c_.eval_seed + i);
+  while (!Stopping()) {
+    COL_RETURN_IF_ERROR(PollControl());
+    COL_RETURN_IF_ERROR(PollWeights().status());
+    COL_RETURN_IF_ERROR(PublishStats());
+    if (!policy_.has_weights()) {
+      if (Seconds(Clock::now() - last_wait_log) >= c_.wait_log_seconds) {
+        spdlog::info("evaluator waiting for weights from col-learner (domain {})",
+                     participant_->domain_id());
+        last_wait_log = Clock::now();
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      continue;
+    }
+    const bool due_updates =
+        !last_eval_step ||
+        (c_.eval_every_updates > 0 && learner_step_ >= *last_eval_step + c_.eval_every_updates);
+    const bool due_time = c_.eval_every_seconds > 0 &&
+                          Seconds(Clock::now() - last_eval_time) >= c_.eval_every_seconds &&
+                          learner_step_ != *last_eval_step;
+    if (!due_updates && !due_time) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      continue;
+    }
+    last_eval_step = learner_step_;
+    last_eval_time = Clock::now();
+    const auto episodes = loop_->Evaluate(seeds);
+    double sum = 0;
+    for (const auto& e : episodes) sum += e.episode_return();
+    spdlog::info("evaluation of learner step {} (version {}): mean return {:.1f} over {}",
+                 learner_step_, policy_.version(), sum / static_cast<double>(episodes.size()),
+                 episodes.size());
+  }
+  return episodes_->WaitForAcknowledgments(std::chrono::seconds(5));
+}
+
+Status ActorProcess::Run() {
+  COL_RETURN_IF_ERROR(Open());
+  spdlog::info("{} on {} ({} envs), domain {}, profile {}", Name(), c_.env,
+               c_.evaluator ? 1 : c_.num_envs, participant_->domain_id(), c_.dds.profile);
+  Status s = c_.evaluator ? RunEvaluator() : RunTraining();
+  spdlog::info("{} stopping after {} env steps, {} episodes", Name(), loop_->env_steps(),
+               loop_->episodes());
+  return s;
+}
+
+}  // namespace
+
+Status RunActor(const ActorServiceConfig& config, const std::atomic<bool>& stop) {
+  if (config.num_envs < 1) return InvalidArgument("num_envs: must be >= 1");
+  if (config.eval_episodes < 1) return InvalidArgument("eval_episodes: must be >= 1");
+  ActorProcess p(config, stop);
+  return p.Run();
+}
+
+}  // namespace col::actors

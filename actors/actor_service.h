@@ -1,0 +1,43 @@
+// The col-actor process body: K environments acting with the newest weights
+// from col/weights plus exploration noise, streaming TransitionChunks to
+// col/transitions and an EpisodeSummary per episode to col/episodes; or, as an
+// evaluator, the deterministic policy on fixed seeds every N learner steps.
+// RunActor has one owner thread; `stop` may be set from a signal handler.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <string>
+
+#include "actors/adder.h"
+#include "idl/base/status.h"
+#include "idl/dds/participant.h"
+
+namespace col::actors {
+
+struct ActorServiceConfig {
+  std::string env = "lunar-lander-continuous";  // registry name or gym id
+  uint32_t actor_id = 0;        // unique per actor process (tags chunks and episodes)
+  uint64_t seed = 0;            // base of this actor's episode-seed and noise streams
+  int num_envs = 1;             // environments stepped together
+  std::string noise = "gaussian";  // "gaussian", "ou" or "none"
+  float noise_sigma = 0.25f;    // Gaussian std / OU sigma
+  float ou_theta = 0.15f;       // OU mean reversion
+  AdderConfig adder;            // chunk size and flush period
+
+  bool evaluator = false;       // run evaluations instead of training episodes
+  int eval_episodes = 10;       // episodes per evaluation
+  uint64_t eval_seed = 1000000; // first evaluation seed
+  uint64_t eval_every_updates = 5000;  // learner steps between evaluations (0: only seconds)
+  double eval_every_seconds = 0;       // also evaluate when this much time passed (0: off)
+
+  uint64_t max_env_steps = 0;   // stop after this many env steps (0: run until shutdown)
+  double stats_seconds = 2.0;   // period of ActorStats on col/stats
+  double wait_log_seconds = 5.0;  // period of "waiting for ..." messages
+  dds::ParticipantConfig dds;   // profile, domain
+};
+
+// Runs until `stop`, a CONTROL_SHUTDOWN on col/control, or max_env_steps.
+Status RunActor(const ActorServiceConfig& config, const std::atomic<bool>& stop);
+
+}  // namespace col::actors

@@ -1,0 +1,68 @@
+// col-actor: a rollout actor (or, with --eval, an evaluator) of a distributed
+// col run. See docs/operations.md.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "actors/actor_service.h"
+#include "idl/base/log.h"
+#include "idl/base/signals.h"
+#include "idl/dds/flags.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"col-actor: steps environments with the newest policy and streams transitions "
+               "to col-replay over DDS"};
+  col::actors::ActorServiceConfig c;
+  std::string log_level = "info";
+  int chunk_steps = c.adder.chunk_steps;
+  int flush_ms = static_cast<int>(c.adder.flush_period.count());
+  app.set_config("--config", "", "TOML file with these flags as keys");
+  app.add_option("--env", c.env, "Environment (registry name or gym id)")->capture_default_str();
+  app.add_option("--actor-id", c.actor_id, "Unique id of this actor")->capture_default_str();
+  app.add_option("--seed", c.seed, "Base of the episode-seed and noise streams")
+      ->capture_default_str();
+  app.add_option("--num-envs", c.num_envs, "Environments stepped together")
+      ->check(CLI::Range(1, 1024))
+      ->capture_default_str();
+  app.add_option("--noise", c.noise, "Exploration noise")
+      ->check(CLI::IsMember({"gaussian", "ou", "none"}))
+      ->capture_default_str();
+  app.add_option("--noise-sigma", c.noise_sigma, "Gaussian std / OU sigma")->capture_default_str();
+  app.add_option("--ou-theta", c.ou_theta, "OU mean reversion")->capture_default_str();
+  app.add_option("--chunk-steps", chunk_steps, "Steps per transition chunk")
+      ->check(CLI::Range(1, 4096))
+      ->capture_default_str();
+  app.add_option("--flush-ms", flush_ms, "Longest a partial chunk waits before it is sent")
+      ->capture_default_str();
+  app.add_flag("--eval", c.evaluator, "Be an evaluator: deterministic policy on fixed seeds");
+  app.add_option("--eval-episodes", c.eval_episodes, "Episodes per evaluation")
+      ->capture_default_str();
+  app.add_option("--eval-seed", c.eval_seed, "First evaluation seed")->capture_default_str();
+  app.add_option("--eval-every-updates", c.eval_every_updates,
+                 "Learner steps between evaluations")
+      ->capture_default_str();
+  app.add_option("--eval-every-seconds", c.eval_every_seconds,
+                 "Also evaluate after this many seconds (0: off)")
+      ->capture_default_str();
+  app.add_option("--max-env-steps", c.max_env_steps, "Stop after this many env steps (0: never)")
+      ->capture_default_str();
+  app.add_option("--stats-seconds", c.stats_seconds, "Period of stats messages")
+      ->capture_default_str();
+  app.add_option("--log-level", log_level, std::string("Log level: ") + col::LogLevelNames())
+      ->capture_default_str();
+  col::dds::AddDdsFlags(app, &c.dds);
+  CLI11_PARSE(app, argc, argv);
+  c.adder.chunk_steps = chunk_steps;
+  c.adder.flush_period = std::chrono::milliseconds(flush_ms);
+
+  if (auto s = col::SetupLogging("col-actor/" + std::to_string(c.actor_id), log_level); !s.ok()) {
+    std::fprintf(stderr, "col-actor: %s\n", s.ToString().c_str());
+    return 2;
+  }
+  const std::atomic<bool>& stop = col::InstallStopSignals();
+  const col::Status s = col::actors::RunActor(c, stop);
+  if (!s.ok()) {
+    spdlog::error("{}", s.ToString());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,30 @@
+#include "idl/base/signals.h"
+
+#include <csignal>
+#include <unistd.h>
+
+namespace col {
+namespace {
+
+std::atomic<bool> g_stop{false};
+std::atomic<int> g_signal{0};
+
+void OnSignal(int sig) {
+  if (g_stop.exchange(true)) _exit(130);
+  g_signal.store(sig);
+}
+
+}  // namespace
+
+const std::atomic<bool>& InstallStopSignals() {
+  struct sigaction sa {};
+  sa.sa_handler = OnSignal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  return g_stop;
+}
+
+int StopSignal() { return g_signal.load(); }
+
+}  // namespace col
