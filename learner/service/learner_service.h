@@ -1,0 +1,33 @@
+// The col-learner process body: pre-training on all-expert batches, then RL on
+// the replay's mixed batches, pulled from col-replay over DDS with a bounded
+// number of requests in flight; weights published on col/weights every M
+// updates; metrics.csv / episodes.csv from the actors' episode summaries; learner
+// checkpoints on a period, on shutdown and at the end. It reuses col-train's
+// TrainConfig and CoLLearner, so a config file means the same in both.
+// RunLearner has one owner thread; `stop` may be set from a signal handler.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+
+#include "idl/base/status.h"
+#include "idl/dds/participant.h"
+#include "learner/train/trainer.h"
+
+namespace col::learner {
+
+struct LearnerServiceConfig {
+  TrainConfig train;             // algorithm, schedule, run folder (same keys as col-train)
+  uint32_t learner_id = 0;       // tags requests; replies for other learners are ignored
+  int max_in_flight = 2;         // sample requests outstanding (keeps the learner busy)
+  int publish_every = 50;        // updates between weight snapshots
+  int request_timeout_ms = 1000; // longest the replay may hold a request (rate limiter)
+  double stats_seconds = 2.0;    // period of LearnerStats on col/stats
+  bool shutdown_at_end = true;   // send CONTROL_SHUTDOWN to every process when env_steps is reached
+  dds::ParticipantConfig dds;    // profile, domain
+};
+
+Status RunLearner(const LearnerServiceConfig& config, const std::string& resolved_config_text,
+                  const std::atomic<bool>& stop);
+
+}  // namespace col::learner
