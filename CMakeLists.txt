@@ -36,6 +36,9 @@ function(col_warnings target)
   endif()
 endfunction()
 
+# Every executable lands in build/<preset>/bin, so col-launch finds its siblings.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
 # Every include is rooted at the repository: #include "replay/selectors/interface.h".
 include_directories(${CMAKE_SOURCE_DIR})
 
@@ -44,6 +47,7 @@ add_subdirectory(envsim)
 add_subdirectory(replay)
 add_subdirectory(learner)
 add_subdirectory(actors)
+add_subdirectory(deploy/launch)
 
 if(COL_BUILD_TESTS)
   enable_testing()

@@ -36,13 +36,6 @@ bool UsesDemonstrations(const CoLConfig& c) {
   return c.pretrain_steps > 0 || c.expert_fraction > 0.0;
 }
 
-std::string SelectorFor(const TrainConfig& c) {
-  if (!c.selector.empty()) return c.selector;
-  if (c.learner.prioritized_replay) return "prioritized";
-  if (c.learner.expert_fraction > 0.0) return "fixed_ratio";
-  return "uniform";
-}
-
 // Averages of the update statistics over one log interval.
 struct LossAverages {
   double q = 0, actor = 0, bc = 0, q_mean = 0;
@@ -131,7 +124,7 @@ Status Run::Setup(const std::string& config_text) {
 
   replay::ReplayTableConfig rc;
   rc.agent_capacity = c_.agent_capacity;
-  rc.selector.name = SelectorFor(c_);
+  rc.selector.name = ReplaySelectorFor(c_);
   rc.selector.fixed_ratio.expert_fraction = c_.learner.expert_fraction;
   rc.selector.prioritized.alpha = c_.per_alpha;
   rc.selector.prioritized.beta = c_.per_beta;
@@ -423,6 +416,13 @@ Status Run::Restore() {
 }
 
 }  // namespace
+
+std::string ReplaySelectorFor(const TrainConfig& c) {
+  if (!c.selector.empty()) return c.selector;
+  if (c.learner.prioritized_replay) return "prioritized";
+  if (c.learner.expert_fraction > 0.0) return "fixed_ratio";
+  return "uniform";
+}
 
 Status ValidateTrainConfig(const TrainConfig& c) {
   COL_RETURN_IF_ERROR(ValidateConfig(c.learner));

@@ -48,6 +48,11 @@ struct TrainConfig {
   CoLConfig learner;  // the algorithm (variant, losses, networks, schedule)
 };
 
+// The replay selector a config trains with: `selector` when set, else
+// "prioritized" for PER variants, "fixed_ratio" when batches mix in demonstrations,
+// "uniform" otherwise.
+std::string ReplaySelectorFor(const TrainConfig& config);
+
 // Checks the whole config before any work starts; the error names the field.
 Status ValidateTrainConfig(const TrainConfig& config);
 

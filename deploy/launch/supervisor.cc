@@ -1,0 +1,148 @@
+#include "deploy/launch/supervisor.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <thread>
+
+#include <spdlog/spdlog.h>
+
+extern char** environ;
+
+namespace col::launch {
+
+Supervisor::Supervisor(std::vector<std::string> env) : env_(std::move(env)) {}
+
+Supervisor::~Supervisor() {
+  std::vector<std::string> names = RunningNames();
+  if (!names.empty()) Stop(names, std::chrono::milliseconds(3000));
+}
+
+Status Supervisor::Start(const ChildSpec& spec) {
+  if (children_.count(spec.name)) return InvalidArgument("child " + spec.name + " exists already");
+  Child c;
+  c.spec = spec;
+  COL_RETURN_IF_ERROR(Spawn(c));
+  children_.emplace(spec.name, std::move(c));
+  return Status::Ok();
+}
+
+Status Supervisor::Spawn(Child& c) {
+  const int log = ::open(c.spec.log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (log < 0) {
+    return Unavailable("cannot open log " + c.spec.log_path + ": " + std::strerror(errno));
+  }
+  // Build argv and envp before fork: the child only calls async-signal-safe functions.
+  std::vector<std::string> args;
+  args.push_back(c.spec.binary);
+  args.insert(args.end(), c.spec.args.begin(), c.spec.args.end());
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::vector<std::string> env_strings;
+  for (char** e = environ; *e != nullptr; ++e) env_strings.emplace_back(*e);
+  env_strings.insert(env_strings.end(), env_.begin(), env_.end());
+  std::vector<char*> envp;
+  for (auto& e : env_strings) envp.push_back(e.data());
+  envp.push_back(nullptr);
+  const pid_t parent = ::getpid();
+
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(log);
+    return Unavailable(std::string("fork failed: ") + std::strerror(errno));
+  }
+  if (pid == 0) {
+    ::setpgid(0, 0);                      // Ctrl-C reaches col-launch only; it forwards in order
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);   // no orphans if col-launch itself is killed
+    if (::getppid() != parent) ::_exit(127);
+    ::dup2(log, STDOUT_FILENO);
+    ::dup2(log, STDERR_FILENO);
+    ::execve(argv[0], argv.data(), envp.data());
+    ::_exit(127);
+  }
+  ::close(log);
+  c.pid = pid;
+  c.running = true;
+  spdlog::info("started {} (pid {}), log {}", c.spec.name, pid, c.spec.log_path);
+  return Status::Ok();
+}
+
+std::vector<Supervisor::Exit> Supervisor::Poll() {
+  std::vector<Exit> out;
+  for (auto& [name, c] : children_) {
+    if (!c.running) continue;
+    int status = 0;
+    const pid_t r = ::waitpid(c.pid, &status, WNOHANG);
+    if (r != c.pid) continue;
+    c.running = false;
+    Exit e;
+    e.name = name;
+    if (WIFSIGNALED(status)) e.signal = WTERMSIG(status);
+    if (WIFEXITED(status)) e.exit_code = WEXITSTATUS(status);
+    const bool crashed = e.signal != 0 || e.exit_code != 0;
+    if (crashed && c.spec.restart_on_crash && c.restarts < c.spec.max_restarts) {
+      ++c.restarts;
+      spdlog::warn("{} (pid {}) {} {}: restarting ({} of {})", name, c.pid,
+                   e.signal ? "killed by signal" : "exited with", e.signal ? e.signal : e.exit_code,
+                   c.restarts, c.spec.max_restarts);
+      Status s = Spawn(c);
+      if (s.ok()) continue;
+      spdlog::error("restart of {} failed: {}", name, s.ToString());
+    }
+    out.push_back(e);
+  }
+  return out;
+}
+
+bool Supervisor::Running(const std::string& name) const {
+  auto it = children_.find(name);
+  return it != children_.end() && it->second.running;
+}
+
+pid_t Supervisor::Pid(const std::string& name) const {
+  auto it = children_.find(name);
+  return it == children_.end() ? -1 : it->second.pid;
+}
+
+int Supervisor::Restarts(const std::string& name) const {
+  auto it = children_.find(name);
+  return it == children_.end() ? 0 : it->second.restarts;
+}
+
+std::vector<std::string> Supervisor::RunningNames() const {
+  std::vector<std::string> out;
+  for (const auto& [name, c] : children_) {
+    if (c.running) out.push_back(name);
+  }
+  return out;
+}
+
+void Supervisor::Stop(const std::vector<std::string>& names, std::chrono::milliseconds grace) {
+  for (const std::string& name : names) {
+    auto it = children_.find(name);
+    if (it == children_.end() || !it->second.running) continue;
+    Child& c = it->second;
+    c.spec.restart_on_crash = false;
+    ::kill(c.pid, SIGTERM);
+    const auto deadline = std::chrono::steady_clock::now() + grace;
+    int status = 0;
+    while (::waitpid(c.pid, &status, WNOHANG) == 0) {
+      if (std::chrono::steady_clock::now() >= deadline) {
+        spdlog::warn("{} (pid {}) did not stop within {} ms: SIGKILL", name, c.pid, grace.count());
+        ::kill(c.pid, SIGKILL);
+        ::waitpid(c.pid, &status, 0);
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    c.running = false;
+  }
+}
+
+}  // namespace col::launch

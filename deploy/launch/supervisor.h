@@ -1,0 +1,69 @@
+// Supervisor: starts col's processes as children, each in its own process group
+// with its output in a log file, watches them, restarts the ones marked
+// restartable when they crash, and stops them in order. Not thread-safe: one
+// owner (col-launch's main loop).
+#pragma once
+
+#include <sys/types.h>
+
+#include <chrono>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "idl/base/status.h"
+
+namespace col::launch {
+
+struct ChildSpec {
+  std::string name;               // "col-replay", "col-actor-0", ...
+  std::string binary;             // absolute path
+  std::vector<std::string> args;  // without argv[0]
+  std::string log_path;           // stdout and stderr go here (appended)
+  bool restart_on_crash = false;  // restart when it dies by a signal or non-zero exit
+  int max_restarts = 5;
+};
+
+class Supervisor {
+ public:
+  // `env` is added to every child's environment (e.g. COL_DDS_DOMAIN=17).
+  explicit Supervisor(std::vector<std::string> env);
+  ~Supervisor();  // kills what is still running
+  Supervisor(const Supervisor&) = delete;
+  Supervisor& operator=(const Supervisor&) = delete;
+
+  Status Start(const ChildSpec& spec);
+
+  // Reaps exited children, restarting crashed restartable ones. Returns the
+  // names that exited for good since the last call, with their status.
+  struct Exit {
+    std::string name;
+    int exit_code = 0;   // valid when signal == 0
+    int signal = 0;      // killing signal, or 0
+  };
+  std::vector<Exit> Poll();
+
+  bool Running(const std::string& name) const;
+  pid_t Pid(const std::string& name) const;
+  int Restarts(const std::string& name) const;
+  // Names of children still running.
+  std::vector<std::string> RunningNames() const;
+
+  // SIGTERM to `names` (in order, one at a time), waiting up to `grace` for each,
+  // then SIGKILL. Children not named are left alone.
+  void Stop(const std::vector<std::string>& names, std::chrono::milliseconds grace);
+
+ private:
+  struct Child {
+    ChildSpec spec;
+    pid_t pid = -1;
+    int restarts = 0;
+    bool running = false;
+  };
+  Status Spawn(Child& child);
+
+  std::vector<std::string> env_;
+  std::map<std::string, Child> children_;
+};
+
+}  // namespace col::launch

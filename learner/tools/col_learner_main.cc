@@ -1,0 +1,52 @@
+// col-learner: the learner process of a distributed col run. Takes the same
+// config file and training flags as col-train, plus the distributed ones. See
+// docs/operations.md.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "idl/base/log.h"
+#include "idl/base/signals.h"
+#include "idl/dds/flags.h"
+#include "learner/service/learner_service.h"
+#include "learner/train/train_command.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"col-learner: pre-trains and trains the CoL learner on batches from col-replay, "
+               "publishing weights to the actors over DDS"};
+  col::learner::LearnerServiceConfig c;
+  col::learner::TrainFlags flags(&app, &c.train);
+  app.add_option("--learner-id", c.learner_id, "Id of this learner")->capture_default_str();
+  app.add_option("--max-in-flight", c.max_in_flight, "Sample requests outstanding")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  app.add_option("--publish-every", c.publish_every, "Updates between weight snapshots")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  app.add_option("--request-timeout-ms", c.request_timeout_ms,
+                 "Longest the replay may hold a sample request")
+      ->capture_default_str();
+  app.add_option("--stats-seconds", c.stats_seconds, "Period of stats messages")
+      ->capture_default_str();
+  bool keep_running = false;
+  app.add_flag("--no-shutdown-at-end", keep_running,
+               "Do not send CONTROL_SHUTDOWN when the env-step budget is reached");
+  col::dds::AddDdsFlags(app, &c.dds);
+  CLI11_PARSE(app, argc, argv);
+  c.shutdown_at_end = !keep_running;
+
+  if (auto s = col::SetupLogging("col-learner", flags.log_level()); !s.ok()) {
+    std::fprintf(stderr, "col-learner: %s\n", s.ToString().c_str());
+    return 2;
+  }
+  if (auto s = flags.Resolve(); !s.ok()) {
+    std::fprintf(stderr, "col-learner: config refused: %s\n", s.ToString().c_str());
+    return 2;
+  }
+  const std::atomic<bool>& stop = col::InstallStopSignals();
+  const col::Status s = col::learner::RunLearner(c, flags.ToToml(), stop);
+  if (!s.ok()) {
+    spdlog::error("{}", s.ToString());
+    return 1;
+  }
+  return 0;
+}
