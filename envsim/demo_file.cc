@@ -1,17 +1,16 @@
 #include "envsim/demo_file.h"
 
 #include <fcntl.h>
+#include <google/protobuf/io/coded_stream.h>
+#include <google/protobuf/io/zero_copy_stream_impl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <limits>
-#include <google/protobuf/io/coded_stream.h>
-#include <google/protobuf/io/zero_copy_stream_impl.h>
 #include <string_view>
 
 namespace col::envsim {
@@ -41,8 +40,7 @@ class FdCloser {
   int fd_;
 };
 
-Status CheckCount(std::string_view field, size_t have, uint64_t expected,
-                  const std::string& why) {
+Status CheckCount(std::string_view field, size_t have, uint64_t expected, const std::string& why) {
   if (have == expected) return Status::Ok();
   return InvalidArgument(std::string(field) + " has " + std::to_string(have) +
                          " values, expected " + std::to_string(expected) + " (" + why + ")");
@@ -216,8 +214,8 @@ Result<DemoFile> ReadDemoFile(const std::string& path, const EnvironmentSpec* ex
       return DataLoss(path + ": header does not parse: not a col demonstration file");
   }
   if (file.header.format() != kDemoFormat) {
-    return InvalidArgument(path + ": header format is '" + file.header.format() +
-                           "', expected '" + kDemoFormat + "'");
+    return InvalidArgument(path + ": header format is '" + file.header.format() + "', expected '" +
+                           kDemoFormat + "'");
   }
   const Result<EnvironmentSpec> spec = EnvironmentSpec::FromProto(file.header.env());
   if (!spec.ok()) return spec.status().WithContext(path + ": header");

@@ -24,8 +24,8 @@ inline constexpr char kDemoFormat[] = "col.demos.v1";
 struct DemoFile {
   DemoFileHeader header;
   std::vector<DemoEpisode> episodes;  // every complete, valid episode, in file order
-  bool truncated = false;  // the file ended before header.num_episodes() episodes
-  std::string warning;     // set when truncated: how many episodes were expected and loaded
+  bool truncated = false;             // the file ended before header.num_episodes() episodes
+  std::string warning;  // set when truncated: how many episodes were expected and loaded
 };
 
 // Writes `header` (with format set to kDemoFormat and num_episodes to

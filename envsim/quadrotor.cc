@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <string>
+#include <utility>
 
 namespace col::envsim {
 namespace {
@@ -24,11 +26,70 @@ uint64_t SplitMix64(uint64_t& state) {
 
 }  // namespace
 
+Status ValidateQuadrotorConfig(const QuadrotorConfig& c) {
+  const std::pair<const char*, double> positive[] = {
+      {"dt", c.dt},
+      {"lateral_speed", c.lateral_speed},
+      {"altitude_step", c.altitude_step},
+      {"yaw_rate_deg", c.yaw_rate_deg},
+      {"velocity_tau", c.velocity_tau},
+      {"attitude_tau", c.attitude_tau},
+      {"yaw_rate_tau", c.yaw_rate_tau},
+      {"altitude_gain", c.altitude_gain},
+      {"max_vertical_speed", c.max_vertical_speed},
+      {"setpoint_window", c.setpoint_window},
+      {"max_tilt_deg", c.max_tilt_deg},
+      {"gravity", c.gravity},
+      {"start_height", c.start_height},
+      {"ceiling", c.ceiling},
+      {"unstable_yaw_rate_deg", c.unstable_yaw_rate_deg},
+      {"landing_max_vertical_speed", c.landing_max_vertical_speed},
+      {"landing_max_horizontal_speed", c.landing_max_horizontal_speed},
+      {"landing_max_tilt_deg", c.landing_max_tilt_deg},
+      {"pad_radius", c.pad_radius},
+      {"camera_height", c.camera_height},
+      {"camera.focal_px", c.camera.focal_px},
+  };
+  for (const auto& [name, value] : positive) {
+    if (!(value > 0.0) || !std::isfinite(value)) {
+      return InvalidArgument(std::string("quadrotor config: ") + name + " is " +
+                             std::to_string(value) + ", must be finite and > 0");
+    }
+  }
+  if (!(c.start_x_range >= 0.0) || !(c.start_y_range >= 0.0) || !std::isfinite(c.start_x_range) ||
+      !std::isfinite(c.start_y_range)) {
+    return InvalidArgument("quadrotor config: start_x_range/start_y_range must be finite and >= 0");
+  }
+  if (c.start_height >= c.ceiling) {
+    return InvalidArgument("quadrotor config: start_height " + std::to_string(c.start_height) +
+                           " is not below ceiling " + std::to_string(c.ceiling));
+  }
+  if (c.max_episode_steps < 1) {
+    return InvalidArgument("quadrotor config: max_episode_steps " +
+                           std::to_string(c.max_episode_steps) + " must be >= 1");
+  }
+  if (!(c.gust_start_probability >= 0.0 && c.gust_start_probability <= 1.0)) {
+    return InvalidArgument("quadrotor config: gust_start_probability " +
+                           std::to_string(c.gust_start_probability) + " is outside [0, 1]");
+  }
+  if (c.gust_min_steps < 1 || c.gust_max_steps < c.gust_min_steps) {
+    return InvalidArgument("quadrotor config: gust steps " + std::to_string(c.gust_min_steps) +
+                           ".." + std::to_string(c.gust_max_steps) +
+                           " must satisfy 1 <= gust_min_steps <= gust_max_steps");
+  }
+  if (!(c.gust_amplitude >= 0.0) || !std::isfinite(c.gust_amplitude)) {
+    return InvalidArgument("quadrotor config: gust_amplitude must be finite and >= 0");
+  }
+  if (c.camera.width < 1 || c.camera.height < 1) {
+    return InvalidArgument("quadrotor config: camera is " + std::to_string(c.camera.width) + "x" +
+                           std::to_string(c.camera.height) + " pixels, must be at least 1x1");
+  }
+  return Status::Ok();
+}
+
 QuadrotorLanding::QuadrotorLanding(const QuadrotorConfig& config) : config_(config) {
-  COL_CHECK(config_.dt > 0 && config_.velocity_tau > 0 && config_.attitude_tau > 0 &&
-            config_.yaw_rate_tau > 0);
-  COL_CHECK(config_.gust_min_steps >= 1 && config_.gust_max_steps >= config_.gust_min_steps);
-  COL_CHECK(config_.max_episode_steps >= 1);
+  const Status valid = ValidateQuadrotorConfig(config_);
+  COL_CHECK_MSG(valid.ok(), valid.message().c_str());
   spec_.name = kQuadrotorLandingName;
   spec_.obs_dim = kQuadrotorObsDim;
   spec_.action_dim = kQuadrotorActionDim;
@@ -90,8 +151,8 @@ StepResult QuadrotorLanding::Step(std::span<const float> action, std::span<float
   }
   if (gust_.active) {
     ++gust_.step;
-    const double m = c.gust_amplitude *
-                     (1.0 - std::cos(std::numbers::pi * gust_.step / gust_.length));
+    const double m =
+        c.gust_amplitude * (1.0 - std::cos(std::numbers::pi * gust_.step / gust_.length));
     for (int i = 0; i < 4; ++i) gust_.value[i] = m * gust_.direction[i];
   } else {
     gust_.value = {0.0, 0.0, 0.0, 0.0};
@@ -99,7 +160,8 @@ StepResult QuadrotorLanding::Step(std::span<const float> action, std::span<float
 
   double u[4];
   for (int i = 0; i < 4; ++i) {
-    const double a = std::isnan(action[i]) ? 0.0 : std::clamp(static_cast<double>(action[i]), -1.0, 1.0);
+    const double a =
+        std::isnan(action[i]) ? 0.0 : std::clamp(static_cast<double>(action[i]), -1.0, 1.0);
     u[i] = a + gust_.value[i];
   }
 
@@ -111,8 +173,8 @@ StepResult QuadrotorLanding::Step(std::span<const float> action, std::span<float
   cmd[1] = syaw * vxb + cyaw * vyb;
   z_sp_ = std::clamp(z_sp_ + c.altitude_step * u[2], pos_[2] - c.setpoint_window,
                      pos_[2] + c.setpoint_window);
-  cmd[2] = std::clamp(c.altitude_gain * (z_sp_ - pos_[2]), -c.max_vertical_speed,
-                      c.max_vertical_speed);
+  cmd[2] =
+      std::clamp(c.altitude_gain * (z_sp_ - pos_[2]), -c.max_vertical_speed, c.max_vertical_speed);
 
   // Attitude follows the tilt that the commanded acceleration needs (small angle).
   const double ax = (cmd[0] - vel_[0]) / c.velocity_tau;

@@ -22,21 +22,31 @@ inline constexpr int kQuadrotorActionDim = 4;
 
 // Observation layout (index of each field in the 15-vector).
 enum QuadrotorObs : int {
-  kObsX = 0, kObsY, kObsZ,              // position, m (z = height above the pad)
-  kObsPitch, kObsRoll, kObsYaw,         // attitude, rad (yaw wrapped to (-pi, pi])
-  kObsVx, kObsVy, kObsVz,               // linear velocity, world frame, m/s
-  kObsRollRate, kObsPitchRate, kObsYawRate,  // angular velocity about x, y, z, rad/s
-  kObsPadCx, kObsPadCy, kObsPadRadius,  // pad in the camera, pixels; 0, 0, 0 when not seen
+  kObsX = 0,      // position x, m
+  kObsY,          // position y, m
+  kObsZ,          // position z = height of the skids above the pad, m
+  kObsPitch,      // rad
+  kObsRoll,       // rad
+  kObsYaw,        // rad, wrapped to (-pi, pi]
+  kObsVx,         // linear velocity, world frame, m/s
+  kObsVy,         // m/s
+  kObsVz,         // m/s
+  kObsRollRate,   // angular velocity about x, rad/s
+  kObsPitchRate,  // angular velocity about y, rad/s
+  kObsYawRate,    // angular velocity about z, rad/s
+  kObsPadCx,      // pad centre in the camera image, pixels from the left (0 when not seen)
+  kObsPadCy,      // pixels from the top (0 when not seen)
+  kObsPadRadius,  // pad radius in the image, pixels (0 when not seen)
 };
 
 // Every parameter of the task. Defaults describe a small (~1 kg, 0.5 m) quadrotor
 // and the paper's task; docs/envsim_quadrotor.md explains each choice.
 struct QuadrotorConfig {
   // Control interface (the paper's action scaling).
-  double dt = 0.1;                  // control period, s (10 Hz)
-  double lateral_speed = 2.5;       // commanded lateral speed per unit action (a0 -> vy, a1 -> vx), m/s
-  double altitude_step = 0.2;       // altitude set-point change per unit action a2 per step, m
-  double yaw_rate_deg = 25.0;       // commanded yaw rate per unit action a3, deg/s
+  double dt = 0.1;             // control period, s (10 Hz)
+  double lateral_speed = 2.5;  // commanded lateral speed per unit action (a0 -> vy, a1 -> vx), m/s
+  double altitude_step = 0.2;  // altitude set-point change per unit action a2 per step, m
+  double yaw_rate_deg = 25.0;  // commanded yaw rate per unit action a3, deg/s
 
   // Vehicle response.
   double velocity_tau = 0.35;       // time constant of the velocity-tracking lag, s
@@ -49,11 +59,11 @@ struct QuadrotorConfig {
   double gravity = 9.81;            // m/s^2 (tilt = commanded acceleration / g)
 
   // Episode start and limits.
-  double start_height = 6.0;        // initial height above the pad, m
-  double start_x_range = 1.0;       // initial x ~ U(-range, range), m
-  double start_y_range = 2.0;       // initial y ~ U(-range, range), m
-  int max_episode_steps = 500;      // the step that reaches this is truncated (END_TIME_LIMIT)
-  double ceiling = 12.0;            // height above which the episode ends (END_OUT_OF_BOUNDS), m
+  double start_height = 6.0;    // initial height above the pad, m
+  double start_x_range = 1.0;   // initial x ~ U(-range, range), m
+  double start_y_range = 2.0;   // initial y ~ U(-range, range), m
+  int max_episode_steps = 500;  // the step that reaches this is truncated (END_TIME_LIMIT)
+  double ceiling = 12.0;        // height above which the episode ends (END_OUT_OF_BOUNDS), m
   double unstable_yaw_rate_deg = 35.0;  // |yaw rate| above this ends it (END_UNSTABLE), deg/s
 
   // Touchdown (height reaches 0): a landing when all three hold, else a crash.
@@ -69,25 +79,31 @@ struct QuadrotorConfig {
   bool gust_on_yaw = true;               // also gust the yaw-rate axis a3 (else only a0..a2)
 
   // Landing pad and camera.
-  double pad_radius = 0.75;         // m; a touchdown at the rim scores 1 / (1 + 0.75^2) = 0.64
-  double camera_height = 0.10;      // camera above the skids (the position reference), m
-  PinholeCamera camera;             // 320 x 240 pixels, 90 deg horizontal field of view
-  bool normalized_camera = false;   // true: cx, cy in [-1, 1] about the image centre and
-                                    // radius / (width / 2), instead of pixels (0, 0, 0 unseen)
+  double pad_radius = 0.75;        // m; a touchdown at the rim scores 1 / (1 + 0.75^2) = 0.64
+  double camera_height = 0.10;     // camera above the skids (the position reference), m
+  PinholeCamera camera;            // 320 x 240 pixels, 90 deg horizontal field of view
+  bool normalized_camera = false;  // true: cx, cy in [-1, 1] about the image centre and
+                                   // radius / (width / 2), instead of pixels (0, 0, 0 unseen)
 };
+
+// InvalidArgument naming the first field out of its range (non-positive time
+// constants or limits, gust_min_steps > gust_max_steps, a probability outside
+// [0, 1], ...). Tools that build a config from flags call this first.
+Status ValidateQuadrotorConfig(const QuadrotorConfig& config);
 
 // The wind gust acting on the current step (exposed for tests and tools).
 struct QuadrotorGust {
-  bool active = false;              // a gust acted on this step
-  int step = 0;                     // k: 1 on a gust's first step ... length on its last
-  int length = 0;                   // N, steps
-  std::array<int, 4> direction{};   // per action axis, in {-1, 0, 1}
-  std::array<double, 4> value{};    // added to the normalised action this step
-  int64_t started = 0;              // gusts started since Reset
+  bool active = false;             // a gust acted on this step
+  int step = 0;                    // k: 1 on a gust's first step ... length on its last
+  int length = 0;                  // N, steps
+  std::array<int, 4> direction{};  // per action axis, in {-1, 0, 1}
+  std::array<double, 4> value{};   // added to the normalised action this step
+  int64_t started = 0;             // gusts started since Reset
 };
 
 class QuadrotorLanding final : public Environment {
  public:
+  // REQUIRES: ValidateQuadrotorConfig(config).ok() (checked).
   explicit QuadrotorLanding(const QuadrotorConfig& config = {});
 
   const EnvironmentSpec& spec() const override { return spec_; }
@@ -123,6 +139,7 @@ class QuadrotorLanding final : public Environment {
   QuadrotorGust gust_;
 };
 
+// REQUIRES: ValidateQuadrotorConfig(config).ok() (checked).
 std::unique_ptr<Environment> MakeQuadrotorLanding(const QuadrotorConfig& config = {});
 
 }  // namespace col::envsim

@@ -16,9 +16,9 @@ namespace col::envsim {
 
 // Intrinsics of the pinhole camera.
 struct PinholeCamera {
-  int width = 320;             // image width, pixels
-  int height = 240;            // image height, pixels
-  double focal_px = 160.0;     // focal length, pixels (320 px over a 90 deg horizontal FOV)
+  int width = 320;          // image width, pixels
+  int height = 240;         // image height, pixels
+  double focal_px = 160.0;  // focal length, pixels (320 px over a 90 deg horizontal FOV)
 
   // The camera's view of the pad: centre (cx, cy) and radius, pixels.
   struct PadView {
@@ -32,8 +32,8 @@ struct PinholeCamera {
     double cp = 1, sp = 0;  // pitch
     double cy = 1, sy = 0;  // yaw
     static Attitude From(double roll, double pitch, double yaw) {
-      return {std::cos(roll), std::sin(roll), std::cos(pitch), std::sin(pitch), std::cos(yaw),
-              std::sin(yaw)};
+      return {std::cos(roll),  std::sin(roll), std::cos(pitch),
+              std::sin(pitch), std::cos(yaw),  std::sin(yaw)};
     }
   };
 

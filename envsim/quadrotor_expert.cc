@@ -39,7 +39,8 @@ class QuadrotorExpert final : public Expert {
       gust[0] = left - prev_action_[0];
       gust[1] = forward - prev_action_[1];
       gust[3] = rate_cmd / yaw_rate_per_unit_ - prev_action_[3];
-      for (double& g : gust) g = std::clamp(g, -config_.max_gust_estimate, config_.max_gust_estimate);
+      for (double& g : gust)
+        g = std::clamp(g, -config_.max_gust_estimate, config_.max_gust_estimate);
     }
 
     // Pad offset (pad minus vehicle) in the yaw frame: from the camera when the

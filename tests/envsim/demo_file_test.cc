@@ -271,8 +271,8 @@ TEST_F(DemoFileTest, WriterRefusesInvalidEpisodes) {
 }
 
 TEST_F(DemoFileTest, NonFiniteValuesAreRejectedNamingTheEpisode) {
-  for (float bad : {std::numeric_limits<float>::quiet_NaN(),
-                    std::numeric_limits<float>::infinity()}) {
+  for (float bad :
+       {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity()}) {
     std::vector<DemoEpisode> episodes = Record(3);
     episodes[2].mutable_action()->Set(5, bad);  // step 2, component 1
     DemoFileHeader header = Header();
@@ -328,7 +328,7 @@ TEST_F(DemoFileTest, TruncatedFileLoadsTheCompleteEpisodes) {
   header.set_format(kDemoFormat);
   header.set_num_episodes(5);
   const size_t header_size = header.ByteSizeLong();
-  ASSERT_LT(header_size, 128u);          // a one-byte prefix
+  ASSERT_LT(header_size, 128u);              // a one-byte prefix
   ASSERT_GE(first[0].ByteSizeLong(), 128u);  // a two-byte prefix
   fs::resize_file(path, 1 + header_size + 1);
   f = ReadDemoFile(path);

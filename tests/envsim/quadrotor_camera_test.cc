@@ -57,8 +57,8 @@ TEST(PinholeCamera, BackProjectInvertsProject) {
         const PinholeCamera::PadView v = cam.Project(rx, ry, -h, a, 0.5);
         ASSERT_TRUE(v.seen);
         double forward = 0, left = 0;
-        ASSERT_TRUE(cam.BackProject(v.cx, v.cy, PinholeCamera::Attitude::From(roll, pitch, 0),
-                                    h, &forward, &left));
+        ASSERT_TRUE(cam.BackProject(v.cx, v.cy, PinholeCamera::Attitude::From(roll, pitch, 0), h,
+                                    &forward, &left));
         EXPECT_NEAR(forward, fx, 1e-9) << roll << " " << pitch << " " << yaw;
         EXPECT_NEAR(left, fy, 1e-9) << roll << " " << pitch << " " << yaw;
       }

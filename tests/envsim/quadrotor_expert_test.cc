@@ -43,10 +43,10 @@ Tally Evaluate(const QuadrotorConfig& env_config, const QuadrotorExpertConfig& e
 }
 
 void Print(const char* name, const Tally& t) {
-  std::printf("%s: %d episodes, success (reward >= 0.64) %d, landed %d, mean reward %.4f, "
-              "mean steps %.1f; ends:",
-              name, t.episodes, t.success, t.landed, t.reward_sum / t.episodes,
-              t.steps_sum / t.episodes);
+  std::printf(
+      "%s: %d episodes, success (reward >= 0.64) %d, landed %d, mean reward %.4f, "
+      "mean steps %.1f; ends:",
+      name, t.episodes, t.success, t.landed, t.reward_sum / t.episodes, t.steps_sum / t.episodes);
   for (const auto& [end, n] : t.ends) std::printf(" %s=%d", EndReason_Name(end).c_str(), n);
   std::printf("\n");
 }

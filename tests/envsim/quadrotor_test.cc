@@ -53,6 +53,26 @@ TEST(QuadrotorLanding, Spec) {
   EXPECT_EQ(MakeQuadrotorLanding()->spec().name, "quadrotor-landing");
 }
 
+TEST(QuadrotorLanding, ConfigValidationNamesTheField) {
+  EXPECT_TRUE(ValidateQuadrotorConfig(QuadrotorConfig{}).ok());
+  QuadrotorConfig c;
+  c.velocity_tau = 0.0;
+  Status s = ValidateQuadrotorConfig(c);
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(s.message().find("velocity_tau"), std::string::npos) << s.message();
+  c = QuadrotorConfig{};
+  c.gust_min_steps = 9;
+  c.gust_max_steps = 4;
+  s = ValidateQuadrotorConfig(c);
+  EXPECT_NE(s.message().find("gust_min_steps"), std::string::npos) << s.message();
+  c = QuadrotorConfig{};
+  c.gust_start_probability = 1.5;
+  EXPECT_FALSE(ValidateQuadrotorConfig(c).ok());
+  c = QuadrotorConfig{};
+  c.start_height = 20.0;
+  EXPECT_NE(ValidateQuadrotorConfig(c).message().find("ceiling"), std::string::npos);
+}
+
 TEST(QuadrotorLanding, StartsInTheDocumentedBoxAndSeesThePad) {
   QuadrotorLanding env;
   const QuadrotorConfig& c = env.config();
@@ -65,8 +85,7 @@ TEST(QuadrotorLanding, StartsInTheDocumentedBoxAndSeesThePad) {
     ASSERT_FLOAT_EQ(o[kObsZ], 6.0f);
     for (int i = kObsPitch; i <= kObsYawRate; ++i) ASSERT_EQ(o[i], 0.0f) << i;
     ASSERT_GT(o[kObsPadRadius], 0.0f) << "seed " << seed;
-    EXPECT_NEAR(o[kObsPadRadius], c.camera.focal_px * c.pad_radius / (6.0 + c.camera_height),
-                1e-3);
+    EXPECT_NEAR(o[kObsPadRadius], c.camera.focal_px * c.pad_radius / (6.0 + c.camera_height), 1e-3);
     min_x = std::min<double>(min_x, o[kObsX]);
     max_x = std::max<double>(max_x, o[kObsX]);
     min_y = std::min<double>(min_y, o[kObsY]);
@@ -109,7 +128,7 @@ TEST(QuadrotorLanding, DeterministicPerSeed) {
 
 TEST(QuadrotorLanding, GustStatisticsMatchTheModel) {
   QuadrotorConfig c;
-  c.ceiling = 1e9;             // keep episodes running: only gusts are measured
+  c.ceiling = 1e9;  // keep episodes running: only gusts are measured
   c.max_episode_steps = 1000000;
   c.start_height = 1000.0;
   c.unstable_yaw_rate_deg = 1e9;
@@ -245,7 +264,7 @@ TEST(QuadrotorLanding, TracksVelocityCommandsInTheYawFrame) {
   Obs o;
   env.Reset(0, o);
   env.Step(Action{0, 0.4f, 0, 0}, o);
-  EXPECT_GT(o[kObsPitch], 0.05f);      // tilts toward the acceleration
+  EXPECT_GT(o[kObsPitch], 0.05f);  // tilts toward the acceleration
   EXPECT_GT(o[kObsPitchRate], 0.0f);
   for (int t = 0; t < 30; ++t) env.Step(Action{0, 0.4f, 0, 0}, o);
   EXPECT_NEAR(o[kObsVx], 1.0f, 1e-3);  // 2.5 m/s x 0.4
