@@ -1,11 +1,15 @@
 // The scripted pilot lands quadrotor-landing under gusts: reward >= 0.64 in at
-// least 90 % of episodes over seeds 0-199 (the documented target), and its
-// camera-based pad estimate agrees with the true position.
+// least 90 % of episodes over seeds 0-199 (the documented target), from the
+// camera, from position only and with normalised camera features; its
+// demonstrations round-trip through a demonstration file.
 #include "envsim/quadrotor_expert.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <cstdio>
 #include <map>
+#include <string>
 #include <vector>
 
 #include "envsim/demo_file.h"
@@ -82,6 +86,33 @@ TEST(QuadrotorExpert, WithoutGustsEveryEpisodeLands) {
   Print("no gusts, seeds 1000-1049", t);
   EXPECT_EQ(t.landed, 50);
   EXPECT_EQ(t.success, 50);
+}
+
+TEST(QuadrotorExpert, DemonstrationsRoundTripThroughADemoFile) {
+  QuadrotorLanding env;
+  std::unique_ptr<Expert> expert = MakeQuadrotorExpert();
+  std::vector<DemoEpisode> episodes;
+  DemoFileHeader header;
+  *header.mutable_env() = env.spec().ToProto();
+  header.set_source(DEMO_SOURCE_SCRIPTED);
+  header.set_expert("heuristic");
+  for (uint64_t seed = 0; seed < 5; ++seed) {
+    Result<DemoEpisode> e = RecordEpisode(env, *expert, seed);
+    ASSERT_TRUE(e.ok()) << e.status().ToString();
+    EXPECT_EQ(e->end(), END_LANDED);
+    EXPECT_TRUE(e->terminal(static_cast<int>(e->num_steps()) - 1));
+    header.add_seeds(seed);
+    episodes.push_back(*std::move(e));
+  }
+  const std::string path =
+      ::testing::TempDir() + "quadrotor_demos_" + std::to_string(::getpid()) + ".pb";
+  ASSERT_TRUE(WriteDemoFile(path, header, episodes).ok());
+  Result<DemoFile> f = ReadDemoFile(path, &env.spec());
+  std::remove(path.c_str());
+  ASSERT_TRUE(f.ok()) << f.status().ToString();
+  ASSERT_EQ(f->episodes.size(), 5u);
+  EXPECT_EQ(f->episodes[4].SerializeAsString(), episodes[4].SerializeAsString());
+  EXPECT_EQ(f->header.env().obs_dim(), 15u);
 }
 
 TEST(QuadrotorExpert, RepeatsItselfForASeed) {
