@@ -1,4 +1,7 @@
 # col-launch: starts a whole topology on this machine.
+if(NOT TARGET col_dds OR NOT TARGET col_train_lib)
+  return()
+endif()
 add_executable(col-launch col_launch_main.cc supervisor.cc)
 target_link_libraries(col-launch PRIVATE col_train_lib col_dds CLI11::CLI11)
 target_compile_definitions(col-launch PRIVATE COL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
