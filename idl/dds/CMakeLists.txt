@@ -1,0 +1,18 @@
+# col_dds: protobuf messages on Fast DDS topics (type support, participant,
+# typed writer/reader, the topic table). Fast DDS stays out of the public
+# headers (participant.h, writer.h, reader.h, topics.h, wire.h).
+add_library(col_dds STATIC
+  dds_status.cc
+  endpoint_qos.cc
+  participant.cc
+  proto_type.cc
+  reader.cc
+  topics.cc
+  wire.cc
+  writer.cc)
+target_link_libraries(col_dds PUBLIC col_base col_proto PRIVATE fastrtps fastcdr)
+# Last-resort location of deploy/fastdds/local.xml (see ResolveProfileFile).
+target_compile_definitions(col_dds PRIVATE COL_DDS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+col_warnings(col_dds)
+
+add_subdirectory(tools)

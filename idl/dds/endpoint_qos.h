@@ -1,0 +1,16 @@
+// Maps a TopicQos onto Fast DDS writer and reader QoS: the topic's semantics
+// (reliability, durability, history, limits, memory policy) over the timing
+// knobs the XML profile already set. Internal to idl/dds; pure functions.
+#pragma once
+
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+
+#include "idl/dds/topics.h"
+
+namespace col::dds {
+
+void ApplyTopicQos(const TopicQos& topic, eprosima::fastdds::dds::DataWriterQos* qos);
+void ApplyTopicQos(const TopicQos& topic, eprosima::fastdds::dds::DataReaderQos* qos);
+
+}  // namespace col::dds

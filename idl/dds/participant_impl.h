@@ -1,0 +1,57 @@
+// The Fast DDS side of a Participant, shared by Writer and Reader: the native
+// participant and its topics, which DDS allows only once per name and
+// participant, so they are reference-counted here. Internal to idl/dds.
+// AcquireTopic/ReleaseTopic are safe for concurrent use.
+#pragma once
+
+#include <atomic>
+#include <map>
+#include <mutex>
+#include <string>
+
+#include "idl/base/status.h"
+#include "idl/dds/participant.h"
+#include "idl/dds/topics.h"
+
+namespace eprosima::fastdds::dds {
+class DomainParticipant;
+class Topic;
+}  // namespace eprosima::fastdds::dds
+
+namespace google::protobuf {
+class Message;
+}  // namespace google::protobuf
+
+namespace col::dds {
+
+class ParticipantImpl {
+ public:
+  ParticipantImpl(ParticipantConfig config, std::string profile_file, int domain_id,
+                  eprosima::fastdds::dds::DomainParticipant* participant);
+  ~ParticipantImpl();
+
+  // The topic for `spec`, registering its ProtoType on first use. Each
+  // successful call must be paired with ReleaseTopic.
+  Result<eprosima::fastdds::dds::Topic*> AcquireTopic(const TopicSpec& spec,
+                                                      const google::protobuf::Message& prototype);
+  void ReleaseTopic(eprosima::fastdds::dds::Topic* topic);
+
+  eprosima::fastdds::dds::DomainParticipant* native() const { return participant_; }
+
+  const ParticipantConfig config;
+  const std::string profile_file;
+  const int domain_id;
+  // Writers and Readers alive on this participant.
+  std::atomic<int> endpoints{0};
+
+ private:
+  struct TopicEntry {
+    eprosima::fastdds::dds::Topic* topic = nullptr;
+    int refs = 0;
+  };
+  eprosima::fastdds::dds::DomainParticipant* const participant_;
+  std::mutex mu_;
+  std::map<std::string, TopicEntry> topics_;  // GUARDED_BY(mu_), by topic name
+};
+
+}  // namespace col::dds
