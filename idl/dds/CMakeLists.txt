@@ -4,13 +4,14 @@
 add_library(col_dds STATIC
   dds_status.cc
   endpoint_qos.cc
+  flags.cc
   participant.cc
   proto_type.cc
   reader.cc
   topics.cc
   wire.cc
   writer.cc)
-target_link_libraries(col_dds PUBLIC col_base col_proto PRIVATE fastrtps fastcdr)
+target_link_libraries(col_dds PUBLIC col_base col_proto PRIVATE fastrtps fastcdr CLI11::CLI11)
 # Last-resort location of deploy/fastdds/local.xml (see ResolveProfileFile).
 target_compile_definitions(col_dds PRIVATE COL_DDS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 col_warnings(col_dds)
