@@ -10,7 +10,6 @@
 
 #include "actors/environment_loop.h"
 #include "actors/network_policy.h"
-#include "actors/noise/interface.h"
 #include "envsim/environment.h"
 #include "idl/dds/reader.h"
 #include "idl/dds/topics.h"
@@ -85,15 +84,9 @@ Status ActorProcess::Open() {
   control_.emplace(std::move(k));
 
   std::vector<std::unique_ptr<envsim::Environment>> envs;
-  std::vector<std::unique_ptr<ExplorationNoise>> noise;
   const int n = c_.evaluator ? 1 : c_.num_envs;
   for (int i = 0; i < n; ++i) {
     COL_ASSIGN_OR_RETURN(auto env, envsim::MakeEnvironment(c_.env));
-    if (!c_.evaluator && c_.noise != "none") {
-      COL_ASSIGN_OR_RETURN(auto nz, MakeNoise(c_.noise, env->spec().action_dim, c_.noise_sigma,
-                                              c_.ou_theta));
-      noise.push_back(std::move(nz));
-    }
     envs.push_back(std::move(env));
   }
   const envsim::EnvironmentSpec spec = envs.front()->spec();
@@ -107,8 +100,9 @@ Status ActorProcess::Open() {
     Status s = episodes_->Write(e);
     if (!s.ok()) spdlog::warn("episode summary not sent: {}", s.ToString());
   };
-  loop_ = std::make_unique<EnvironmentLoop>(std::move(envs), &policy_, std::move(noise),
-                                            adder_.get(), LoopConfig{c_.actor_id, c_.seed},
+  LoopConfig lc{.actor_id = c_.actor_id, .seed = c_.seed, .noise = c_.noise};
+  if (c_.evaluator) lc.noise.kind = "none";
+  loop_ = std::make_unique<EnvironmentLoop>(std::move(envs), &policy_, adder_.get(), lc,
                                             on_episode);
   return Status::Ok();
 }
@@ -256,6 +250,7 @@ Status ActorProcess::Run() {
 
 Status RunActor(const ActorServiceConfig& config, const std::atomic<bool>& stop) {
   if (config.num_envs < 1) return InvalidArgument("num_envs: must be >= 1");
+  COL_RETURN_IF_ERROR(ValidateNoiseConfig(config.noise));
   if (config.eval_episodes < 1) return InvalidArgument("eval_episodes: must be >= 1");
   ActorProcess p(config, stop);
   return p.Run();

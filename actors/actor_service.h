@@ -10,6 +10,7 @@
 #include <string>
 
 #include "actors/adder.h"
+#include "actors/noise_factory.h"
 #include "idl/base/status.h"
 #include "idl/dds/participant.h"
 
@@ -20,9 +21,7 @@ struct ActorServiceConfig {
   uint32_t actor_id = 0;        // unique per actor process (tags chunks and episodes)
   uint64_t seed = 0;            // base of this actor's episode-seed and noise streams
   int num_envs = 1;             // environments stepped together
-  std::string noise = "gaussian";  // "gaussian", "ou" or "none"
-  float noise_sigma = 0.25f;    // Gaussian std / OU sigma
-  float ou_theta = 0.15f;       // OU mean reversion
+  NoiseConfig noise;            // exploration noise (evaluators use none)
   AdderConfig adder;            // chunk size and flush period
 
   bool evaluator = false;       // run evaluations instead of training episodes

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 
-#include "actors/noise/interface.h"
 
 namespace col::actors {
 namespace {
@@ -33,25 +32,23 @@ uint64_t EpisodeSeed(uint64_t base_seed, uint32_t actor_id, uint64_t episode_ind
 }
 
 EnvironmentLoop::EnvironmentLoop(std::vector<std::unique_ptr<envsim::Environment>> envs,
-                                 Policy* policy,
-                                 std::vector<std::unique_ptr<ExplorationNoise>> noise,
-                                 ChunkAdder* adder, LoopConfig config,
+                                 Policy* policy, ChunkAdder* adder, LoopConfig config,
                                  EpisodeObserver on_episode)
     : envs_(std::move(envs)),
       policy_(policy),
-      noise_(std::move(noise)),
       adder_(adder),
       config_(config),
       on_episode_(std::move(on_episode)),
       slots_(envs_.size()) {
   COL_CHECK(!envs_.empty());
   COL_CHECK(policy_ != nullptr);
-  COL_CHECK(noise_.empty() || noise_.size() == envs_.size());
+  COL_CHECK(ValidateNoiseConfig(config_.noise).ok());
   const auto& spec = envs_.front()->spec();
   for (auto& s : slots_) {
     s.obs.resize(static_cast<size_t>(spec.obs_dim));
     s.next_obs.resize(static_cast<size_t>(spec.obs_dim));
     s.action.resize(static_cast<size_t>(spec.action_dim));
+    s.noise_sample.resize(static_cast<size_t>(spec.action_dim));
   }
 }
 
@@ -64,7 +61,7 @@ void EnvironmentLoop::StartEpisode(size_t i) {
   s.length = 0;
   s.episode_return = 0.0;
   envs_[i]->Reset(s.seed, s.obs);
-  if (!noise_.empty()) noise_[i]->Reset(s.seed ^ 0x5bd1e995ULL);
+  s.noise = MakeNoise(config_.noise, spec().action_dim, SplitMix64(s.seed ^ 0x5bd1e995ULL));
   s.running = true;
 }
 
@@ -91,8 +88,9 @@ Status EnvironmentLoop::StepAll() {
     Slot& s = slots_[i];
     if (!s.running) StartEpisode(i);
     policy_->Act(s.obs, s.action);
-    if (!noise_.empty()) {
-      noise_[i]->Apply(s.action);
+    if (s.noise != nullptr) {
+      s.noise->Sample(s.noise_sample);
+      for (size_t k = 0; k < s.action.size(); ++k) s.action[k] += s.noise_sample[k];
       Clip(s.action, spec());
     }
     const envsim::StepResult r = envs_[i]->Step(s.action, s.next_obs);

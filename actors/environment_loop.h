@@ -12,17 +12,19 @@
 #include <vector>
 
 #include "actors/adder.h"
+#include "actors/noise_factory.h"
 #include "actors/policy.h"
 #include "envsim/environment.h"
 #include "idl/proto/transitions.pb.h"
 
 namespace col::actors {
 
-class ExplorationNoise;
-
 struct LoopConfig {
   uint32_t actor_id = 0;  // tags transitions and episode summaries
-  uint64_t seed = 0;      // base of this actor's episode seed stream and noise seeds
+  uint64_t seed = 0;      // base of this actor's episode seed stream
+  // Exploration noise of training episodes, seeded per episode from its seed
+  // (kind "none": the deterministic policy). Evaluate never adds noise.
+  NoiseConfig noise{.kind = "none"};
 };
 
 // Deterministic, well-spread episode seed for (base seed, actor, episode index),
@@ -33,11 +35,10 @@ class EnvironmentLoop {
  public:
   using EpisodeObserver = std::function<void(const EpisodeSummary&)>;
 
-  // `envs` must be non-empty and share one spec. `noise` is empty (no noise) or
-  // one per env. `adder` may be null (evaluation). `policy` outlives the loop.
+  // `envs` must be non-empty and share one spec; `config.noise` must be valid.
+  // `adder` may be null (evaluation). `policy` and `adder` outlive the loop.
   EnvironmentLoop(std::vector<std::unique_ptr<envsim::Environment>> envs, Policy* policy,
-                  std::vector<std::unique_ptr<ExplorationNoise>> noise, ChunkAdder* adder,
-                  LoopConfig config, EpisodeObserver on_episode);
+                  ChunkAdder* adder, LoopConfig config, EpisodeObserver on_episode);
   ~EnvironmentLoop();
   EnvironmentLoop(const EnvironmentLoop&) = delete;
   EnvironmentLoop& operator=(const EnvironmentLoop&) = delete;
@@ -73,14 +74,14 @@ class EnvironmentLoop {
     uint64_t seed = 0;
     uint32_t length = 0;
     double episode_return = 0.0;
-    std::vector<float> obs, next_obs, action;
+    std::vector<float> obs, next_obs, action, noise_sample;
+    std::unique_ptr<ActionNoise> noise;  // this episode's noise (null: none)
   };
   void StartEpisode(size_t i);
   EpisodeSummary Summary(const Slot& s, EndReason end, bool evaluation) const;
 
   std::vector<std::unique_ptr<envsim::Environment>> envs_;
   Policy* policy_;
-  std::vector<std::unique_ptr<ExplorationNoise>> noise_;
   ChunkAdder* adder_;
   const LoopConfig config_;
   EpisodeObserver on_episode_;

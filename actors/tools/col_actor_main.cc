@@ -23,11 +23,11 @@ int main(int argc, char** argv) {
   app.add_option("--num-envs", c.num_envs, "Environments stepped together")
       ->check(CLI::Range(1, 1024))
       ->capture_default_str();
-  app.add_option("--noise", c.noise, "Exploration noise")
+  app.add_option("--noise", c.noise.kind, "Exploration noise")
       ->check(CLI::IsMember({"gaussian", "ou", "none"}))
       ->capture_default_str();
-  app.add_option("--noise-sigma", c.noise_sigma, "Gaussian std / OU sigma")->capture_default_str();
-  app.add_option("--ou-theta", c.ou_theta, "OU mean reversion")->capture_default_str();
+  app.add_option("--noise-sigma", c.noise.sigma, "Gaussian std / OU sigma")->capture_default_str();
+  app.add_option("--ou-theta", c.noise.ou_theta, "OU mean reversion")->capture_default_str();
   app.add_option("--chunk-steps", chunk_steps, "Steps per transition chunk")
       ->check(CLI::Range(1, 4096))
       ->capture_default_str();

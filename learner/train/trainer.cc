@@ -14,7 +14,7 @@
 #include "actors/adder.h"
 #include "actors/environment_loop.h"
 #include "actors/network_policy.h"
-#include "actors/noise/interface.h"
+#include "actors/noise_factory.h"
 #include "envsim/demo_file.h"
 #include "envsim/environment.h"
 #include "idl/checkpoint_file.h"
@@ -151,15 +151,9 @@ Status Run::Setup(const std::string& config_text) {
 
   // Actors: num_envs training environments with noise, one evaluation environment.
   std::vector<std::unique_ptr<envsim::Environment>> envs;
-  std::vector<std::unique_ptr<actors::ExplorationNoise>> noise;
   for (int i = 0; i < c_.num_envs; ++i) {
     COL_ASSIGN_OR_RETURN(auto env, envsim::MakeEnvironment(c_.env));
     envs.push_back(std::move(env));
-    if (c_.noise != "none") {
-      COL_ASSIGN_OR_RETURN(auto n, actors::MakeNoise(c_.noise, spec_.action_dim, c_.noise_sigma,
-                                                     c_.ou_theta));
-      noise.push_back(std::move(n));
-    }
   }
   adder_ = std::make_unique<actors::ChunkAdder>(
       0, spec_, c_.num_envs, actors::AdderConfig{},
@@ -172,14 +166,16 @@ Status Run::Setup(const std::string& config_text) {
     Status s = writer_->WriteEpisode(e);
     if (!s.ok()) spdlog::error("{}", s.ToString());
   };
-  loop_ = std::make_unique<actors::EnvironmentLoop>(std::move(envs), &policy_, std::move(noise),
-                                                    adder_.get(),
-                                                    actors::LoopConfig{0, c_.seed}, on_episode);
+  const actors::NoiseConfig noise{.kind = c_.noise, .sigma = c_.noise_sigma,
+                                  .ou_theta = c_.ou_theta};
+  loop_ = std::make_unique<actors::EnvironmentLoop>(
+      std::move(envs), &policy_, adder_.get(),
+      actors::LoopConfig{.actor_id = 0, .seed = c_.seed, .noise = noise}, on_episode);
   std::vector<std::unique_ptr<envsim::Environment>> eval_envs;
   eval_envs.push_back(std::move(probe));
   eval_loop_ = std::make_unique<actors::EnvironmentLoop>(
-      std::move(eval_envs), &policy_, std::vector<std::unique_ptr<actors::ExplorationNoise>>{},
-      nullptr, actors::LoopConfig{1000000, c_.seed}, on_episode);
+      std::move(eval_envs), &policy_, nullptr,
+      actors::LoopConfig{.actor_id = 1000000, .seed = c_.seed}, on_episode);
 
   const bool have_checkpoint =
       std::filesystem::exists(CheckpointDir() + "/learner.ckpt", ec);
@@ -429,10 +425,8 @@ Status ValidateTrainConfig(const TrainConfig& c) {
   if (c.out.empty()) return InvalidArgument("out: a run folder is required (--out DIR)");
   if (c.env_steps < 0) return InvalidArgument("env_steps: must be >= 0");
   if (c.num_envs < 1 || c.num_envs > 1024) return InvalidArgument("num_envs: must be 1..1024");
-  if (c.noise != "gaussian" && c.noise != "ou" && c.noise != "none") {
-    return InvalidArgument("noise: '" + c.noise + "' is not one of gaussian, ou, none");
-  }
-  if (!(c.noise_sigma >= 0)) return InvalidArgument("noise_sigma: must be >= 0");
+  COL_RETURN_IF_ERROR(actors::ValidateNoiseConfig(
+      {.kind = c.noise, .sigma = c.noise_sigma, .ou_theta = c.ou_theta}));
   if (c.env_steps_per_cycle < 1) return InvalidArgument("env_steps_per_cycle: must be >= 1");
   if (c.agent_capacity < 1) return InvalidArgument("agent_capacity: must be >= 1");
   if (c.min_replay_size < 1) return InvalidArgument("min_replay_size: must be >= 1");

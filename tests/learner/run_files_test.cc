@@ -1,0 +1,107 @@
+// The run folder's CSV files and the progress line (learner/train).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "learner/train/metrics.h"
+#include "learner/train/progress.h"
+
+namespace col::learner {
+namespace {
+
+std::string ReadAll(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string TempDir(const std::string& name) {
+  auto p = std::filesystem::temp_directory_path() / (name + "." + std::to_string(::getpid()));
+  std::filesystem::remove_all(p);
+  return p.string();
+}
+
+TEST(RunWriterTest, WritesHeadersRowsAndAppendsOnResume) {
+  const std::string dir = TempDir("run_writer");
+  {
+    auto w = RunWriter::Open(dir, /*resume=*/false);
+    ASSERT_TRUE(w.ok()) << w.status().ToString();
+    MetricsRow row;
+    row.env_steps = 5000;
+    row.updates = 22500;
+    row.phase = "train";
+    row.eval_return_mean = 231.5;
+    row.eval_return_stderr = 4.25;
+    ASSERT_TRUE((*w)->WriteMetrics(row).ok());
+    EpisodeSummary e;
+    e.set_actor_id(3);
+    e.set_episode_id(7);
+    e.set_episode_return(-12.5);
+    e.set_length(140);
+    e.set_end(END_CRASHED);
+    ASSERT_TRUE((*w)->WriteEpisode(e).ok());
+  }
+  {
+    auto w = RunWriter::Open(dir, /*resume=*/true);
+    ASSERT_TRUE(w.ok());
+    MetricsRow row;
+    row.env_steps = 6000;
+    row.phase = "train";
+    ASSERT_TRUE((*w)->WriteMetrics(row).ok());
+  }
+  const std::string metrics = ReadAll(dir + "/metrics.csv");
+  std::istringstream lines(metrics);
+  std::string header, first, second, extra;
+  std::getline(lines, header);
+  std::getline(lines, first);
+  std::getline(lines, second);
+  EXPECT_EQ(header, RunWriter::kMetricsHeader);
+  EXPECT_EQ(first.rfind("5000,22500,train,", 0), 0u) << first;
+  EXPECT_NE(first.find(",231.5000,4.2500,"), std::string::npos) << first;
+  // Optional cells are empty, not zero.
+  EXPECT_EQ(second.rfind("6000,0,train,", 0), 0u) << second;
+  EXPECT_NE(second.find(",,,"), std::string::npos) << second;
+  EXPECT_FALSE(std::getline(lines, extra));  // the header was not written twice
+  const std::string episodes = ReadAll(dir + "/episodes.csv");
+  EXPECT_NE(episodes.find(",3,7,0,"), std::string::npos) << episodes;
+  EXPECT_NE(episodes.find(",-12.5000,140,crashed,"), std::string::npos) << episodes;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(RunWriterTest, UnwritableFolderIsAClearError) {
+  auto w = RunWriter::Open("/proc/col-cannot-write-here", false);
+  ASSERT_FALSE(w.ok());
+  EXPECT_NE(w.status().message().find("/proc/col-cannot-write-here"), std::string::npos);
+}
+
+TEST(ProgressLineTest, FormatsPhaseCountsEvalAndEta) {
+  ProgressState s;
+  s.phase = "train";
+  s.env_steps = 100000;
+  s.env_steps_total = 300000;
+  s.updates = 70000;
+  s.last_eval = 212.34;
+  const std::string line = ProgressLine::Format(s, /*env_steps_per_s=*/1000, /*updates_per_s=*/500,
+                                                /*elapsed_s=*/65);
+  EXPECT_NE(line.find("train"), std::string::npos) << line;
+  EXPECT_NE(line.find("env 100000/300000"), std::string::npos) << line;
+  EXPECT_NE(line.find("upd 70000"), std::string::npos) << line;
+  EXPECT_NE(line.find("eval 212.3"), std::string::npos) << line;
+  EXPECT_NE(line.find("ETA 3m20s"), std::string::npos) << line;  // 200000 steps at 1000/s
+  EXPECT_NE(line.find("1m05s"), std::string::npos) << line;
+
+  s.phase = "pretrain";
+  s.pretrain_done = 5000;
+  s.pretrain_total = 20000;
+  s.last_eval.reset();
+  const std::string pre = ProgressLine::Format(s, 0, 1000, 5);
+  EXPECT_NE(pre.find("pre 5000/20000"), std::string::npos) << pre;
+  EXPECT_NE(pre.find("ETA 15s"), std::string::npos) << pre;
+  EXPECT_NE(pre.find("eval -"), std::string::npos) << pre;
+}
+
+}  // namespace
+}  // namespace col::learner
