@@ -1,1 +1,39 @@
-# learner: see docs/architecture.md
+# col_learner: the neural-network library (learner/nn) and the CoL family of
+# actor-critic learners (learner/col). Eigen stays inside these sources and
+# learner/nn/{mlp,adam,snapshot}.h; actors include only learner/nn/policy.h.
+option(COL_NATIVE_ARCH "Compile the learner for the build machine's CPU (-march=native)" ON)
+find_package(OpenMP COMPONENTS CXX)
+
+add_library(col_learner STATIC
+  nn/activation.cc
+  nn/adam.cc
+  nn/mlp.cc
+  nn/policy.cc
+  nn/snapshot.cc
+  col/config.cc
+  col/col_learner.cc
+  col/losses.cc
+  tools/bench_update.cc)
+target_link_libraries(col_learner PUBLIC col_base col_proto Eigen3::Eigen)
+# PUBLIC: every translation unit that includes Eigen through the learner's
+# headers must agree on SIMD width and alignment.
+if(COL_NATIVE_ARCH)
+  # With -march=native GCC 12 reports false positives: maybe-uninitialized inside
+  # its AVX-512 intrinsics, and restrict in std::string concatenation (GCC PR105651).
+  target_compile_options(col_learner PUBLIC -march=native -Wno-maybe-uninitialized -Wno-restrict)
+endif()
+# Eigen's matrix products take their packing buffers from the stack up to this
+# size instead of malloc/free per product (which trimmed and regrew the heap on
+# every update). PUBLIC: all users of the learner's Eigen headers must agree.
+target_compile_definitions(col_learner PUBLIC EIGEN_STACK_ALLOCATION_LIMIT=1048576)
+if(OpenMP_CXX_FOUND)
+  # Lets Eigen's matrix products use CoLConfig::threads > 1.
+  target_link_libraries(col_learner PUBLIC OpenMP::OpenMP_CXX)
+endif()
+col_warnings(col_learner)
+
+# col-train: offline tools around the learner (bench-update; the training loop
+# subcommand is added by the learner service).
+add_executable(col-train tools/col_train_main.cc)
+target_link_libraries(col-train PRIVATE col_learner CLI11::CLI11)
+col_warnings(col-train)

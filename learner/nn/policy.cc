@@ -1,0 +1,91 @@
+#include "learner/nn/policy.h"
+
+#include <sstream>
+#include <vector>
+
+#include "learner/nn/mlp.h"
+#include "learner/nn/snapshot.h"
+
+namespace col::learner::nn {
+
+Result<MlpSpec> ParseArchitecture(std::string_view architecture) {
+  const std::string text(architecture);
+  const auto bad = [&](const std::string& why) {
+    return InvalidArgument("architecture '" + text + "': " + why);
+  };
+  std::istringstream in(text);
+  std::string kind, widths, hidden_act, out_act, side_word, side;
+  in >> kind >> widths >> hidden_act >> out_act;
+  if (kind != "mlp" || out_act.empty()) return bad("expected 'mlp <w0-w1-...> <act> <act>'");
+  std::vector<int> w;
+  std::istringstream ws(widths);
+  for (std::string part; std::getline(ws, part, '-');) {
+    int v = 0;
+    try {
+      v = std::stoi(part);
+    } catch (...) {
+      return bad("width '" + part + "' is not a number");
+    }
+    if (v <= 0) return bad("width '" + part + "' is not positive");
+    w.push_back(v);
+  }
+  if (w.size() < 2) return bad("needs at least input and output widths");
+  MlpSpec spec;
+  spec.input_dim = w.front();
+  spec.output_dim = w.back();
+  spec.hidden.assign(w.begin() + 1, w.end() - 1);
+  COL_ASSIGN_OR_RETURN(spec.hidden_activation, ParseActivation(hidden_act));
+  COL_ASSIGN_OR_RETURN(spec.output_activation, ParseActivation(out_act));
+  if (in >> side_word) {
+    if (side_word != "side" || !(in >> side)) return bad("expected 'side <dim>@<layer>'");
+    const auto pos = side.find('@');
+    if (pos == std::string::npos) return bad("expected 'side <dim>@<layer>'");
+    try {
+      spec.side_input_dim = std::stoi(side.substr(0, pos));
+      spec.side_input_layer = std::stoi(side.substr(pos + 1));
+    } catch (...) {
+      return bad("side input '" + side + "' is not <dim>@<layer>");
+    }
+    if (spec.side_input_dim <= 0 || spec.side_input_layer < 0 ||
+        spec.side_input_layer >= spec.num_layers()) {
+      return bad("side input '" + side + "' is out of range");
+    }
+  }
+  if (spec.Architecture() != text) return bad("not in canonical form");
+  return spec;
+}
+
+PolicyNetwork::PolicyNetwork(std::unique_ptr<Mlp> mlp, std::string net)
+    : mlp_(std::move(mlp)),
+      net_(std::move(net)),
+      architecture_(mlp_->spec().Architecture()),
+      scratch_(new float[static_cast<size_t>(mlp_->ScratchSize())]) {}
+
+PolicyNetwork::~PolicyNetwork() = default;
+
+Result<std::unique_ptr<PolicyNetwork>> PolicyNetwork::FromSnapshot(const WeightSnapshot& snapshot,
+                                                                   std::string_view net) {
+  COL_ASSIGN_OR_RETURN(MlpSpec spec, ParseArchitecture(snapshot.architecture()));
+  if (spec.side_input_dim != 0) {
+    return InvalidArgument("architecture '" + snapshot.architecture() +
+                           "' has a side input: not a policy network");
+  }
+  auto mlp = std::make_unique<Mlp>(spec);
+  COL_RETURN_IF_ERROR(nn::FromSnapshot(snapshot, net, mlp.get()));
+  return std::unique_ptr<PolicyNetwork>(new PolicyNetwork(std::move(mlp), std::string(net)));
+}
+
+Status PolicyNetwork::Load(const WeightSnapshot& snapshot) {
+  return nn::FromSnapshot(snapshot, net_, mlp_.get());
+}
+
+void PolicyNetwork::Act(std::span<const float> obs, std::span<float> action) {
+  COL_CHECK(static_cast<int>(obs.size()) == obs_dim());
+  COL_CHECK(static_cast<int>(action.size()) == action_dim());
+  mlp_->ForwardOne(obs.data(), nullptr, action.data(), scratch_.get());
+}
+
+int PolicyNetwork::obs_dim() const { return mlp_->spec().input_dim; }
+int PolicyNetwork::action_dim() const { return mlp_->spec().output_dim; }
+
+}  // namespace col::learner::nn

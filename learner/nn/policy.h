@@ -1,0 +1,52 @@
+// A deterministic policy network for actors: built from a WeightSnapshot,
+// evaluated one observation at a time without allocating. Not thread-safe (it
+// owns its scratch buffer): one per actor thread.
+#pragma once
+
+#include <memory>
+#include <span>
+#include <string>
+
+#include "idl/base/status.h"
+#include "idl/proto/weights.pb.h"
+
+namespace col::learner::nn {
+
+class Mlp;
+
+class PolicyNetwork {
+ public:
+  // Builds the network that `snapshot` describes (its architecture string must
+  // be an actor MLP without side input: "mlp 8-128-128-128-2 elu tanh") and
+  // loads the tensors named "<net>/<layer>/{w,b}".
+  static Result<std::unique_ptr<PolicyNetwork>> FromSnapshot(const WeightSnapshot& snapshot,
+                                                             std::string_view net = "actor");
+  ~PolicyNetwork();
+  PolicyNetwork(const PolicyNetwork&) = delete;
+  PolicyNetwork& operator=(const PolicyNetwork&) = delete;
+
+  // Replaces the weights with a newer snapshot of the same architecture
+  // (FailedPrecondition otherwise; the old weights stay on error).
+  Status Load(const WeightSnapshot& snapshot);
+
+  // action = pi(obs). REQUIRES: obs.size() == obs_dim(), action.size() == action_dim().
+  void Act(std::span<const float> obs, std::span<float> action);
+
+  int obs_dim() const;
+  int action_dim() const;
+  const std::string& architecture() const { return architecture_; }
+
+ private:
+  PolicyNetwork(std::unique_ptr<Mlp> mlp, std::string net);
+
+  std::unique_ptr<Mlp> mlp_;
+  std::string net_;
+  std::string architecture_;
+  std::unique_ptr<float[]> scratch_;
+};
+
+// Parses an architecture string produced by MlpSpec::Architecture().
+struct MlpSpec;
+Result<MlpSpec> ParseArchitecture(std::string_view architecture);
+
+}  // namespace col::learner::nn

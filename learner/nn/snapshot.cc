@@ -1,0 +1,98 @@
+#include "learner/nn/snapshot.h"
+
+#include <string>
+
+namespace col::learner::nn {
+namespace {
+
+std::string TensorName(std::string_view net, size_t layer, const char* kind) {
+  return std::string(net) + "/" + std::to_string(layer) + "/" + kind;
+}
+
+const Tensor* FindTensor(const google::protobuf::RepeatedPtrField<Tensor>& tensors,
+                         const std::string& name) {
+  for (const Tensor& t : tensors) {
+    if (t.name() == name) return &t;
+  }
+  return nullptr;
+}
+
+std::string ShapeString(const Tensor& t) {
+  std::string s = "[";
+  for (int i = 0; i < t.shape_size(); ++i) s += (i ? "," : "") + std::to_string(t.shape(i));
+  return s + "]";
+}
+
+}  // namespace
+
+void AppendTensors(const MlpParams& params, std::string_view net,
+                   google::protobuf::RepeatedPtrField<Tensor>* tensors) {
+  for (size_t k = 0; k < params.w.size(); ++k) {
+    const Matrix& w = params.w[k];
+    Tensor* tw = tensors->Add();
+    tw->set_name(TensorName(net, k, "w"));
+    tw->add_shape(static_cast<uint32_t>(w.rows()));
+    tw->add_shape(static_cast<uint32_t>(w.cols()));
+    tw->mutable_data()->Resize(static_cast<int>(w.size()), 0.0f);
+    Eigen::Map<Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+        tw->mutable_data()->mutable_data(), w.rows(), w.cols()) = w;
+    const Vector& b = params.b[k];
+    Tensor* tb = tensors->Add();
+    tb->set_name(TensorName(net, k, "b"));
+    tb->add_shape(static_cast<uint32_t>(b.size()));
+    tb->mutable_data()->Add(b.data(), b.data() + b.size());
+  }
+}
+
+Status ReadTensors(const google::protobuf::RepeatedPtrField<Tensor>& tensors, std::string_view net,
+                   MlpParams* params) {
+  // Validate everything before writing anything.
+  std::vector<const Tensor*> found;
+  for (size_t k = 0; k < params->w.size(); ++k) {
+    const Matrix& w = params->w[k];
+    const Vector& b = params->b[k];
+    for (const char* kind : {"w", "b"}) {
+      const std::string name = TensorName(net, k, kind);
+      const Tensor* t = FindTensor(tensors, name);
+      if (t == nullptr) return InvalidArgument("weights: tensor '" + name + "' is missing");
+      const bool is_w = kind[0] == 'w';
+      const bool shape_ok =
+          is_w ? (t->shape_size() == 2 && t->shape(0) == w.rows() && t->shape(1) == w.cols())
+               : (t->shape_size() == 1 && t->shape(0) == b.size());
+      const auto expected = static_cast<int>(is_w ? w.size() : b.size());
+      if (!shape_ok || t->data_size() != expected) {
+        return InvalidArgument("weights: tensor '" + name + "' has shape " + ShapeString(*t) +
+                               " and " + std::to_string(t->data_size()) + " values, expected " +
+                               (is_w ? "[" + std::to_string(w.rows()) + "," +
+                                           std::to_string(w.cols()) + "]"
+                                     : "[" + std::to_string(b.size()) + "]"));
+      }
+      found.push_back(t);
+    }
+  }
+  for (size_t k = 0; k < params->w.size(); ++k) {
+    Matrix& w = params->w[k];
+    w = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+        found[2 * k]->data().data(), w.rows(), w.cols());
+    params->b[k] = Eigen::Map<const Vector>(found[2 * k + 1]->data().data(), params->b[k].size());
+  }
+  return Status::Ok();
+}
+
+WeightSnapshot ToSnapshot(const Mlp& mlp, std::string_view net) {
+  WeightSnapshot s;
+  s.set_architecture(mlp.spec().Architecture());
+  AppendTensors(mlp.params(), net, s.mutable_tensors());
+  return s;
+}
+
+Status FromSnapshot(const WeightSnapshot& snapshot, std::string_view net, Mlp* mlp) {
+  const std::string expected = mlp->spec().Architecture();
+  if (snapshot.architecture() != expected) {
+    return FailedPrecondition("weights for '" + std::string(net) + "' have architecture '" +
+                              snapshot.architecture() + "', this network is '" + expected + "'");
+  }
+  return ReadTensors(snapshot.tensors(), net, &mlp->mutable_params());
+}
+
+}  // namespace col::learner::nn

@@ -1,0 +1,61 @@
+#include "learner/tools/bench_update.h"
+
+#include <chrono>
+#include <memory>
+#include <random>
+
+#include "learner/col/col_learner.h"
+
+namespace col::learner {
+
+Result<BenchUpdateResult> RunBenchUpdate(const BenchUpdateOptions& o) {
+  if (o.batch <= 0 || o.hidden <= 0 || o.layers <= 0 || o.updates <= 0 || o.warmup < 0) {
+    return InvalidArgument("bench-update: batch, hidden, layers and updates must be > 0");
+  }
+  CoLConfig config;
+  config.variant = "bench";
+  config.batch_size = o.batch;
+  config.actor_hidden.assign(static_cast<size_t>(o.layers), o.hidden);
+  config.critic_hidden = config.actor_hidden;
+  config.critic_action_join = CriticActionJoin::kInput;
+  config.tau = 0.005f;
+  config.threads = o.threads;
+  COL_ASSIGN_OR_RETURN(std::unique_ptr<CoLLearner> learner,
+                       CoLLearner::Create(config, o.obs_dim, o.action_dim));
+
+  replay::Batch b;
+  const auto n = static_cast<size_t>(o.batch);
+  b.size = o.batch;
+  b.obs_dim = o.obs_dim;
+  b.action_dim = o.action_dim;
+  std::mt19937_64 rng(0);
+  std::normal_distribution<float> normal;
+  std::uniform_real_distribution<float> uniform(-1.0f, 1.0f);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  for (size_t i = 0; i < n * static_cast<size_t>(o.obs_dim); ++i) {
+    b.obs.push_back(normal(rng));
+    b.next_obs.push_back(normal(rng));
+  }
+  for (size_t i = 0; i < n * static_cast<size_t>(o.action_dim); ++i) b.action.push_back(uniform(rng));
+  for (size_t i = 0; i < n; ++i) {
+    b.reward.push_back(normal(rng));
+    b.terminal.push_back(unit(rng) < 0.01f ? 1 : 0);
+    b.truncated.push_back(0);
+    b.item_id.push_back(i);
+    b.buffer.push_back(i < n / 4 ? BUFFER_EXPERT : BUFFER_AGENT);
+    b.probability.push_back(1.0f / static_cast<float>(n));
+    b.weight.push_back(1.0f);
+  }
+
+  UpdateStats stats;
+  for (int i = 0; i < o.warmup; ++i) COL_RETURN_IF_ERROR(learner->Update(b, Phase::kTrain, &stats));
+  const auto start = std::chrono::steady_clock::now();
+  for (int i = 0; i < o.updates; ++i) COL_RETURN_IF_ERROR(learner->Update(b, Phase::kTrain, &stats));
+  const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
+  BenchUpdateResult r;
+  r.seconds = elapsed.count();
+  r.updates_per_s = o.updates / r.seconds;
+  return r;
+}
+
+}  // namespace col::learner
