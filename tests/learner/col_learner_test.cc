@@ -1,0 +1,296 @@
+#include "learner/col/col_learner.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "learner/nn/policy.h"
+#include "tests/learner/test_util.h"
+
+namespace col::learner {
+namespace {
+
+using testing::MakeBatch;
+
+constexpr int kObs = 4;
+constexpr int kAct = 2;
+
+CoLConfig SmallConfig() {
+  CoLConfig c;
+  c.actor_hidden = {16, 16};
+  c.critic_hidden = {16, 16};
+  c.batch_size = 32;
+  return c;
+}
+
+std::unique_ptr<CoLLearner> MakeLearner(const CoLConfig& c) {
+  auto r = CoLLearner::Create(c, kObs, kAct);
+  EXPECT_TRUE(r.ok()) << r.status().ToString();
+  return std::move(r).value();
+}
+
+// pi(s_i) for every row, through the published actor snapshot.
+std::vector<float> PolicyActions(const CoLLearner& learner, const replay::Batch& b) {
+  auto policy = nn::PolicyNetwork::FromSnapshot(learner.ActorSnapshot());
+  EXPECT_TRUE(policy.ok());
+  std::vector<float> out(b.action.size());
+  for (int i = 0; i < b.size; ++i) {
+    (*policy)->Act(std::span<const float>(b.obs).subspan(static_cast<size_t>(i * kObs), kObs),
+                   std::span<float>(out).subspan(static_cast<size_t>(i * kAct), kAct));
+  }
+  return out;
+}
+
+TEST(CoLConfigTest, DefaultsAreTheAppendix) {
+  const CoLConfig c;
+  EXPECT_EQ(c.lambda_q1, 1.0f);
+  EXPECT_EQ(c.lambda_bc, 1.0f);
+  EXPECT_EQ(c.lambda_a, 1.0f);
+  EXPECT_EQ(c.lambda_l2q, 1e-5f);
+  EXPECT_EQ(c.lambda_l2pi, 1e-5f);
+  EXPECT_EQ(c.batch_size, 512);
+  EXPECT_EQ(c.actor_lr, 1e-3f);
+  EXPECT_EQ(c.critic_lr, 1e-4f);
+  EXPECT_EQ(c.gamma, 0.99f);
+  EXPECT_EQ(c.tau, 0.001f);
+  EXPECT_EQ(c.actor_hidden, (std::vector<int>{128, 128, 128}));
+  EXPECT_EQ(c.pretrain_steps, 20000);
+  EXPECT_EQ(c.updates_per_env_step, 0.5);
+  EXPECT_FALSE(c.truncation_as_terminal);
+  EXPECT_FALSE(c.bc_on_whole_batch);
+}
+
+TEST(CoLConfigTest, Variants) {
+  for (const char* name : {"col", "col-pt", "col-bc", "col-per", "bc-ddpg", "ddpg", "bc"}) {
+    const auto c = VariantConfig(name);
+    ASSERT_TRUE(c.ok()) << name;
+    EXPECT_TRUE(ValidateConfig(*c).ok()) << name;
+    EXPECT_EQ(c->variant, name);
+  }
+  EXPECT_EQ(VariantConfig("col-pt")->pretrain_steps, 0);
+  EXPECT_EQ(VariantConfig("col-bc")->lambda_bc, 0.0f);
+  EXPECT_TRUE(VariantConfig("col-per")->prioritized_replay);
+  const CoLConfig ddpg = *VariantConfig("ddpg");
+  EXPECT_EQ(ddpg.actor_hidden, (std::vector<int>{400, 300}));
+  EXPECT_EQ(ddpg.batch_size, 64);
+  EXPECT_EQ(ddpg.actor_lr, 1e-4f);
+  EXPECT_EQ(ddpg.critic_lr, 1e-3f);
+  EXPECT_EQ(ddpg.lambda_bc, 0.0f);
+  EXPECT_EQ(VariantConfig("bc-ddpg")->pretrain_loss, PhaseLoss::kBc);
+  EXPECT_EQ(VariantConfig("bc")->train_loss, PhaseLoss::kNone);
+  const auto unknown = VariantConfig("dqn");
+  EXPECT_EQ(unknown.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(unknown.status().message().find("dqn"), std::string::npos);
+}
+
+TEST(CoLConfigTest, ValidationNamesTheField) {
+  CoLConfig c;
+  c.tau = 0.0f;
+  Status s = ValidateConfig(c);
+  EXPECT_NE(s.message().find("tau"), std::string::npos) << s.ToString();
+  c = CoLConfig();
+  c.critic_lr = -1.0f;
+  s = ValidateConfig(c);
+  EXPECT_NE(s.message().find("critic_lr"), std::string::npos) << s.ToString();
+  EXPECT_FALSE(CoLLearner::Create(c, kObs, kAct).ok());
+  EXPECT_FALSE(CoLLearner::Create(CoLConfig(), 0, kAct).ok());
+}
+
+TEST(CoLLearnerTest, RejectsMalformedBatchesWithoutChangingState) {
+  auto learner = MakeLearner(SmallConfig());
+  UpdateStats stats;
+  replay::Batch wrong_dims = MakeBatch(8, kObs + 1, kAct, 2, 1);
+  Status s = learner->Update(wrong_dims, Phase::kTrain, &stats);
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(s.message().find("obs_dim"), std::string::npos) << s.ToString();
+
+  replay::Batch short_reward = MakeBatch(8, kObs, kAct, 2, 1);
+  short_reward.reward.pop_back();
+  s = learner->Update(short_reward, Phase::kTrain, &stats);
+  EXPECT_NE(s.message().find("reward"), std::string::npos) << s.ToString();
+
+  replay::Batch bad_weight = MakeBatch(8, kObs, kAct, 2, 1);
+  bad_weight.weight.resize(3);
+  EXPECT_FALSE(learner->Update(bad_weight, Phase::kTrain, &stats).ok());
+  EXPECT_EQ(learner->learner_step(), 0u);
+}
+
+TEST(CoLLearnerTest, StatsMatchTheirDefinitions) {
+  CoLConfig c = SmallConfig();
+  auto learner = MakeLearner(c);
+  replay::Batch b = MakeBatch(16, kObs, kAct, 4, 2);
+  for (int i = 0; i < b.size; ++i) b.weight[static_cast<size_t>(i)] = 0.1f * static_cast<float>(i + 1);
+  const std::vector<float> pi = PolicyActions(*learner, b);
+  UpdateStats stats;
+  ASSERT_TRUE(learner->Update(b, Phase::kTrain, &stats).ok());
+  EXPECT_EQ(stats.expert_count, 4);
+  ASSERT_EQ(stats.td_error.size(), 16u);
+  double q1 = 0;
+  for (int i = 0; i < 16; ++i) {
+    const auto ui = static_cast<size_t>(i);
+    q1 += b.weight[ui] * stats.td_error[ui] * stats.td_error[ui];
+  }
+  EXPECT_NEAR(stats.loss_q, q1 / 16, 1e-6);
+  double bc = 0;  // expert rows only
+  for (size_t j = 0; j < 4 * kAct; ++j) bc += (pi[j] - b.action[j]) * (pi[j] - b.action[j]);
+  EXPECT_NEAR(stats.loss_bc, bc / (4 * kAct), 1e-5);
+  EXPECT_EQ(learner->learner_step(), 1u);
+
+  // Whole-batch BC (the authors' code) averages over every row.
+  c.bc_on_whole_batch = true;
+  c.use_importance_weights = false;
+  auto whole = MakeLearner(c);
+  ASSERT_TRUE(whole->Update(b, Phase::kTrain, &stats).ok());
+  double bc_all = 0, q1_unweighted = 0;
+  for (size_t j = 0; j < b.action.size(); ++j) bc_all += (pi[j] - b.action[j]) * (pi[j] - b.action[j]);
+  for (float td : stats.td_error) q1_unweighted += td * td;
+  EXPECT_NEAR(stats.loss_bc, bc_all / static_cast<double>(b.action.size()), 1e-5);
+  EXPECT_NEAR(stats.loss_q, q1_unweighted / 16, 1e-6);
+}
+
+TEST(CoLLearnerTest, TruncationBootstrapsUnlessConfiguredAsTerminal) {
+  CoLConfig c = SmallConfig();
+  c.reward_scale = 0.01f;
+  replay::Batch b = MakeBatch(1, kObs, kAct, 0, 3);
+  b.reward[0] = 50.0f;
+  // y = r exactly at a terminal: td + Q(s, a) = reward_scale * r.
+  b.terminal[0] = 1;
+  UpdateStats stats;
+  ASSERT_TRUE(MakeLearner(c)->Update(b, Phase::kTrain, &stats).ok());
+  EXPECT_NEAR(stats.td_error[0] + stats.q_mean, 0.5, 1e-6);
+
+  b.terminal[0] = 0;
+  b.truncated[0] = 1;
+  ASSERT_TRUE(MakeLearner(c)->Update(b, Phase::kTrain, &stats).ok());
+  const double bootstrapped = stats.td_error[0] + stats.q_mean;
+  EXPECT_GT(std::abs(bootstrapped - 0.5), 1e-5);  // gamma * Q'(s', pi'(s')) is added
+
+  c.truncation_as_terminal = true;
+  ASSERT_TRUE(MakeLearner(c)->Update(b, Phase::kTrain, &stats).ok());
+  EXPECT_NEAR(stats.td_error[0] + stats.q_mean, 0.5, 1e-6);
+}
+
+TEST(CoLLearnerTest, ObservationClippingEqualsPreClippedInput) {
+  CoLConfig c = SmallConfig();
+  c.obs_clip = 0.5f;
+  replay::Batch raw = MakeBatch(8, kObs, kAct, 2, 4);
+  replay::Batch clipped = raw;
+  for (auto* v : {&clipped.obs, &clipped.next_obs}) {
+    for (float& x : *v) x = std::clamp(x, -0.5f, 0.5f);
+  }
+  auto a = MakeLearner(c);
+  c.obs_clip = 0.0f;
+  auto b = MakeLearner(c);
+  UpdateStats sa, sb;
+  ASSERT_TRUE(a->Update(raw, Phase::kTrain, &sa).ok());
+  ASSERT_TRUE(b->Update(clipped, Phase::kTrain, &sb).ok());
+  EXPECT_EQ(sa.td_error, sb.td_error);
+  EXPECT_EQ(a->ActorSnapshot().SerializeAsString(), b->ActorSnapshot().SerializeAsString());
+  UpdateStats sc;
+  auto unclipped = MakeLearner(c);
+  ASSERT_TRUE(unclipped->Update(raw, Phase::kTrain, &sc).ok());
+  EXPECT_NE(sc.td_error, sa.td_error);
+}
+
+TEST(CoLLearnerTest, CheckpointResumesBitForBit) {
+  const CoLConfig c = SmallConfig();
+  auto original = MakeLearner(c);
+  UpdateStats stats;
+  for (int i = 0; i < 5; ++i) {
+    ASSERT_TRUE(original->Update(MakeBatch(32, kObs, kAct, 32, 10 + i), Phase::kPretrain, &stats).ok());
+  }
+  LearnerCheckpoint ckpt;
+  original->SaveCheckpoint(&ckpt);
+  EXPECT_EQ(ckpt.learner_step(), 5u);
+  EXPECT_EQ(ckpt.phase(), "pretrain");
+  LearnerCheckpoint parsed;
+  ASSERT_TRUE(parsed.ParseFromString(ckpt.SerializeAsString()));
+
+  CoLConfig other_seed = c;
+  other_seed.seed = 99;
+  auto resumed = MakeLearner(other_seed);
+  ASSERT_TRUE(resumed->LoadCheckpoint(parsed).ok());
+  EXPECT_EQ(resumed->learner_step(), 5u);
+  EXPECT_EQ(resumed->pretrain_steps_done(), 5u);
+
+  UpdateStats a, b;
+  for (int i = 0; i < 5; ++i) {
+    const replay::Batch batch = MakeBatch(32, kObs, kAct, 8, 20 + i);
+    ASSERT_TRUE(original->Update(batch, Phase::kTrain, &a).ok());
+    ASSERT_TRUE(resumed->Update(batch, Phase::kTrain, &b).ok());
+    EXPECT_EQ(a.td_error, b.td_error);
+    EXPECT_EQ(a.loss_actor, b.loss_actor);
+  }
+  LearnerCheckpoint end_a, end_b;
+  original->SaveCheckpoint(&end_a);
+  resumed->SaveCheckpoint(&end_b);
+  EXPECT_EQ(end_a.SerializeAsString(), end_b.SerializeAsString());
+}
+
+TEST(CoLLearnerTest, CheckpointOfAnotherArchitectureIsRefused) {
+  auto small = MakeLearner(SmallConfig());
+  LearnerCheckpoint ckpt;
+  small->SaveCheckpoint(&ckpt);
+  CoLConfig wide = SmallConfig();
+  wide.critic_hidden = {32, 32};
+  auto other = MakeLearner(wide);
+  const std::string before = other->ActorSnapshot().SerializeAsString();
+  const Status s = other->LoadCheckpoint(ckpt);
+  EXPECT_EQ(s.code(), StatusCode::kFailedPrecondition);
+  EXPECT_NE(s.message().find("critic"), std::string::npos) << s.ToString();
+  EXPECT_EQ(other->ActorSnapshot().SerializeAsString(), before);  // all or nothing
+}
+
+TEST(CoLLearnerTest, BcVariantTouchesOnlyTheActorAndStopsAfterPretraining) {
+  auto learner = MakeLearner([] {
+    CoLConfig c = *VariantConfig("bc");
+    c.actor_hidden = c.critic_hidden = {16, 16};
+    return c;
+  }());
+  UpdateStats stats;
+  const replay::Batch b = MakeBatch(16, kObs, kAct, 16, 5);
+  ASSERT_TRUE(learner->Update(b, Phase::kPretrain, &stats).ok());
+  EXPECT_TRUE(stats.actor_updated);
+  EXPECT_FALSE(stats.critic_updated);
+  EXPECT_TRUE(stats.td_error.empty());
+  const std::string after_pretrain = learner->ActorSnapshot().SerializeAsString();
+  ASSERT_TRUE(learner->Update(b, Phase::kTrain, &stats).ok());
+  EXPECT_FALSE(stats.actor_updated);
+  EXPECT_EQ(learner->learner_step(), 1u);
+  EXPECT_EQ(learner->ActorSnapshot().SerializeAsString(), after_pretrain);
+}
+
+// A synthetic linear expert a = tanh(M s): pre-training must imitate it.
+replay::Batch LinearExpertBatch(int n, uint64_t seed) {
+  replay::Batch b = MakeBatch(n, kObs, kAct, n, seed);
+  const float m[kAct][kObs] = {{0.8f, -0.5f, 0.2f, 0.0f}, {-0.3f, 0.1f, 0.6f, -0.7f}};
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < kAct; ++j) {
+      float z = 0;
+      for (int k = 0; k < kObs; ++k) z += m[j][k] * b.obs[static_cast<size_t>(i * kObs + k)];
+      b.action[static_cast<size_t>(i * kAct + j)] = std::tanh(z);
+    }
+  }
+  return b;
+}
+
+class PretrainingTest : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(PretrainingTest, ReducesBcLossOnALinearExpert) {
+  CoLConfig c = *VariantConfig(GetParam());
+  c.actor_hidden = c.critic_hidden = {32, 32};
+  auto learner = MakeLearner(c);
+  UpdateStats stats;
+  ASSERT_TRUE(learner->Update(LinearExpertBatch(128, 0), Phase::kPretrain, &stats).ok());
+  const double initial = stats.loss_bc;
+  for (int i = 1; i < 400; ++i) {
+    ASSERT_TRUE(learner->Update(LinearExpertBatch(128, static_cast<uint64_t>(i)), Phase::kPretrain, &stats).ok());
+  }
+  EXPECT_LT(stats.loss_bc, initial / 10) << "initial " << initial;
+}
+
+INSTANTIATE_TEST_SUITE_P(Variants, PretrainingTest, ::testing::Values("bc", "col"));
+
+}  // namespace
+}  // namespace col::learner
