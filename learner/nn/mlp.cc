@@ -128,12 +128,12 @@ const Matrix& Mlp::Forward(ConstMatrixRef x, ConstMatrixRef side, MlpTape* tape)
     const Matrix& in = k == 0 ? tape->input : tape->out[static_cast<size_t>(k - 1)];
     Matrix& z = tape->out[static_cast<size_t>(k)];
     const int main = spec_.MainInputWidth(k);
-    z.resize(w.rows(), x.cols());
-    z.noalias() = w.leftCols(main) * in;
+    // Bias first, then accumulate the products: saves the product's zero-fill pass.
+    z = params_.b[static_cast<size_t>(k)].replicate(1, x.cols());
+    z.noalias() += w.leftCols(main) * in;
     if (spec_.side_input_dim > 0 && k == spec_.side_input_layer) {
       z.noalias() += w.rightCols(spec_.side_input_dim) * tape->side;
     }
-    z.colwise() += params_.b[static_cast<size_t>(k)];
     Activate(spec_.LayerActivation(k), z);
   }
   return tape->out.back();

@@ -19,8 +19,9 @@ struct BenchUpdateOptions {
 };
 
 struct BenchUpdateResult {
-  double updates_per_s = 0;
-  double seconds = 0;
+  double updates_per_s = 0;      // timed updates / wall-clock seconds
+  double seconds = 0;            // wall-clock seconds of the timed updates
+  double cpu_updates_per_s = 0;  // timed updates / process CPU seconds (less sensitive to load)
 };
 
 // The peer's setting: critic action joined at the input, tau 0.005, 25% expert

@@ -27,8 +27,10 @@ int BenchUpdateCommand(const col::learner::BenchUpdateOptions& o) {
     std::fprintf(stderr, "col-train bench-update: %s\n", r.status().ToString().c_str());
     return 1;
   }
-  std::printf("col_update batch=%d hidden=%d layers=%d threads=%d updates=%d seconds=%.3f\n",
-              o.batch, o.hidden, o.layers, o.threads, o.updates, r->seconds);
+  std::printf(
+      "col_update batch=%d hidden=%d layers=%d threads=%d updates=%d seconds=%.3f "
+      "cpu_updates_per_s=%.1f\n",
+      o.batch, o.hidden, o.layers, o.threads, o.updates, r->seconds, r->cpu_updates_per_s);
   std::printf("updates_per_s=%.1f\n", r->updates_per_s);
   return 0;
 }
