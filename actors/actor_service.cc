@@ -74,10 +74,10 @@ Status ActorProcess::Open() {
   COL_ASSIGN_OR_RETURN(participant_, dds::Participant::Create(pc));
   COL_ASSIGN_OR_RETURN(auto t, dds::Writer<TransitionChunk>::Create(*participant_, dds::kTransitions));
   transitions_.emplace(std::move(t));
-  COL_ASSIGN_OR_RETURN(auto e, dds::Writer<EpisodeSummary>::Create(*participant_, dds::kEpisodes));
-  episodes_.emplace(std::move(e));
-  COL_ASSIGN_OR_RETURN(auto s, dds::Writer<Stats>::Create(*participant_, dds::kStats));
-  stats_.emplace(std::move(s));
+  COL_ASSIGN_OR_RETURN(auto ep, dds::Writer<EpisodeSummary>::Create(*participant_, dds::kEpisodes));
+  episodes_.emplace(std::move(ep));
+  COL_ASSIGN_OR_RETURN(auto st, dds::Writer<Stats>::Create(*participant_, dds::kStats));
+  stats_.emplace(std::move(st));
   COL_ASSIGN_OR_RETURN(auto w, dds::Reader<WeightSnapshot>::Create(*participant_, dds::kWeights));
   weights_.emplace(std::move(w));
   COL_ASSIGN_OR_RETURN(auto k, dds::Reader<Control>::Create(*participant_, dds::kControl));
