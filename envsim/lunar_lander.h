@@ -75,8 +75,4 @@ class LunarLander final : public Environment {
   double prev_shaping_ = 0.0;
 };
 
-// gym's heuristic(env, s) controller for the continuous lander (SPEC.md §7), as
-// floats; `action` gets [main, lateral] in [-1, 1].
-void LunarLanderHeuristic(std::span<const float> obs, std::span<float> action);
-
 }  // namespace col::envsim

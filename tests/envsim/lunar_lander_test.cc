@@ -1,4 +1,5 @@
 #include "envsim/lunar_lander.h"
+#include "envsim/lunar_lander_expert.h"
 
 #include <gtest/gtest.h>
 
