@@ -6,3 +6,7 @@ file(GLOB COL_ENVSIM_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_ben
 if(COL_ENVSIM_BENCHES)
   col_bench(envsim_bench SOURCES ${COL_ENVSIM_BENCHES} LIBS col_envsim)
 endif()
+# col_env_test.cc runs the col-env binary, so the test target needs it built.
+if(TARGET envsim_test AND TARGET col-env)
+  add_dependencies(envsim_test col-env)
+endif()
