@@ -9,4 +9,5 @@ endif()
 # col_env_test.cc runs the col-env binary, so the test target needs it built.
 if(TARGET envsim_test AND TARGET col-env)
   add_dependencies(envsim_test col-env)
+  target_compile_definitions(envsim_test PRIVATE COL_ENV_BINARY="$<TARGET_FILE:col-env>")
 endif()

@@ -15,10 +15,8 @@
 namespace col::envsim {
 namespace {
 
-std::filesystem::path ColEnv() {
-  const char* bin = std::getenv("COL_BINARY_DIR");
-  return std::filesystem::path(bin ? bin : "build/release") / "envsim" / "tools" / "col-env";
-}
+// The build puts the binary's path in COL_ENV_BINARY (tests/envsim/CMakeLists.txt).
+std::filesystem::path ColEnv() { return COL_ENV_BINARY; }
 
 class ColEnvTest : public ::testing::Test {
  protected:
