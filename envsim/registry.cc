@@ -10,6 +10,8 @@
 #include "envsim/expert.h"
 #include "envsim/lunar_lander.h"
 #include "envsim/lunar_lander_expert.h"
+#include "envsim/quadrotor.h"
+#include "envsim/quadrotor_expert.h"
 
 namespace col::envsim {
 namespace {
@@ -36,6 +38,10 @@ const std::vector<EnvEntry>& Registry() {
        {},
        [] { return std::make_unique<LunarLander>(LunarLanderConfig{.sparse = true}); },
        {{"heuristic", MakeLunarLanderExpert}}},
+      {kQuadrotorLandingName,
+       {},
+       [] { return MakeQuadrotorLanding(); },
+       {{"heuristic", [] { return MakeQuadrotorExpert(); }}}},
   };
   return kRegistry;
 }

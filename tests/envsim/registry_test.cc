@@ -24,6 +24,26 @@ TEST(Registry, MakesLanderByNameAndGymAlias) {
   EXPECT_EQ((*sparse)->spec().name, "lunar-lander-continuous-sparse");
 }
 
+TEST(Registry, MakesQuadrotorAndItsPilot) {
+  auto env = MakeEnvironment("quadrotor-landing");
+  ASSERT_TRUE(env.ok()) << env.status().ToString();
+  EXPECT_EQ((*env)->spec().name, "quadrotor-landing");
+  auto expert = MakeExpert("quadrotor-landing", "heuristic", {.noise = 0.05f});
+  ASSERT_TRUE(expert.ok()) << expert.status().ToString();
+  std::vector<float> obs((*env)->spec().obs_dim), act((*env)->spec().action_dim);
+  (*env)->Reset(1, obs);
+  (*expert)->Reset(1);
+  StepResult r;
+  int steps = 0;
+  do {
+    (*expert)->Act(obs, act);
+    r = (*env)->Step(act, obs);
+    ++steps;
+  } while (!r.terminated && !r.truncated);
+  EXPECT_LE(steps, (*env)->spec().max_episode_steps);
+  EXPECT_NE(r.end, END_UNSPECIFIED);
+}
+
 TEST(Registry, UnknownNameListsKnownOnes) {
   auto env = MakeEnvironment("cartpole");
   ASSERT_FALSE(env.ok());
