@@ -4,6 +4,8 @@
 
 #include <vector>
 
+#include "envsim/environment_batch.h"
+#include "envsim/gym_rng.h"
 #include "envsim/lunar_lander.h"
 #include "envsim/lunar_lander_expert.h"
 
@@ -50,6 +52,28 @@ void BM_LunarLanderReset(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_LunarLanderReset);
+
+// K landers in an EnvironmentBatch with uniform random actions (drawn before
+// timing); items are env steps, so the figure compares with the single env.
+void BM_LunarLanderBatchRandom(benchmark::State& state) {
+  const int k = static_cast<int>(state.range(0));
+  auto batch = EnvironmentBatch::Make(kLunarLanderName, {.num_envs = k, .first_seed = 0});
+  if (!batch.ok()) {
+    state.SkipWithError(batch.status().ToString().c_str());
+    return;
+  }
+  constexpr int kRows = 1024;
+  NumpyRandomState rng = NumpyRandomState::FromLegacySeed(0);
+  std::vector<float> actions(static_cast<size_t>(kRows) * k * 2);
+  for (float& a : actions) a = static_cast<float>(rng.Uniform(-1.0, 1.0));
+  const size_t row = static_cast<size_t>(k) * 2;
+  int64_t t = 0;
+  for (auto _ : state) {
+    (*batch)->Step(std::span<const float>(actions).subspan((t++ % kRows) * row, row));
+  }
+  state.SetItemsProcessed(state.iterations() * k);
+}
+BENCHMARK(BM_LunarLanderBatchRandom)->Arg(1)->Arg(8)->Arg(32);
 
 }  // namespace
 }  // namespace col::envsim
