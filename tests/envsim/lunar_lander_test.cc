@@ -93,18 +93,19 @@ TEST(LunarLander, ResetInfoMatchesReferenceExactly) {
   }
 }
 
+constexpr const char* kObsColumns[8] = {"obs0_x",     "obs1_y",      "obs2_vx",   "obs3_vy",
+                                        "obs4_angle", "obs5_angvel", "obs6_leg0", "obs7_leg1"};
+
 TEST(LunarLander, FirstTwentyHeuristicStepsMatchTrajectory) {
   const auto csv = testing::ReadReferenceCsv("traj_seed0.csv");
   ASSERT_GT(csv.rows.size(), 21u);
-  static const char* kObs[8] = {"obs0_x",     "obs1_y",      "obs2_vx",   "obs3_vy",
-                                "obs4_angle", "obs5_angvel", "obs6_leg0", "obs7_leg1"};
   LunarLander env;
   std::vector<float> obs(8);
   float action[2];
   env.Reset(0, obs);
   for (int step = 0; step <= 20; ++step) {
     SCOPED_TRACE("step " + std::to_string(step));
-    for (int i = 0; i < 8; ++i) EXPECT_NEAR(obs[i], csv.Num(step, kObs[i]), 1e-4) << kObs[i];
+    for (int i = 0; i < 8; ++i) EXPECT_NEAR(obs[i], csv.Num(step, kObsColumns[i]), 1e-4) << kObsColumns[i];
     if (step == 20) break;
     LunarLanderHeuristic(obs, action);
     const StepResult r = env.Step(action, obs);
@@ -124,10 +125,7 @@ TEST(LunarLander, FirstTwentyConstantActionStepsMatchTrajectory) {
   env.Reset(0, obs);
   for (int step = 0; step <= 20; ++step) {
     SCOPED_TRACE("step " + std::to_string(step));
-    EXPECT_NEAR(obs[0], csv.Num(step, "obs0_x"), 1e-4);
-    EXPECT_NEAR(obs[1], csv.Num(step, "obs1_y"), 1e-4);
-    EXPECT_NEAR(obs[3], csv.Num(step, "obs3_vy"), 1e-4);
-    EXPECT_NEAR(obs[4], csv.Num(step, "obs4_angle"), 1e-4);
+    for (int i = 0; i < 8; ++i) EXPECT_NEAR(obs[i], csv.Num(step, kObsColumns[i]), 1e-4) << i;
     if (step < 20) env.Step(action, obs);
   }
 }
