@@ -36,11 +36,13 @@ struct LunarLanderResetInfo {
 
 // Raw Box2D state after the latest step (traj_seed0_raw_box2d.csv's columns).
 struct LunarLanderState {
-  double lander_x = 0, lander_y = 0, lander_angle = 0;
-  double lander_vx = 0, lander_vy = 0, lander_w = 0;
-  double leg_x[2] = {0, 0}, leg_y[2] = {0, 0}, leg_angle[2] = {0, 0};
-  bool awake = true, game_over = false, leg_contact[2] = {false, false};
-  double shaping = 0;
+  double lander_x = 0, lander_y = 0, lander_angle = 0;  // body origin (m) and angle (rad)
+  double lander_vx = 0, lander_vy = 0, lander_w = 0;     // centre-of-mass velocity, rad/s
+  double leg_x[2] = {0, 0}, leg_y[2] = {0, 0}, leg_angle[2] = {0, 0};  // legs[0] is the +x leg
+  bool awake = true;                        // the lander body is awake (asleep = landed)
+  bool game_over = false;                   // the lander body touched the ground
+  bool leg_contact[2] = {false, false};     // gym's ground_contact flags
+  double shaping = 0;                       // shaping of the latest step (prev_shaping)
   int steps = 0;  // env steps since reset (the reset step is not counted)
 };
 

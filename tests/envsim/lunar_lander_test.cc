@@ -130,6 +130,58 @@ TEST(LunarLander, FirstTwentyConstantActionStepsMatchTrajectory) {
   }
 }
 
+TEST(LunarLander, RawBox2dStateFollowsReferenceBeforeTouchdown) {
+  // Lander and leg poses against gym's raw Box2D state: this checks the leg
+  // layout (which side legs[0] is on, reference angles, anchors), not only the
+  // observation. Legs are looser: 2.4.1 solves their joints differently.
+  const auto csv = testing::ReadReferenceCsv("traj_seed0_raw_box2d.csv");
+  ASSERT_GT(csv.rows.size(), 101u);
+  LunarLander env;
+  std::vector<float> obs(8);
+  float action[2];
+  env.Reset(0, obs);
+  for (int step = 0; step <= 100; ++step) {
+    SCOPED_TRACE("step " + std::to_string(step));
+    const LunarLanderState st = env.state();
+    const double tol = step <= 20 ? 1e-4 : 1e-3;
+    EXPECT_NEAR(st.lander_x, csv.Num(step, "lander_x"), tol);
+    EXPECT_NEAR(st.lander_y, csv.Num(step, "lander_y"), tol);
+    EXPECT_NEAR(st.lander_angle, csv.Num(step, "lander_angle"), tol);
+    for (int leg = 0; leg < 2; ++leg) {
+      const std::string p = "leg" + std::to_string(leg) + "_";
+      EXPECT_NEAR(st.leg_x[leg], csv.Num(step, p + "x"), 10 * tol);
+      EXPECT_NEAR(st.leg_y[leg], csv.Num(step, p + "y"), 10 * tol);
+      EXPECT_NEAR(st.leg_angle[leg], csv.Num(step, p + "angle"), 10 * tol);
+      EXPECT_EQ(st.leg_contact[leg], csv.Num(step, p + "contact") != 0);
+    }
+    EXPECT_TRUE(st.awake);
+    EXPECT_NEAR(st.shaping, csv.Num(step, "shaping"), 100 * tol);
+    LunarLanderHeuristic(obs, action);
+    env.Step(action, obs);
+  }
+}
+
+TEST(LunarLander, NonFiniteAndOutOfRangeActionsAreClipped) {
+  // NaN fails both engine thresholds (engines off), as in numpy; 5 clips to 1.
+  LunarLander a, b;
+  std::vector<float> oa(8), ob(8);
+  a.Reset(2, oa);
+  b.Reset(2, ob);
+  const float nan_action[2] = {std::nanf(""), std::nanf("")}, zero[2] = {0.0f, 0.0f};
+  const float big[2] = {5.0f, -7.0f}, unit[2] = {1.0f, -1.0f};
+  for (int t = 0; t < 10; ++t) {
+    const StepResult ra = a.Step(nan_action, oa), rb = b.Step(zero, ob);
+    EXPECT_EQ(oa, ob);
+    EXPECT_EQ(ra.reward, rb.reward);
+  }
+  for (int t = 0; t < 10; ++t) {
+    const StepResult ra = a.Step(big, oa), rb = b.Step(unit, ob);
+    EXPECT_EQ(oa, ob);
+    EXPECT_EQ(ra.reward, rb.reward);
+    for (float v : oa) EXPECT_TRUE(std::isfinite(v));
+  }
+}
+
 struct Stats {
   double mean = 0, std = 0;
   int landed = 0;
