@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <optional>
 
 #include "envsim/gym_rng.h"
 
@@ -54,7 +55,9 @@ EnvironmentSpec LanderSpec(const LunarLanderConfig& c) {
 // The Box2D world of one episode and the contact flags gym's ContactDetector keeps.
 struct LunarLander::Physics : public b2ContactListener {
   NumpyRandomState rng = NumpyRandomState::FromLegacySeed(0);
-  std::unique_ptr<b2World> world;
+  // Constructed anew in place on every Reset (emplace), so the ~100 KB world is
+  // not returned to and re-fetched from the heap each episode.
+  std::optional<b2World> world;
   b2Body* lander = nullptr;
   b2Body* legs[2] = {nullptr, nullptr};
   bool game_over = false;
@@ -92,7 +95,7 @@ void LunarLander::Reset(uint64_t seed, std::span<float> obs) {
   // on earlier ones (broad-phase proxy ids, contact order; SPEC.md §11). The
   // reference data was made with a fresh env per seed, which this reproduces.
   if (p.world) p.world->SetContactListener(nullptr);
-  p.world = std::make_unique<b2World>(b2Vec2(0.0f, -10.0f));
+  p.world.emplace(b2Vec2(0.0f, -10.0f));
   p.world->SetContactListener(&p);
   p.game_over = false;
   p.leg_contact[0] = p.leg_contact[1] = false;
