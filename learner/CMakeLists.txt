@@ -37,3 +37,23 @@ col_warnings(col_learner)
 add_executable(col-train tools/col_train_main.cc)
 target_link_libraries(col-train PRIVATE col_learner CLI11::CLI11)
 col_warnings(col-train)
+
+# col_train_lib: the single-process trainer (col-train) and what col-learner and
+# col-launch share with it: the TrainConfig flags, metrics files, progress line.
+add_library(col_train_lib STATIC
+  train/metrics.cc
+  train/progress.cc
+  train/trainer.cc
+  train/train_command.cc)
+target_link_libraries(col_train_lib PUBLIC col_learner col_actors col_replay col_envsim col_files
+  CLI11::CLI11)
+col_warnings(col_train_lib)
+target_link_libraries(col-train PRIVATE col_train_lib)
+
+# col-learner: the learner process of a distributed run.
+add_library(col_learner_service STATIC service/learner_service.cc)
+target_link_libraries(col_learner_service PUBLIC col_train_lib col_dds)
+col_warnings(col_learner_service)
+add_executable(col-learner tools/col_learner_main.cc)
+target_link_libraries(col-learner PRIVATE col_learner_service CLI11::CLI11)
+col_warnings(col-learner)

@@ -1,10 +1,17 @@
-// col-train: offline learner tools. Each subcommand binds its flags onto an
-// options struct and calls one function; new subcommands (the training loop)
-// add a Register* function and a branch below.
+// col-train: the whole CoL loop in one process (no subcommand:
+// `col-train --config FILE --out DIR [...]`), and offline learner tools as
+// subcommands (`col-train bench-update ...`). Each binds its flags onto an
+// options struct and calls one function.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 
+#include <spdlog/spdlog.h>
+
+#include "idl/base/log.h"
+#include "idl/base/signals.h"
 #include "learner/tools/bench_update.h"
+#include "learner/train/train_command.h"
+#include "learner/train/trainer.h"
 
 namespace {
 
@@ -37,12 +44,37 @@ int BenchUpdateCommand(const col::learner::BenchUpdateOptions& o) {
 
 }  // namespace
 
+int TrainCommand(col::learner::TrainFlags& flags, const col::learner::TrainConfig& config) {
+  if (auto s = col::SetupLogging("col-train", flags.log_level()); !s.ok()) {
+    std::fprintf(stderr, "col-train: %s\n", s.ToString().c_str());
+    return 2;
+  }
+  if (auto s = flags.Resolve(); !s.ok()) {
+    std::fprintf(stderr, "col-train: config refused: %s\n", s.ToString().c_str());
+    return 2;
+  }
+  const std::atomic<bool>& stop = col::InstallStopSignals();
+  const col::Status s = col::learner::RunTraining(config, flags.ToToml(), &stop);
+  if (s.code() == col::StatusCode::kCancelled) {
+    spdlog::warn("{}", s.message());
+    return 130;
+  }
+  if (!s.ok()) {
+    spdlog::error("{}", s.ToString());
+    return 1;
+  }
+  spdlog::info("done: {}/metrics.csv, {}/episodes.csv, {}/checkpoints/", config.out, config.out,
+               config.out);
+  return 0;
+}
+
 int main(int argc, char** argv) {
-  CLI::App app{"col-train: offline tools of the col learner"};
-  app.require_subcommand(1);
+  CLI::App app{"col-train: trains CoL (or a baseline) in one process; subcommands are tools"};
+  col::learner::TrainConfig train;
+  col::learner::TrainFlags flags(&app, &train);
   col::learner::BenchUpdateOptions bench;
   RegisterBenchUpdate(app, &bench);
   CLI11_PARSE(app, argc, argv);
   if (app.got_subcommand("bench-update")) return BenchUpdateCommand(bench);
-  return 1;
+  return TrainCommand(flags, train);
 }
