@@ -126,6 +126,9 @@ int main(int argc, char** argv) {
   auto with_dds = [&](std::vector<std::string> a) {
     a.insert(a.end(), dds_args.begin(), dds_args.end());
     if (!dds.profile_file.empty()) a.insert(a.end(), {"--dds-profile-file", dds.profile_file});
+    return a;
+  };
+  auto with_log = [&](std::vector<std::string> a) {
     a.insert(a.end(), {"--log-level", flags.log_level()});
     return a;
   };
@@ -133,15 +136,16 @@ int main(int argc, char** argv) {
   const double samples_per_insert = L.updates_per_env_step * L.batch_size;
 
   col::launch::Supervisor sup({"COL_DDS_DOMAIN=" + std::to_string(dds.domain_id)});
+  // col-replay takes --log-level before its subcommand.
   std::vector<std::string> replay_args = {
-      "serve", "--env", train.env, "--seed", std::to_string(train.seed),
+      "--log-level", flags.log_level(), "serve", "--env", train.env, "--seed", std::to_string(train.seed),
       "--agent-capacity", std::to_string(train.agent_capacity),
       "--selector", col::learner::ReplaySelectorFor(train),
       "--expert-fraction", Fmt(L.expert_fraction),
       "--per-alpha", Fmt(train.per_alpha), "--per-beta", Fmt(train.per_beta),
       "--per-epsilon", Fmt(train.per_epsilon),
       "--samples-per-insert", Fmt(samples_per_insert),
-      "--min-size-to-sample", std::to_string(train.min_replay_size),
+      "--min-size", std::to_string(train.min_replay_size),
       "--checkpoint", out + "/checkpoints/replay.ckpt",
       "--checkpoint-seconds", Fmt(o.replay_checkpoint_seconds)};
   if (!train.demos.empty()) replay_args.insert(replay_args.end(), {"--demos", train.demos});
@@ -152,18 +156,18 @@ int main(int argc, char** argv) {
   std::vector<std::string> learner_args = {"--config", config_path, "--out", out,
                                            "--publish-every", std::to_string(o.publish_every)};
   if (train.resume) learner_args.push_back("--resume");
-  specs.push_back({"col-learner", o.bin_dir + "/col-learner", with_dds(learner_args),
+  specs.push_back({"col-learner", o.bin_dir + "/col-learner", with_log(with_dds(learner_args)),
                    out + "/logs/col-learner.log", false, 0});
   std::vector<std::string> actor_names;
   for (int i = 0; i < o.actors; ++i) {
     const std::string name = fmt::format("col-actor-{}", i);
     actor_names.push_back(name);
     specs.push_back({name, o.bin_dir + "/col-actor",
-                     with_dds({"--env", train.env, "--actor-id", std::to_string(i), "--seed",
+                     with_log(with_dds({"--env", train.env, "--actor-id", std::to_string(i), "--seed",
                                std::to_string(train.seed * 1000 + static_cast<uint64_t>(i)),
                                "--num-envs", std::to_string(train.num_envs), "--noise",
                                train.noise, "--noise-sigma", Fmt(train.noise_sigma), "--ou-theta",
-                               Fmt(train.ou_theta)}),
+                               Fmt(train.ou_theta)})),
                      out + "/logs/" + name + ".log", true, 10});
   }
   const uint64_t eval_every_updates = static_cast<uint64_t>(
@@ -172,11 +176,11 @@ int main(int argc, char** argv) {
     const std::string name = fmt::format("col-evaluator-{}", j);
     actor_names.push_back(name);
     specs.push_back({name, o.bin_dir + "/col-actor",
-                     with_dds({"--env", train.env, "--eval", "--actor-id",
+                     with_log(with_dds({"--env", train.env, "--eval", "--actor-id",
                                std::to_string(1000 + j), "--eval-episodes",
                                std::to_string(train.eval_episodes), "--eval-seed",
                                std::to_string(train.eval_seed), "--eval-every-updates",
-                               std::to_string(eval_every_updates)}),
+                               std::to_string(eval_every_updates)})),
                      out + "/logs/" + name + ".log", true, 10});
   }
 
