@@ -72,7 +72,7 @@ struct ReaderCore::Impl : public fdds::DataReaderListener {
     rejected[static_cast<size_t>(reason)].fetch_add(1, std::memory_order_relaxed);
     uint64_t suppressed = 0;
     if (log_every.ShouldLog(RejectReasonName(reason), &suppressed)) {
-      spdlog::warn("{}: rejected a {} payload of {} bytes (expected {}, body limit {}); {} more "
+      spdlog::warn("{}: rejected payload ({}) of {} bytes (expected {}, body limit {}); {} more "
                    "since the last report; still delivering good samples",
                    spec.name, RejectReasonName(reason), payload_bytes, spec.message_type,
                    decode.max_body_bytes, suppressed);
