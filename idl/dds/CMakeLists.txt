@@ -14,5 +14,3 @@ target_link_libraries(col_dds PUBLIC col_base col_proto PRIVATE fastrtps fastcdr
 # Last-resort location of deploy/fastdds/local.xml (see ResolveProfileFile).
 target_compile_definitions(col_dds PRIVATE COL_DDS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 col_warnings(col_dds)
-
-add_subdirectory(tools)

@@ -7,6 +7,10 @@
 #include <google/protobuf/util/message_differencer.h>
 
 #include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
 #include <functional>
 #include <map>
 #include <string>
@@ -200,6 +204,53 @@ TEST_F(TransportTest, WriterRefusesMessagesOverTheTopicLimit) {
   EXPECT_EQ(s.code(), StatusCode::kInvalidArgument) << s.ToString();
   EXPECT_NE(s.message().find("col/transitions"), std::string::npos) << s.message();
   EXPECT_EQ(writer->written(), 0u);
+}
+
+// Inodes of the sockets this process holds (from /proc/self/fd).
+std::set<std::string> OwnSocketInodes() {
+  std::set<std::string> out;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc/self/fd")) {
+    std::error_code ec;
+    const std::string target = std::filesystem::read_symlink(entry.path(), ec).string();
+    if (!ec && target.starts_with("socket:[")) out.insert(target.substr(8, target.size() - 9));
+  }
+  return out;
+}
+
+// The local addresses (hex "0100007F:1F90") of this process's UDP sockets, from /proc/net/udp.
+std::vector<std::string> OwnUdpLocalAddresses() {
+  const auto inodes = OwnSocketInodes();
+  std::vector<std::string> out;
+  std::ifstream in("/proc/net/udp");
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::istringstream fields(line);
+    std::vector<std::string> f;
+    for (std::string x; fields >> x;) f.push_back(x);
+    if (f.size() > 9 && inodes.count(f[9]) != 0) out.push_back(f[1]);
+  }
+  return out;
+}
+
+TEST_F(TransportTest, EveryUdpSocketIsBoundToLoopback) {
+  for (const std::string profile : {"local", "local-udp"}) {
+    SCOPED_TRACE(profile);
+    config_.profile = profile;
+    auto participant = Participant::Create(config_);
+    ASSERT_TRUE(participant.ok()) << participant.status().ToString();
+    auto writer = Writer<WeightSnapshot>::Create(**participant, kWeights);
+    ASSERT_TRUE(writer.ok()) << writer.status().ToString();
+    auto reader = Reader<WeightSnapshot>::Create(**participant, kWeights);
+    ASSERT_TRUE(reader.ok()) << reader.status().ToString();
+    const auto addresses = OwnUdpLocalAddresses();
+    EXPECT_FALSE(addresses.empty()) << "found no UDP sockets of this process";
+    for (const std::string& a : addresses) {
+      // 127.0.0.1 in /proc/net/udp's little-endian hex; 0.0.0.0 would mean every
+      // interface (and a multicast listener), which the profiles must not open.
+      EXPECT_TRUE(a.starts_with("0100007F:")) << "UDP socket bound to " << a;
+    }
+  }
 }
 
 TEST(ParticipantConfigTest, BadDomainAndMissingFilesAreClearErrors) {
