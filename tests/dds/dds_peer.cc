@@ -16,6 +16,7 @@
 #include <string>
 
 #include "idl/base/log.h"
+#include "idl/dds/flags.h"
 #include "idl/dds/participant.h"
 #include "idl/dds/topics.h"
 #include "idl/dds/writer.h"
@@ -115,8 +116,7 @@ int Main(int argc, char** argv) {
   CLI::App app("DDS test peer");
   app.add_option("mode", c.mode, "chunks | bad | weights")->required()
       ->check(CLI::IsMember({"chunks", "bad", "weights"}));
-  app.add_option("--domain", c.participant.domain_id, "DDS domain id");
-  app.add_option("--profile", c.participant.profile, "participant profile");
+  AddParticipantFlags(app, &c.participant);
   app.add_option("--actor-id", c.actor_id, "actor id stamped on chunks");
   app.add_option("--count", c.count, "chunks to write");
   app.add_option("--weights-bytes", c.weights_bytes, "weight snapshot size");

@@ -48,9 +48,9 @@ class TransportTest : public ::testing::Test {
 
   PeerProcess* StartPeer(std::vector<std::string> args) {
     args.insert(args.begin(), COL_DDS_PEER_PATH);
-    args.push_back("--domain");
+    args.push_back("--dds-domain");
     args.push_back(std::to_string(config_.domain_id));
-    args.push_back("--profile");
+    args.push_back("--dds-profile");
     args.push_back(config_.profile);
     auto peer = PeerProcess::Start(args);
     EXPECT_NE(peer, nullptr) << "could not start " << COL_DDS_PEER_PATH;
