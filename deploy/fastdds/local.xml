@@ -107,10 +107,15 @@
       </rtps>
     </participant>
 
-    <!-- Reliable-writer timing: a 10 ms heartbeat repairs losses quickly
-         (the 3 s default stalls, pitfall 5); answering NACKs at once is the
-         biggest lever on SHM throughput (pitfall 6). -->
+    <!-- Reliable-writer timing: a 5 ms heartbeat repairs losses quickly (the
+         3 s default stalls, pitfall 5) and paces acknowledgments; answering
+         NACKs at once is the biggest lever on SHM throughput (pitfall 6). No
+         heartbeat piggybacked on data: in 2.9.1 each one makes the reader walk
+         its writer proxy (measured: 2x the CPU per 5 KB chunk). -->
     <data_writer profile_name="col-writer" is_default_profile="true">
+      <qos>
+        <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
+      </qos>
       <times>
         <initialHeartbeatDelay>
           <sec>0</sec>
@@ -118,7 +123,7 @@
         </initialHeartbeatDelay>
         <heartbeatPeriod>
           <sec>0</sec>
-          <nanosec>10000000</nanosec>
+          <nanosec>5000000</nanosec>
         </heartbeatPeriod>
         <nackResponseDelay>
           <sec>0</sec>

@@ -77,7 +77,7 @@ inline constexpr Topic<TransitionChunk> kTransitions{{
             .durability = Durability::kVolatile,
             .history = HistoryKind::kKeepAll,
             .depth = 1,
-            .max_samples = 1024,
+            .max_samples = 256,
             .max_payload_bytes = 4u << 20,
             .initial_payload_bytes = 6 * 1024,
             .max_blocking_ms = 1000},

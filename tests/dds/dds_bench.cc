@@ -21,6 +21,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <sys/resource.h>
 #include <unistd.h>
 #include <vector>
 
@@ -70,6 +71,14 @@ double NowUs() {
 
 Status Fail(const std::string& what) { return Internal(what); }
 
+// CPU seconds (user + system, all threads) this process has used.
+double CpuSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec) * 1e-6;
+}
+
 // ---- peer --------------------------------------------------------------------
 
 Status RunPeer(const BenchConfig& c) {
@@ -90,19 +99,24 @@ Status RunPeer(const BenchConfig& c) {
   uint64_t bytes = 0;
   Clock::time_point first;
   Clock::time_point last;
+  double cpu_first = 0;
   const auto deadline = Clock::now() + std::chrono::seconds(120);
   while (got < c.chunks && Clock::now() < deadline) {
     COL_ASSIGN_OR_RETURN(auto batch, chunks.WaitTake(milliseconds(100), 1024));
     if (batch.empty()) continue;
     const auto now = Clock::now();
-    if (got == 0) first = now;
+    if (got == 0) {
+      first = now;
+      cpu_first = CpuSeconds();
+    }
     last = now;
     for (const auto& m : batch) bytes += EncodedSize(m);
     got += batch.size();
   }
   const double secs = std::chrono::duration<double>(last - first).count();
-  std::printf("chunks %llu bytes %llu seconds %.6f\n", static_cast<unsigned long long>(got),
-              static_cast<unsigned long long>(bytes), secs);
+  const double cpu = CpuSeconds() - cpu_first;
+  std::printf("chunks %llu bytes %llu seconds %.6f cpu %.6f\n", static_cast<unsigned long long>(got),
+              static_cast<unsigned long long>(bytes), secs, cpu);
   std::fflush(stdout);
 
   // 2. Weight snapshot latency.
@@ -145,6 +159,8 @@ Status RunPeer(const BenchConfig& c) {
 struct RunResult {
   double chunks_per_s = 0;
   double chunk_mb_per_s = 0;
+  double writer_cpu_us_per_chunk = 0;  // CPU of the writing process per chunk
+  double reader_cpu_us_per_chunk = 0;  // CPU of the reading process per chunk
   uint64_t chunk_timeout_retries = 0;
   double snapshot_p50_us = 0;
   double snapshot_p99_us = 0;
@@ -190,11 +206,14 @@ Result<RunResult> RunOnce(const BenchConfig& c, const std::string& profile, cons
   // 1. Throughput: prebuilt chunks, so the loop measures the transport.
   std::vector<TransitionChunk> prebuilt;
   for (uint64_t i = 0; i < 64; ++i) prebuilt.push_back(MakeChunk(1, i));
+  const double cpu_start = CpuSeconds();
   for (uint64_t i = 0; i < c.chunks; ++i) {
     TransitionChunk& m = prebuilt[i % prebuilt.size()];
     m.set_sequence(i);
     COL_RETURN_IF_ERROR(chunks.Write(m));
   }
+  COL_RETURN_IF_ERROR(chunks.WaitForAcknowledgments(milliseconds(60000)));
+  r.writer_cpu_us_per_chunk = (CpuSeconds() - cpu_start) * 1e6 / static_cast<double>(c.chunks);
   line = peer->ReadLine(milliseconds(150000));
   if (!line) return Fail("peer did not report the throughput phase");
   auto t = ParseLine(*line);
@@ -202,6 +221,7 @@ Result<RunResult> RunOnce(const BenchConfig& c, const std::string& profile, cons
   r.chunks_per_s = (t["chunks"] - 1) / t["seconds"];
   r.chunk_mb_per_s = t["bytes"] / t["seconds"] / 1e6;
   r.chunk_timeout_retries = chunks.timeout_retries();
+  r.reader_cpu_us_per_chunk = t["cpu"] * 1e6 / t["chunks"];
 
   // 2. Snapshot latency.
   WeightSnapshot w = MakeWeights(c.snapshot_bytes, 1);
@@ -273,7 +293,7 @@ int Main(int argc, char** argv) {
               chunk_bytes, EncodedSize(MakeWeights(c.snapshot_bytes, 1)));
   int failures = 0;
   for (const std::string& profile : c.profiles) {
-    std::vector<double> tput, mbs, p50, p99, rtt50, rtt99;
+    std::vector<double> tput, mbs, wcpu, rcpu, p50, p99, rtt50, rtt99;
     for (int run = 0; run < c.runs; ++run) {
       auto r = RunOnce(c, profile, self);
       CleanSharedMemory();
@@ -282,23 +302,28 @@ int Main(int argc, char** argv) {
         ++failures;
         continue;
       }
-      std::printf("%-9s run %d: %8.0f chunks/s %7.1f MB/s (retries %llu) | snapshot p50 %7.1f us "
-                  "p99 %8.1f us (%zu/%llu) | rtt p50 %6.1f us p99 %7.1f us\n",
+      std::printf("%-9s run %d: %8.0f chunks/s %7.1f MB/s (cpu/chunk writer %.1f us reader %.1f us, "
+                  "retries %llu) | snapshot p50 %7.1f us p99 %8.1f us (%zu/%llu) | rtt p50 %6.1f us "
+                  "p99 %7.1f us\n",
                   profile.c_str(), run, r->chunks_per_s, r->chunk_mb_per_s,
+                  r->writer_cpu_us_per_chunk, r->reader_cpu_us_per_chunk,
                   static_cast<unsigned long long>(r->chunk_timeout_retries), r->snapshot_p50_us,
                   r->snapshot_p99_us, r->snapshots_received,
                   static_cast<unsigned long long>(c.snapshots), r->rtt_p50_us, r->rtt_p99_us);
       std::fflush(stdout);
       tput.push_back(r->chunks_per_s);
       mbs.push_back(r->chunk_mb_per_s);
+      wcpu.push_back(r->writer_cpu_us_per_chunk);
+      rcpu.push_back(r->reader_cpu_us_per_chunk);
       p50.push_back(r->snapshot_p50_us);
       p99.push_back(r->snapshot_p99_us);
       rtt50.push_back(r->rtt_p50_us);
       rtt99.push_back(r->rtt_p99_us);
     }
-    std::printf("%-9s MEDIAN of %zu: %8.0f chunks/s %7.1f MB/s | snapshot p50 %7.1f us p99 %8.1f "
-                "us | rtt p50 %6.1f us p99 %7.1f us\n",
-                profile.c_str(), tput.size(), Median(tput), Median(mbs), Median(p50), Median(p99),
+    std::printf("%-9s MEDIAN of %zu: %8.0f chunks/s %7.1f MB/s (cpu/chunk writer %.1f us reader "
+                "%.1f us) | snapshot p50 %7.1f us p99 %8.1f us | rtt p50 %6.1f us p99 %7.1f us\n",
+                profile.c_str(), tput.size(), Median(tput), Median(mbs), Median(wcpu), Median(rcpu),
+                Median(p50), Median(p99),
                 Median(rtt50), Median(rtt99));
   }
   return failures == 0 ? 0 : 1;
