@@ -116,7 +116,7 @@ int Main(int argc, char** argv) {
   CLI::App app("DDS test peer");
   app.add_option("mode", c.mode, "chunks | bad | weights")->required()
       ->check(CLI::IsMember({"chunks", "bad", "weights"}));
-  AddParticipantFlags(app, &c.participant);
+  AddDdsFlags(app, &c.participant);
   app.add_option("--actor-id", c.actor_id, "actor id stamped on chunks");
   app.add_option("--count", c.count, "chunks to write");
   app.add_option("--weights-bytes", c.weights_bytes, "weight snapshot size");

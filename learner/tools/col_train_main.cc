@@ -1,0 +1,80 @@
+// col-train: the whole CoL loop in one process (no subcommand:
+// `col-train --config FILE --out DIR [...]`), and offline learner tools as
+// subcommands (`col-train bench-update ...`). Each binds its flags onto an
+// options struct and calls one function.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+
+#include <spdlog/spdlog.h>
+
+#include "idl/base/log.h"
+#include "idl/base/signals.h"
+#include "learner/tools/bench_update.h"
+#include "learner/train/train_command.h"
+#include "learner/train/trainer.h"
+
+namespace {
+
+void RegisterBenchUpdate(CLI::App& app, col::learner::BenchUpdateOptions* o) {
+  CLI::App* sub = app.add_subcommand(
+      "bench-update", "Time one CoL update (critic + actor + Polyak) on a synthetic batch");
+  sub->add_option("--batch", o->batch, "Transitions per update")->capture_default_str();
+  sub->add_option("--hidden", o->hidden, "Hidden layer width")->capture_default_str();
+  sub->add_option("--layers", o->layers, "Hidden layers per network")->capture_default_str();
+  sub->add_option("--obs", o->obs_dim, "Observation dim")->capture_default_str();
+  sub->add_option("--act", o->action_dim, "Action dim")->capture_default_str();
+  sub->add_option("--threads", o->threads, "Eigen threads")->capture_default_str();
+  sub->add_option("--updates", o->updates, "Timed updates")->capture_default_str();
+  sub->add_option("--warmup", o->warmup, "Untimed updates first")->capture_default_str();
+}
+
+int BenchUpdateCommand(const col::learner::BenchUpdateOptions& o) {
+  const auto r = col::learner::RunBenchUpdate(o);
+  if (!r.ok()) {
+    std::fprintf(stderr, "col-train bench-update: %s\n", r.status().ToString().c_str());
+    return 1;
+  }
+  std::printf(
+      "col_update batch=%d hidden=%d layers=%d threads=%d updates=%d seconds=%.3f "
+      "cpu_updates_per_s=%.1f\n",
+      o.batch, o.hidden, o.layers, o.threads, o.updates, r->seconds, r->cpu_updates_per_s);
+  std::printf("updates_per_s=%.1f\n", r->updates_per_s);
+  return 0;
+}
+
+}  // namespace
+
+int TrainCommand(col::learner::TrainFlags& flags, const col::learner::TrainConfig& config) {
+  if (auto s = col::SetupLogging("col-train", flags.log_level()); !s.ok()) {
+    std::fprintf(stderr, "col-train: %s\n", s.ToString().c_str());
+    return 2;
+  }
+  if (auto s = flags.Resolve(); !s.ok()) {
+    std::fprintf(stderr, "col-train: config refused: %s\n", s.ToString().c_str());
+    return 2;
+  }
+  const std::atomic<bool>& stop = col::InstallStopSignals();
+  const col::Status s = col::learner::RunTraining(config, flags.ToToml(), &stop);
+  if (s.code() == col::StatusCode::kCancelled) {
+    spdlog::warn("{}", s.message());
+    return 130;
+  }
+  if (!s.ok()) {
+    spdlog::error("{}", s.ToString());
+    return 1;
+  }
+  spdlog::info("done: {}/metrics.csv, {}/episodes.csv, {}/checkpoints/", config.out, config.out,
+               config.out);
+  return 0;
+}
+
+int main(int argc, char** argv) {
+  CLI::App app{"col-train: trains CoL (or a baseline) in one process; subcommands are tools"};
+  col::learner::TrainConfig train;
+  col::learner::TrainFlags flags(&app, &train);
+  col::learner::BenchUpdateOptions bench;
+  RegisterBenchUpdate(app, &bench);
+  CLI11_PARSE(app, argc, argv);
+  if (app.got_subcommand("bench-update")) return BenchUpdateCommand(bench);
+  return TrainCommand(flags, train);
+}

@@ -1,0 +1,2 @@
+col_test(actors_noise_test SOURCES noise_test.cc LIBS col_actors_noise)
+col_test(actors_test SOURCES adder_test.cc LIBS col_actors)
