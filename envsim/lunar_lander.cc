@@ -37,7 +37,8 @@ constexpr uint32_t kLegMassBits = 0x3d91a2b5, kLegInertiaBits = 0x3aeabe36;
 
 constexpr uint16_t kGroundCategory = 0x0001, kLanderCategory = 0x0010, kLegCategory = 0x0020;
 
-b2Vec2 V(double x, double y) { return b2Vec2(static_cast<float>(x), static_cast<float>(y)); }
+// pybox2d converts Python floats to float32 when they enter Box2D; so does this.
+b2Vec2 F32(double x, double y) { return b2Vec2(static_cast<float>(x), static_cast<float>(y)); }
 
 EnvironmentSpec LanderSpec(const LunarLanderConfig& c) {
   EnvironmentSpec s;
@@ -120,14 +121,14 @@ void LunarLander::Reset(uint64_t seed, std::span<float> obs) {
   b2Body* moon = p.world->CreateBody(&moon_def);
   {
     b2EdgeShape base;
-    base.SetTwoSided(V(0, 0), V(kW, 0));
+    base.SetTwoSided(F32(0, 0), F32(kW, 0));
     b2FixtureDef fd;
     fd.shape = &base;
     moon->CreateFixture(&fd);  // gym's default fixture: friction 0.2, density 0
   }
   for (int i = 0; i < kChunks - 1; ++i) {
     b2EdgeShape edge;
-    edge.SetTwoSided(V(chunk_x[i], smooth_y[i]), V(chunk_x[i + 1], smooth_y[i + 1]));
+    edge.SetTwoSided(F32(chunk_x[i], smooth_y[i]), F32(chunk_x[i + 1], smooth_y[i + 1]));
     b2FixtureDef fd;
     fd.shape = &edge;
     fd.density = 0.0f;
@@ -139,12 +140,12 @@ void LunarLander::Reset(uint64_t seed, std::span<float> obs) {
   const double initial_y = kH;
   b2BodyDef lander_def;
   lander_def.type = b2_dynamicBody;
-  lander_def.position = V(kW / 2, initial_y);
+  lander_def.position = F32(kW / 2, initial_y);
   lander_def.angle = 0.0f;
   p.lander = p.world->CreateBody(&lander_def);
   {
     b2Vec2 pts[6];
-    for (int i = 0; i < 6; ++i) pts[i] = V(kLanderPoly[i][0] / kScale, kLanderPoly[i][1] / kScale);
+    for (int i = 0; i < 6; ++i) pts[i] = F32(kLanderPoly[i][0] / kScale, kLanderPoly[i][1] / kScale);
     b2PolygonShape poly;
     poly.Set(pts, 6);
     b2FixtureDef fd;
@@ -163,14 +164,14 @@ void LunarLander::Reset(uint64_t seed, std::span<float> obs) {
   }
   reset_info_.force_x = p.rng.Uniform(-kInitialRandom, kInitialRandom);
   reset_info_.force_y = p.rng.Uniform(-kInitialRandom, kInitialRandom);
-  p.lander->ApplyForceToCenter(V(reset_info_.force_x, reset_info_.force_y), true);
+  p.lander->ApplyForceToCenter(F32(reset_info_.force_x, reset_info_.force_y), true);
 
   // Legs (SPEC.md §3.6): legs[0] has i = -1 and sits on the +x side.
   for (int k = 0; k < 2; ++k) {
     const int i = k == 0 ? -1 : +1;
     b2BodyDef leg_def;
     leg_def.type = b2_dynamicBody;
-    leg_def.position = V(kW / 2 - i * kLegAway / kScale, initial_y);
+    leg_def.position = F32(kW / 2 - i * kLegAway / kScale, initial_y);
     leg_def.angle = static_cast<float>(i * 0.05);
     b2Body* leg = p.world->CreateBody(&leg_def);
     b2PolygonShape box;
@@ -192,7 +193,7 @@ void LunarLander::Reset(uint64_t seed, std::span<float> obs) {
     rjd.bodyA = p.lander;
     rjd.bodyB = leg;
     rjd.localAnchorA = b2Vec2(0.0f, 0.0f);
-    rjd.localAnchorB = V(i * kLegAway / kScale, kLegDown / kScale);
+    rjd.localAnchorB = F32(i * kLegAway / kScale, kLegDown / kScale);
     // pybox2d sets referenceAngle = bodyB.angle - bodyA.angle; the C++ default is 0.
     rjd.referenceAngle = leg->GetAngle() - p.lander->GetAngle();
     rjd.enableMotor = true;
@@ -242,7 +243,7 @@ double LunarLander::PhysicsStep(float a0, float a1, std::span<float> obs, bool* 
     const b2Vec2 pos = lander->GetPosition();
     const double px = pos.x + ox, py = pos.y + oy;
     lander->ApplyLinearImpulse(
-        V(-ox * kMainEnginePower * m_power, -oy * kMainEnginePower * m_power), V(px, py), true);
+        F32(-ox * kMainEnginePower * m_power, -oy * kMainEnginePower * m_power), F32(px, py), true);
   }
   double s_power = 0.0;
   if (std::fabs(a1) > 0.5f) {
@@ -256,7 +257,7 @@ double LunarLander::PhysicsStep(float a0, float a1, std::span<float> obs, bool* 
     const double px = pos.x + ox - tip[0] * 17 / kScale;
     const double py = pos.y + oy + tip[1] * kSideEngineHeight / kScale;
     lander->ApplyLinearImpulse(
-        V(-ox * kSideEnginePower * s_power, -oy * kSideEnginePower * s_power), V(px, py), true);
+        F32(-ox * kSideEnginePower * s_power, -oy * kSideEnginePower * s_power), F32(px, py), true);
   }
   // Particles are cosmetic (bit-identical trajectories without them, SPEC.md §4.3);
   // their dispersion draws were consumed above.
