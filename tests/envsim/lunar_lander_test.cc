@@ -84,12 +84,12 @@ TEST(LunarLander, ResetInfoMatchesReferenceExactly) {
     // The reset observation comes out of one Box2D step; 2.4.1 solves the leg
     // joints differently (the legs start outside their limits), so it agrees
     // closely but not bit for bit. The angular velocity (obs 5) differs most,
-    // by ~0.1 % of its value.
+    // by up to 0.3 % of its value.
     for (int i = 0; i < 8; ++i) {
       const double tol = i == 5 ? 1e-3 : 1e-4;
       EXPECT_NEAR(obs[i], csv.Num(r, "obs0_" + std::to_string(i)), tol) << "obs " << i;
     }
-    EXPECT_NEAR(info.shaping, csv.Num(r, "shaping0"), 0.05);
+    EXPECT_NEAR(info.shaping, csv.Num(r, "shaping0"), 0.01);
   }
 }
 
