@@ -17,11 +17,11 @@ void DrawUniform(BufferKind buffer, int64_t size, int count, Rng& rng,
 }  // namespace
 
 FixedRatioSelector::FixedRatioSelector(const FixedRatioConfig& config) : config_(config) {
-  COL_CHECK(config.expert_ratio >= 0.0 && config.expert_ratio <= 1.0);
+  COL_CHECK(config.expert_fraction >= 0.0 && config.expert_fraction <= 1.0);
 }
 
 int FixedRatioSelector::ExpertCount(int n) const {
-  return static_cast<int>(std::lround(config_.expert_ratio * n));
+  return static_cast<int>(std::lround(config_.expert_fraction * n));
 }
 
 Status FixedRatioSelector::CheckReady(int batch_size, bool expert_only,

@@ -1,5 +1,5 @@
 // FixedRatioSelector: CoL's sampler. Every batch holds exactly
-// round(expert_ratio x N) expert items and the rest agent items, each drawn
+// round(expert_fraction x N) expert items and the rest agent items, each drawn
 // uniformly with replacement within its buffer; expert_only batches are all
 // expert (pre-training). Not thread-safe: one owner (see interface.h).
 #pragma once
@@ -11,7 +11,7 @@ namespace col::replay {
 struct FixedRatioConfig {
   // Fraction of every training batch drawn from the expert buffer (paper: 0.25,
   // i.e. 128 of 512). 0 gives agent-only batches, 1 expert-only ones.
-  double expert_ratio = 0.25;
+  double expert_fraction = 0.25;
 };
 
 class FixedRatioSelector final : public Selector {

@@ -17,9 +17,9 @@ const char* SelectorNames() { return "fixed_ratio, uniform, prioritized, queue";
 
 Status ValidateSelectorConfig(const SelectorConfig& c) {
   if (c.name == "fixed_ratio") {
-    if (!InRange(c.fixed_ratio.expert_ratio, 0.0, 1.0)) {
-      return InvalidArgument("selector fixed_ratio: expert_ratio " +
-                             std::to_string(c.fixed_ratio.expert_ratio) + " is outside [0, 1]");
+    if (!InRange(c.fixed_ratio.expert_fraction, 0.0, 1.0)) {
+      return InvalidArgument("selector fixed_ratio: expert_fraction " +
+                             std::to_string(c.fixed_ratio.expert_fraction) + " is outside [0, 1]");
     }
   } else if (c.name == "prioritized") {
     const PrioritizedConfig& p = c.prioritized;

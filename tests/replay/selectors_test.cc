@@ -24,7 +24,7 @@ TEST(FixedRatioSelectorTest, ExactRatioInEveryBatchIncludingOddSizesAndSmallBuff
   Rng rng(1);
   std::vector<Selection> out;
   for (double ratio : {0.25, 0.1, 0.5, 1.0 / 3, 0.0, 1.0}) {
-    FixedRatioSelector sel({.expert_ratio = ratio});
+    FixedRatioSelector sel({.expert_fraction = ratio});
     for (int n : {1, 2, 3, 7, 64, 127, 511, 512, 513}) {
       for (BufferSizes sizes : {BufferSizes{1, 1}, BufferSizes{3, 2}, BufferSizes{1000, 500000}}) {
         ASSERT_TRUE(sel.CheckReady(n, false, sizes).ok());
@@ -62,7 +62,7 @@ TEST(FixedRatioSelectorTest, ExpertOnlyIsAllExpertAndEmptyBuffersAreReported) {
 }
 
 TEST(FixedRatioSelectorTest, UniformWithinEachBuffer) {
-  FixedRatioSelector sel({.expert_ratio = 0.5});
+  FixedRatioSelector sel({.expert_fraction = 0.5});
   Rng rng(3);
   std::vector<Selection> out;
   std::map<std::pair<int, int64_t>, int> counts;
@@ -254,8 +254,8 @@ TEST(SelectorRegistryTest, NamesAndBadFields) {
   bad.name = "reservoir";
   EXPECT_NE(MakeSelector(bad).status().message().find("known: fixed_ratio"), std::string::npos);
   bad.name = "fixed_ratio";
-  bad.fixed_ratio.expert_ratio = 1.5;
-  EXPECT_NE(MakeSelector(bad).status().message().find("expert_ratio"), std::string::npos);
+  bad.fixed_ratio.expert_fraction = 1.5;
+  EXPECT_NE(MakeSelector(bad).status().message().find("expert_fraction"), std::string::npos);
   bad.name = "prioritized";
   bad.prioritized.epsilon = 0;
   EXPECT_NE(MakeSelector(bad).status().message().find("epsilon"), std::string::npos);
