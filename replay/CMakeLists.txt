@@ -3,7 +3,7 @@
 file(GLOB COL_REPLAY_SRCS CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/*.cc ${CMAKE_CURRENT_SOURCE_DIR}/selectors/*.cc)
 add_library(col_replay STATIC ${COL_REPLAY_SRCS})
-target_link_libraries(col_replay PUBLIC col_base col_proto)
+target_link_libraries(col_replay PUBLIC col_base col_proto col_files)
 col_warnings(col_replay)
 
 add_subdirectory(tools)

@@ -1,14 +1,13 @@
 // Replay checkpoints: the whole ReplayTable (both buffers, selector state,
 // counters, RNG) in one file, a CheckpointEnvelope{format "col.replay.v1",
 // FNV-1a 64 checksum} around a ReplayCheckpoint. Files are written to a
-// temporary name and renamed, so a crash never leaves a half-written checkpoint
-// under the real name. Free functions: safe for concurrent use on distinct
-// paths (the table itself is safe for concurrent use).
+// temporary name, fsynced and renamed (idl/checkpoint_file.h), so a crash never
+// leaves a half-written checkpoint under the real name. Free functions: safe
+// for concurrent use on distinct paths (the table itself is safe for
+// concurrent use).
 #pragma once
 
-#include <cstdint>
 #include <string>
-#include <string_view>
 
 #include "idl/base/status.h"
 #include "replay/table.h"
@@ -17,10 +16,7 @@ namespace col::replay {
 
 inline constexpr char kReplayCheckpointFormat[] = "col.replay.v1";
 
-// FNV-1a 64 of `data`.
-uint64_t Fnv1a64(std::string_view data);
-
-// Writes `table`'s state to `path` (via path + ".tmp" and rename). Internal
+// Writes `table`'s state to `path` (via path + ".tmp" and rename). Unavailable
 // names the failing system call.
 Status SaveCheckpoint(const ReplayTable& table, const std::string& path);
 

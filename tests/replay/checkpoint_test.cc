@@ -9,6 +9,7 @@
 #include <google/protobuf/util/message_differencer.h>
 #include <gtest/gtest.h>
 
+#include "idl/checkpoint_file.h"
 #include "tests/replay/test_util.h"
 
 namespace col::replay {
@@ -139,7 +140,7 @@ TEST_F(CheckpointTest, CorruptTruncatedAndMismatchedFilesAreRefused) {
   CheckpointEnvelope other;
   other.set_format("col.learner.v1");
   other.set_payload("x");
-  other.set_checksum(Fnv1a64("x"));
+  other.set_checksum(col::Fnv1a64("x"));
   st = RestoreCheckpoint(write("learner.ckpt", other.SerializeAsString()), target.get());
   EXPECT_EQ(st.code(), StatusCode::kDataLoss);
   EXPECT_NE(st.message().find("col.learner.v1"), std::string::npos);
@@ -161,7 +162,7 @@ TEST_F(CheckpointTest, CorruptTruncatedAndMismatchedFilesAreRefused) {
   CheckpointEnvelope env;
   env.set_format(kReplayCheckpointFormat);
   env.set_payload(broken.SerializeAsString());
-  env.set_checksum(Fnv1a64(env.payload()));
+  env.set_checksum(col::Fnv1a64(env.payload()));
   st = RestoreCheckpoint(write("inconsistent.ckpt", env.SerializeAsString()), target.get());
   EXPECT_EQ(st.code(), StatusCode::kDataLoss);
   EXPECT_NE(st.message().find("agent block reward"), std::string::npos) << st.message();
@@ -171,9 +172,9 @@ TEST_F(CheckpointTest, CorruptTruncatedAndMismatchedFilesAreRefused) {
 }
 
 TEST(Fnv1aTest, KnownVectors) {
-  EXPECT_EQ(Fnv1a64(""), 0xcbf29ce484222325ull);
-  EXPECT_EQ(Fnv1a64("a"), 0xaf63dc4c8601ec8cull);
-  EXPECT_EQ(Fnv1a64("foobar"), 0x85944171f73967e8ull);
+  EXPECT_EQ(col::Fnv1a64(""), 0xcbf29ce484222325ull);
+  EXPECT_EQ(col::Fnv1a64("a"), 0xaf63dc4c8601ec8cull);
+  EXPECT_EQ(col::Fnv1a64("foobar"), 0x85944171f73967e8ull);
 }
 
 }  // namespace
