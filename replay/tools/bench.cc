@@ -1,6 +1,9 @@
 #include "replay/tools/bench.h"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cstdio>
 #include <chrono>
 #include <ctime>
 #include <random>
@@ -8,6 +11,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "replay/checkpoint.h"
 #include "replay/synthetic.h"
 #include "replay/table.h"
 
@@ -106,6 +110,20 @@ Result<BenchResult> RunBench(const BenchConfig& b) {
                    b.batch_size);
     }
     r.sample512_us = Median(us);
+    if (!b.checkpoint_dir.empty()) {
+      const Stopwatch copy(b.cpu_time);
+      const ReplayCheckpoint state = table->ToCheckpoint();
+      r.to_checkpoint_s = copy.Seconds();
+      const std::string path =
+          b.checkpoint_dir + "/col_replay_bench_" + std::to_string(::getpid()) + ".ckpt";
+      const Stopwatch save(false);
+      COL_RETURN_IF_ERROR(SaveCheckpoint(*table, path));
+      r.save_checkpoint_s = save.Seconds();
+      std::remove(path.c_str());
+      spdlog::info("checkpoint of {} items: ToCheckpoint {:.3f} s, SaveCheckpoint {:.3f} s wall",
+                   table->Sizes().agent + table->Sizes().expert, r.to_checkpoint_s,
+                   r.save_checkpoint_s);
+    }
   }
 
   {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 
 #include "idl/base/status.h"
 
@@ -26,6 +27,8 @@ struct BenchConfig {
   int iterations = 2000;
   // Seed of the data and the tables.
   uint64_t seed = 1;
+  // Directory for the checkpoint measurement ("" skips it).
+  std::string checkpoint_dir = "/tmp";
   // Report thread CPU time instead of wall time (on a shared machine CPU time
   // shows what the code costs; wall time also counts waiting for a core).
   bool cpu_time = false;
@@ -37,6 +40,8 @@ struct BenchResult {
   double sample512_us = 0.0;       // one fixed-ratio batch, microseconds
   double per_sample512_us = 0.0;   // one prioritized batch from per_items, microseconds
   double per_update512_us = 0.0;   // one priority update of batch_size ids, microseconds
+  double to_checkpoint_s = 0.0;    // ToCheckpoint of the fixed-ratio table (lock held), seconds
+  double save_checkpoint_s = 0.0;  // SaveCheckpoint of it to a temporary file, wall seconds
 };
 
 // Runs every measurement, logging each run at info level.

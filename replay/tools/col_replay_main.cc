@@ -19,7 +19,8 @@ int RunBenchCommand(const col::replay::BenchConfig& config) {
     return 1;
   }
   const col::replay::BenchResult& r = *result;
-  std::printf("per_update512_us=%.2f\n", r.per_update512_us);
+  std::printf("per_update512_us=%.2f to_checkpoint_s=%.3f save_checkpoint_s=%.3f\n",
+              r.per_update512_us, r.to_checkpoint_s, r.save_checkpoint_s);
   std::printf("insert_per_s=%.0f sample512_us=%.2f per_sample512_us=%.2f\n", r.insert_per_s,
               r.sample512_us, r.per_sample512_us);
   return 0;
@@ -47,6 +48,8 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--batch-size", bench.batch_size, "Batch size");
   bench_cmd->add_option("--iterations", bench.iterations, "Batches per run");
   bench_cmd->add_option("--seed", bench.seed, "Seed of data and tables");
+  bench_cmd->add_option("--checkpoint-dir", bench.checkpoint_dir,
+                        "Where to time a checkpoint of the fixed-ratio table (\"\" skips it)");
   bench_cmd->add_flag("--cpu-time", bench.cpu_time,
                       "Report thread CPU time instead of wall time (shared machines)");
 
