@@ -1,4 +1,4 @@
-# col-replay: the replay process (bench now; the DDS `serve` mode joins here).
+# col-replay: the replay process (serve over DDS, bench).
 add_executable(col-replay col_replay_main.cc bench.cc)
-target_link_libraries(col-replay PRIVATE col_replay CLI11::CLI11)
+target_link_libraries(col-replay PRIVATE col_replay_service CLI11::CLI11)
 col_warnings(col-replay)

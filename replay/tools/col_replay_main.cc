@@ -1,6 +1,7 @@
-// col-replay: the replay process. Subcommands: `bench` measures the in-process
-// replay; the DDS service is added as another subcommand (`serve`) with its own
-// config struct bound below in the same way.
+// col-replay: the replay process. `serve` runs the DDS replay service
+// (replay/service/replay_service.h); `bench` measures the in-process replay.
+// Flags bind onto the config structs; `--config FILE` reads the same options from
+// a TOML file (the serve options in a [serve] section). See docs/replay.md.
 #include <cstdio>
 #include <string>
 
@@ -8,6 +9,9 @@
 #include <spdlog/spdlog.h>
 
 #include "idl/base/log.h"
+#include "idl/base/signals.h"
+#include "idl/dds/flags.h"
+#include "replay/service/replay_service.h"
 #include "replay/tools/bench.h"
 
 namespace {
@@ -26,6 +30,82 @@ int RunBenchCommand(const col::replay::BenchConfig& config) {
   return 0;
 }
 
+// Binds the serve flags onto `c`; the rate limiter is set from the simpler
+// flags in `ratio` after parsing (see ApplyRateFlags).
+struct RateFlags {
+  double samples_per_insert = 256.0;
+  int64_t min_size = 1000;
+  double error_buffer = 25600.0;
+  bool block_inserts = false;
+  bool no_ratio = false;
+};
+
+void AddServeFlags(CLI::App* cmd, col::replay::ReplayServiceConfig* c, RateFlags* r) {
+  col::replay::ReplayTableConfig& t = c->table;
+  cmd->add_option("--env", c->env, "Environment registry name")->capture_default_str();
+  cmd->add_option("--demos", c->demos, "Demonstration file for the expert buffer");
+  cmd->add_option("--agent-capacity", t.agent_capacity, "Agent FIFO capacity (transitions)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--selector", t.selector.name, col::replay::SelectorNames())
+      ->check(CLI::IsMember({"fixed_ratio", "uniform", "prioritized", "queue"}))
+      ->capture_default_str();
+  cmd->add_option("--expert-fraction", t.selector.fixed_ratio.expert_fraction,
+                  "fixed_ratio: expert share of every training batch")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  auto& per = t.selector.prioritized;
+  cmd->add_option("--per-alpha", per.alpha, "prioritized: priority exponent")->capture_default_str();
+  cmd->add_option("--per-beta", per.beta, "prioritized: importance-weight exponent")
+      ->capture_default_str();
+  cmd->add_option("--per-beta-final", per.beta_final, "prioritized: beta after the anneal")
+      ->capture_default_str();
+  cmd->add_option("--per-beta-anneal-batches", per.beta_anneal_batches,
+                  "prioritized: batches of the linear beta schedule (0 = constant)")
+      ->capture_default_str();
+  cmd->add_option("--per-epsilon", per.epsilon, "prioritized: added to every priority")
+      ->capture_default_str();
+  cmd->add_option("--per-expert-bonus", per.expert_bonus,
+                  "prioritized: extra priority of expert items")
+      ->capture_default_str();
+  cmd->add_option("--samples-per-insert", r->samples_per_insert,
+                  "Rate limiter: transitions sampled per agent transition inserted")
+      ->capture_default_str();
+  cmd->add_option("--min-size", r->min_size, "Rate limiter: agent inserts before sampling")
+      ->capture_default_str();
+  cmd->add_option("--error-buffer", r->error_buffer,
+                  "Rate limiter: tolerance around the ratio, in sampled transitions")
+      ->capture_default_str();
+  cmd->add_flag("--block-inserts", r->block_inserts,
+                "Rate limiter: also hold actors that run ahead of the learner");
+  cmd->add_flag("--no-ratio", r->no_ratio, "Rate limiter: only wait for --min-size");
+  cmd->add_option("--max-chunk-steps", t.max_chunk_steps, "Largest accepted chunk")
+      ->capture_default_str();
+  cmd->add_option("--seed", t.seed, "Seed of the sampling RNG")->capture_default_str();
+  cmd->add_option("--checkpoint", c->checkpoint_path, "Checkpoint file ('' = none)");
+  cmd->add_option("--checkpoint-seconds", c->checkpoint_seconds,
+                  "Seconds between checkpoints (0 = only at shutdown)")
+      ->capture_default_str();
+  cmd->add_flag("--restore", c->restore, "Restore from --checkpoint at start when it exists");
+  cmd->add_option("--stats-seconds", c->stats_seconds, "Seconds between stats messages")
+      ->capture_default_str();
+  col::dds::AddDdsFlags(*cmd, &c->dds);
+}
+
+int RunServeCommand(col::replay::ReplayServiceConfig c, const RateFlags& r) {
+  c.table.rate_limiter =
+      r.no_ratio ? col::replay::RateLimiterConfig::MinSize(r.min_size)
+                 : col::replay::RateLimiterConfig::SampleToInsertRatio(
+                       r.samples_per_insert, r.min_size, r.error_buffer, r.block_inserts);
+  const std::atomic<bool>& stop = col::InstallStopSignals();
+  const col::Status s = col::replay::RunReplayService(c, stop);
+  if (!s.ok()) {
+    spdlog::error("{}", s.ToString());
+    return 1;
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -34,6 +114,14 @@ int main(int argc, char** argv) {
   std::string log_level = "info";
   app.add_option("--log-level", log_level, "Log level")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
+
+  app.set_config("--config", "", "TOML file with the same options (serve options under [serve])");
+
+  col::replay::ReplayServiceConfig serve;
+  RateFlags rate;
+  CLI::App* serve_cmd = app.add_subcommand(
+      "serve", "Serve the replay over DDS: transitions and demonstrations in, batches out");
+  AddServeFlags(serve_cmd, &serve, &rate);
 
   col::replay::BenchConfig bench;
   CLI::App* bench_cmd = app.add_subcommand(
@@ -58,6 +146,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", st.ToString().c_str());
     return 2;
   }
+  if (serve_cmd->parsed()) return RunServeCommand(serve, rate);
   if (bench_cmd->parsed()) return RunBenchCommand(bench);
   return 2;
 }

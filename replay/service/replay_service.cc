@@ -1,0 +1,258 @@
+#include "replay/service/replay_service.h"
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include <spdlog/spdlog.h>
+
+#include "envsim/demo_file.h"
+#include "envsim/environment.h"
+#include "idl/dds/reader.h"
+#include "idl/dds/topics.h"
+#include "idl/dds/writer.h"
+#include "idl/proto/control.pb.h"
+#include "replay/checkpoint.h"
+
+namespace col::replay {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using std::chrono::milliseconds;
+
+double WallSeconds() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+// Owns the DDS endpoints and the table; the two worker threads are std::jthread
+// members declared last, so they are joined before anything they use is destroyed.
+class ReplayProcess {
+ public:
+  ReplayProcess(const ReplayServiceConfig& config, const std::atomic<bool>& stop)
+      : c_(config), stop_(stop) {}
+
+  ~ReplayProcess() {
+    RequestStop();
+    workers_.clear();  // join before the endpoints go
+  }
+
+  Status Run();
+
+ private:
+  Status Setup();
+  void IngestLoop();
+  void ServeLoop();
+  Status PublishStats();
+  Status Checkpoint();
+  bool Stopping() const { return stopping_.load() || stop_.load(); }
+  void RequestStop() {
+    stopping_ = true;
+    if (table_) table_->Close();
+  }
+  // Records the first error of a worker and stops the process.
+  void Fail(const Status& s) {
+    {
+      std::lock_guard<std::mutex> lock(error_mu_);
+      if (error_.ok()) error_ = s;
+    }
+    spdlog::error("{}", s.ToString());
+    RequestStop();
+  }
+
+  const ReplayServiceConfig c_;
+  const std::atomic<bool>& stop_;
+  std::atomic<bool> stopping_{false};
+  std::mutex error_mu_;
+  Status error_;  // GUARDED_BY(error_mu_)
+
+  std::unique_ptr<ReplayTable> table_;
+  std::unique_ptr<dds::Participant> participant_;
+  // Each reader and writer has one user thread: ingest (transitions, demos,
+  // priorities), serve (requests, batches) or the main loop (control, stats).
+  std::optional<dds::Reader<TransitionChunk>> transitions_;
+  std::optional<dds::Reader<Demonstration>> demonstrations_;
+  std::optional<dds::Reader<PriorityUpdate>> priorities_;
+  std::optional<dds::Reader<SampleRequest>> requests_;
+  std::optional<dds::Reader<Control>> control_;
+  std::optional<dds::Writer<SampleBatch>> batches_;
+  std::optional<dds::Writer<Stats>> stats_;
+  std::vector<std::jthread> workers_;
+};
+
+Status ReplayProcess::Setup() {
+  COL_ASSIGN_OR_RETURN(auto env, envsim::MakeEnvironment(c_.env));
+  const envsim::EnvironmentSpec spec = env->spec();
+  COL_ASSIGN_OR_RETURN(table_, ReplayTable::Create(spec.ToProto(), c_.table));
+  bool restored = false;
+  if (c_.restore) {
+    std::error_code ec;
+    if (c_.checkpoint_path.empty()) {
+      return InvalidArgument("--restore needs --checkpoint PATH");
+    } else if (std::filesystem::exists(c_.checkpoint_path, ec)) {
+      COL_RETURN_IF_ERROR(RestoreCheckpoint(c_.checkpoint_path, table_.get()));
+      const BufferSizes sizes = table_->Sizes();
+      spdlog::info("restored {}: {} expert and {} agent transitions", c_.checkpoint_path,
+                   sizes.expert, sizes.agent);
+      restored = true;
+    } else {
+      spdlog::warn("--restore: {} does not exist, starting empty", c_.checkpoint_path);
+    }
+  }
+  if (!c_.demos.empty() && !restored) {
+    COL_ASSIGN_OR_RETURN(envsim::DemoFile file, envsim::ReadDemoFile(c_.demos, &spec));
+    if (file.truncated) spdlog::warn("{}", file.warning);
+    COL_RETURN_IF_ERROR(table_->InsertDemoEpisodes(file.episodes).WithContext(c_.demos));
+    spdlog::info("loaded {} demonstration episodes ({} transitions) from {}",
+                 file.episodes.size(), table_->Sizes().expert, c_.demos);
+  } else if (!c_.demos.empty()) {
+    spdlog::info("demonstrations come from the restored checkpoint; {} not loaded again", c_.demos);
+  }
+
+  dds::ParticipantConfig pc = c_.dds;
+  pc.name = "col-replay";
+  COL_ASSIGN_OR_RETURN(participant_, dds::Participant::Create(pc));
+  COL_ASSIGN_OR_RETURN(auto t, dds::Reader<TransitionChunk>::Create(*participant_, dds::kTransitions));
+  transitions_.emplace(std::move(t));
+  COL_ASSIGN_OR_RETURN(auto d, dds::Reader<Demonstration>::Create(*participant_, dds::kDemonstrations));
+  demonstrations_.emplace(std::move(d));
+  COL_ASSIGN_OR_RETURN(auto p, dds::Reader<PriorityUpdate>::Create(*participant_, dds::kPriorities));
+  priorities_.emplace(std::move(p));
+  COL_ASSIGN_OR_RETURN(auto r, dds::Reader<SampleRequest>::Create(*participant_, dds::kSampleRequests));
+  requests_.emplace(std::move(r));
+  COL_ASSIGN_OR_RETURN(auto k, dds::Reader<Control>::Create(*participant_, dds::kControl));
+  control_.emplace(std::move(k));
+  COL_ASSIGN_OR_RETURN(auto b, dds::Writer<SampleBatch>::Create(*participant_, dds::kSampleBatches));
+  batches_.emplace(std::move(b));
+  COL_ASSIGN_OR_RETURN(auto s, dds::Writer<Stats>::Create(*participant_, dds::kStats));
+  stats_.emplace(std::move(s));
+  spdlog::info("col-replay serving env {} on DDS domain {} (selector {}, agent capacity {})",
+               c_.env, participant_->domain_id(), c_.table.selector.name, c_.table.agent_capacity);
+  return Status::Ok();
+}
+
+void ReplayProcess::IngestLoop() {
+  while (!Stopping()) {
+    auto chunks = transitions_->WaitTake(milliseconds(50));
+    if (!chunks.ok()) return Fail(chunks.status());
+    for (const TransitionChunk& chunk : *chunks) {
+      // Rejections are counted and logged by the table; only shutdown ends the loop.
+      const Status s = table_->InsertChunk(chunk);
+      if (s.code() == StatusCode::kCancelled) return;
+    }
+    auto demos = demonstrations_->Take();
+    if (!demos.ok()) return Fail(demos.status());
+    for (const Demonstration& demo : *demos) {
+      const Status s = table_->InsertDemonstration(demo);
+      if (s.ok()) {
+        spdlog::info("demonstration from '{}' added: {} transitions", demo.source(),
+                     demo.episode().num_steps());
+      }
+    }
+    auto updates = priorities_->Take();
+    if (!updates.ok()) return Fail(updates.status());
+    for (const PriorityUpdate& u : *updates) (void)table_->UpdatePriorities(u);
+  }
+}
+
+void ReplayProcess::ServeLoop() {
+  SampleBatch reply;
+  while (!Stopping()) {
+    auto requests = requests_->WaitTake(milliseconds(50));
+    if (!requests.ok()) return Fail(requests.status());
+    for (SampleRequest& request : *requests) {
+      if (Stopping()) return;
+      request.set_timeout_ms(std::min(request.timeout_ms(), c_.max_request_timeout_ms));
+      table_->Answer(request, &reply);
+      if (Status s = batches_->Write(reply); !s.ok()) {
+        spdlog::warn("sample batch for learner {} request {} not sent: {}", request.learner_id(),
+                     request.request_id(), s.ToString());
+      }
+    }
+  }
+}
+
+Status ReplayProcess::PublishStats() {
+  Stats s;
+  s.set_source("col-replay");
+  s.set_wall_time(WallSeconds());
+  *s.mutable_replay() = table_->Stats();
+  // DDS-level rejections (malformed payloads) join the table's own reasons.
+  for (const auto& [reason, n] : transitions_->rejected().ToMap()) {
+    (*s.mutable_replay()->mutable_rejected())["dds_" + reason] += n;
+  }
+  return stats_->Write(s);
+}
+
+Status ReplayProcess::Checkpoint() {
+  if (c_.checkpoint_path.empty()) return Status::Ok();
+  const auto start = Clock::now();
+  COL_RETURN_IF_ERROR(SaveCheckpoint(*table_, c_.checkpoint_path));
+  spdlog::info("checkpoint {} written in {:.2f} s", c_.checkpoint_path,
+               std::chrono::duration<double>(Clock::now() - start).count());
+  return Status::Ok();
+}
+
+Status ReplayProcess::Run() {
+  COL_RETURN_IF_ERROR(Setup());
+  workers_.emplace_back([this] { IngestLoop(); });
+  workers_.emplace_back([this] { ServeLoop(); });
+  auto last_stats = Clock::now();
+  auto last_checkpoint = Clock::now();
+  Status status;
+  while (!Stopping()) {
+    auto commands = control_->WaitTake(milliseconds(100));
+    if (!commands.ok()) {
+      status = commands.status();
+      break;
+    }
+    for (const Control& k : *commands) {
+      if (k.command() == CONTROL_SHUTDOWN && (k.target().empty() || k.target() == "col-replay")) {
+        spdlog::info("shutdown requested by '{}'", k.sender());
+        stopping_ = true;
+      }
+    }
+    const auto now = Clock::now();
+    if (std::chrono::duration<double>(now - last_stats).count() >= c_.stats_seconds) {
+      last_stats = now;
+      if (Status s = PublishStats(); !s.ok()) spdlog::warn("stats not sent: {}", s.ToString());
+    }
+    if (c_.checkpoint_seconds > 0 &&
+        std::chrono::duration<double>(now - last_checkpoint).count() >= c_.checkpoint_seconds) {
+      last_checkpoint = now;
+      if (Status s = Checkpoint(); !s.ok()) spdlog::error("periodic {}", s.ToString());
+    }
+  }
+  RequestStop();
+  workers_.clear();
+  {
+    std::lock_guard<std::mutex> lock(error_mu_);
+    if (status.ok()) status = error_;
+  }
+  if (Status s = PublishStats(); !s.ok()) spdlog::warn("final stats not sent: {}", s.ToString());
+  // The final checkpoint is written even after a worker failed: the data is good.
+  if (Status s = Checkpoint(); !s.ok()) return s;
+  const ReplayStats st = table_->Stats();
+  spdlog::info("col-replay stopped: {} inserts, {} batches served, {} rejected chunks",
+               st.inserts_total(), st.batches_served(), [&] {
+                 uint64_t n = 0;
+                 for (const auto& [reason, count] : st.rejected()) n += count;
+                 return n;
+               }());
+  return status;
+}
+
+}  // namespace
+
+Status RunReplayService(const ReplayServiceConfig& config, const std::atomic<bool>& stop) {
+  if (config.stats_seconds <= 0) return InvalidArgument("stats_seconds: must be positive");
+  if (config.checkpoint_seconds < 0) return InvalidArgument("checkpoint_seconds: must be >= 0");
+  ReplayProcess process(config, stop);
+  return process.Run();
+}
+
+}  // namespace col::replay
