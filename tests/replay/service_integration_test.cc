@@ -8,7 +8,6 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <cstdlib>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -67,9 +66,10 @@ class Child {
   pid_t pid_ = -1;
 };
 
+// col-replay sits next to this test binary (build/<preset>/bin/).
 std::string Binary() {
-  const char* dir = std::getenv("COL_BINARY_DIR");
-  return std::string(dir ? dir : ".") + "/bin/col-replay";
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe");
+  return (self.parent_path() / "col-replay").string();
 }
 
 // Reads stats until `ok(stats)` holds or the budget runs out.
