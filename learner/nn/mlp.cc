@@ -129,7 +129,9 @@ const Matrix& Mlp::Forward(ConstMatrixRef x, ConstMatrixRef side, MlpTape* tape)
     Matrix& z = tape->out[static_cast<size_t>(k)];
     const int main = spec_.MainInputWidth(k);
     // Bias first, then accumulate the products: saves the product's zero-fill pass.
-    z = params_.b[static_cast<size_t>(k)].replicate(1, x.cols());
+    z.resize(w.rows(), x.cols());
+    const Vector& bias = params_.b[static_cast<size_t>(k)];
+    for (Eigen::Index j = 0; j < x.cols(); ++j) z.col(j) = bias;
     z.noalias() += w.leftCols(main) * in;
     if (spec_.side_input_dim > 0 && k == spec_.side_input_layer) {
       z.noalias() += w.rightCols(spec_.side_input_dim) * tape->side;
