@@ -104,7 +104,10 @@ struct CoLLearner::State {
   nn::MlpParams actor_grad;
   nn::MlpParams critic_grad;
 
+  // Validates `b` and converts it into `batch`.
   Status Fill(const replay::Batch& b);
+  // `net`'s weights named `name`, with dims and step set.
+  WeightSnapshot Snapshot(const nn::Mlp& net, const char* name) const;
 };
 
 Status CoLLearner::State::Fill(const replay::Batch& b) {
@@ -205,29 +208,25 @@ Status CoLLearner::Update(const replay::Batch& batch, Phase phase, UpdateStats* 
   return Status::Ok();
 }
 
-WeightSnapshot CoLLearner::ActorSnapshot() const {
-  WeightSnapshot snap = nn::ToSnapshot(state_->actor, kActor);
-  snap.set_learner_step(state_->learner_step);
-  snap.set_obs_dim(static_cast<uint32_t>(state_->obs_dim));
-  snap.set_action_dim(static_cast<uint32_t>(state_->action_dim));
+WeightSnapshot CoLLearner::State::Snapshot(const nn::Mlp& net, const char* name) const {
+  WeightSnapshot snap = nn::ToSnapshot(net, name);
+  snap.set_learner_step(learner_step);
+  snap.set_obs_dim(static_cast<uint32_t>(obs_dim));
+  snap.set_action_dim(static_cast<uint32_t>(action_dim));
   return snap;
 }
+
+WeightSnapshot CoLLearner::ActorSnapshot() const { return state_->Snapshot(state_->actor, kActor); }
 
 void CoLLearner::SaveCheckpoint(LearnerCheckpoint* ckpt) const {
   const State& s = *state_;
   ckpt->set_phase(s.pretrain_steps < static_cast<uint64_t>(s.config.pretrain_steps) ? "pretrain"
                                                                                      : "train");
   ckpt->set_learner_step(s.learner_step);
-  const auto with_dims = [&](WeightSnapshot snap) {
-    snap.set_learner_step(s.learner_step);
-    snap.set_obs_dim(static_cast<uint32_t>(s.obs_dim));
-    snap.set_action_dim(static_cast<uint32_t>(s.action_dim));
-    return snap;
-  };
-  *ckpt->mutable_actor() = with_dims(nn::ToSnapshot(s.actor, kActor));
-  *ckpt->mutable_critic() = with_dims(nn::ToSnapshot(s.critic, kCritic));
-  *ckpt->mutable_actor_target() = with_dims(nn::ToSnapshot(s.actor_target, kActorTarget));
-  *ckpt->mutable_critic_target() = with_dims(nn::ToSnapshot(s.critic_target, kCriticTarget));
+  *ckpt->mutable_actor() = s.Snapshot(s.actor, kActor);
+  *ckpt->mutable_critic() = s.Snapshot(s.critic, kCritic);
+  *ckpt->mutable_actor_target() = s.Snapshot(s.actor_target, kActorTarget);
+  *ckpt->mutable_critic_target() = s.Snapshot(s.critic_target, kCriticTarget);
   SaveAdam(s.actor_adam, kActor, ckpt->mutable_actor_adam());
   SaveAdam(s.critic_adam, kCritic, ckpt->mutable_critic_adam());
   (*ckpt->mutable_counters())[kPretrainCounter] = static_cast<double>(s.pretrain_steps);

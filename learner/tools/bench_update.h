@@ -3,7 +3,10 @@
 // (shared/peers/torch_col_update.py). Runs on the calling thread.
 #pragma once
 
+#include <cstdint>
+
 #include "idl/base/status.h"
+#include "replay/batch.h"
 
 namespace col::learner {
 
@@ -23,6 +26,12 @@ struct BenchUpdateResult {
   double seconds = 0;            // wall-clock seconds of the timed updates
   double cpu_updates_per_s = 0;  // timed updates / process CPU seconds (less sensitive to load)
 };
+
+// A batch of n rows, the first n_expert from the expert buffer: Gaussian
+// observations and rewards, uniform actions in [-1, 1], a terminal_fraction of
+// terminal rows, unit importance weights. Deterministic per seed.
+replay::Batch SyntheticBatch(int n, int obs_dim, int action_dim, int n_expert,
+                             float terminal_fraction, uint64_t seed);
 
 // The peer's setting: critic action joined at the input, tau 0.005, 25% expert
 // rows, 1% terminal rows, Gaussian observations and rewards, uniform actions.

@@ -8,35 +8,14 @@
 #include <vector>
 
 #include "learner/nn/mlp.h"
+#include "learner/tools/bench_update.h"
 #include "replay/batch.h"
 
 namespace col::learner::testing {
 
-// A batch of n rows, the first n_expert from the expert buffer; Gaussian
-// observations and rewards, uniform actions in [-1, 1], no terminals.
+// A batch of n rows, the first n_expert from the expert buffer, no terminals.
 inline replay::Batch MakeBatch(int n, int obs_dim, int action_dim, int n_expert, uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<float> normal;
-  std::uniform_real_distribution<float> uniform(-1.0f, 1.0f);
-  replay::Batch b;
-  b.size = n;
-  b.obs_dim = obs_dim;
-  b.action_dim = action_dim;
-  for (int i = 0; i < n * obs_dim; ++i) {
-    b.obs.push_back(normal(rng));
-    b.next_obs.push_back(normal(rng));
-  }
-  for (int i = 0; i < n * action_dim; ++i) b.action.push_back(uniform(rng));
-  for (int i = 0; i < n; ++i) {
-    b.reward.push_back(normal(rng));
-    b.terminal.push_back(0);
-    b.truncated.push_back(0);
-    b.item_id.push_back(static_cast<uint64_t>(i));
-    b.buffer.push_back(i < n_expert ? BUFFER_EXPERT : BUFFER_AGENT);
-    b.probability.push_back(1.0f / static_cast<float>(n));
-    b.weight.push_back(1.0f);
-  }
-  return b;
+  return SyntheticBatch(n, obs_dim, action_dim, n_expert, /*terminal_fraction=*/0.0f, seed);
 }
 
 // Relative error ||fd - analytic|| / max(||fd||, ||analytic||) over every
