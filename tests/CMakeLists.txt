@@ -6,8 +6,10 @@ function(col_test name)
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main GTest::gmock)
   col_warnings(${name})
+  # Tests find shipped files (deploy/, ../shared) through COL_SOURCE_DIR; binaries
+  # they run are passed in at compile time ($<TARGET_FILE:...>).
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "COL_SOURCE_DIR=${CMAKE_SOURCE_DIR};COL_BINARY_DIR=${CMAKE_BINARY_DIR}")
+    PROPERTIES ENVIRONMENT "COL_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 endfunction()
 
 # col_bench(name SOURCES... LIBS...): a Google Benchmark binary (not run by ctest);

@@ -125,7 +125,7 @@ Status Run::Setup(const std::string& config_text) {
   replay::ReplayTableConfig rc;
   rc.agent_capacity = c_.agent_capacity;
   rc.selector.name = ReplaySelectorFor(c_);
-  rc.selector.fixed_ratio.expert_ratio = c_.learner.expert_fraction;
+  rc.selector.fixed_ratio.expert_fraction = c_.learner.expert_fraction;
   rc.selector.prioritized.alpha = c_.per_alpha;
   rc.selector.prioritized.beta = c_.per_beta;
   rc.selector.prioritized.beta_final = c_.per_beta;
