@@ -11,6 +11,7 @@
 #include "actors/environment_loop.h"
 #include "actors/network_policy.h"
 #include "envsim/environment.h"
+#include "idl/base/log.h"
 #include "idl/dds/reader.h"
 #include "idl/dds/topics.h"
 #include "idl/dds/writer.h"
@@ -66,13 +67,19 @@ class ActorProcess {
   std::vector<double> latencies_ms_;
   Clock::time_point stats_t0_ = Clock::now();
   uint64_t stats_steps0_ = 0;
+  uint64_t backpressure_waits_ = 0;
+  EveryPeriod backpressure_log_{std::chrono::seconds(30)};
 };
 
 Status ActorProcess::Open() {
   dds::ParticipantConfig pc = c_.dds;
   pc.name = Name();
   COL_ASSIGN_OR_RETURN(participant_, dds::Participant::Create(pc));
-  COL_ASSIGN_OR_RETURN(auto t, dds::Writer<TransitionChunk>::Create(*participant_, dds::kTransitions));
+  // Short write deadline: a held-back chunk is retried by the adder's sink, which
+  // checks for shutdown between tries.
+  COL_ASSIGN_OR_RETURN(auto t, dds::Writer<TransitionChunk>::Create(
+                                   *participant_, dds::kTransitions,
+                                   dds::WriterOptions{.max_retry_time = std::chrono::milliseconds(500)}));
   transitions_.emplace(std::move(t));
   COL_ASSIGN_OR_RETURN(auto ep, dds::Writer<EpisodeSummary>::Create(*participant_, dds::kEpisodes));
   episodes_.emplace(std::move(ep));
@@ -91,10 +98,22 @@ Status ActorProcess::Open() {
   }
   const envsim::EnvironmentSpec spec = envs.front()->spec();
   if (!c_.evaluator) {
-    adder_ = std::make_unique<ChunkAdder>(c_.actor_id, spec, n, c_.adder,
-                                          [this](TransitionChunk&& chunk) {
-                                            return transitions_->Write(chunk);
-                                          });
+    // The replay's rate limiter holds inserts back when the learner is behind; a
+    // chunk is then retried until it is accepted or the actor stops, never dropped.
+    adder_ = std::make_unique<ChunkAdder>(
+        c_.actor_id, spec, n, c_.adder, [this](TransitionChunk&& chunk) {
+          for (;;) {
+            Status s = transitions_->Write(chunk);
+            if (s.code() != StatusCode::kDeadlineExceeded) return s;
+            COL_RETURN_IF_ERROR(PollControl());
+            if (Stopping()) return s;
+            ++backpressure_waits_;
+            if (backpressure_log_.ShouldLog("backpressure")) {
+              spdlog::info("col-replay is holding transitions back (learner behind the "
+                           "update-to-data ratio); retrying");
+            }
+          }
+        });
   }
   auto on_episode = [this](const EpisodeSummary& e) {
     Status s = episodes_->Write(e);

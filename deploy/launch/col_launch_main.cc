@@ -56,7 +56,6 @@ struct View {
   double transitions_per_s = 0;
   std::string phase = "starting";
   uint64_t updates = 0;
-  double updates_per_s = 0;
   std::map<uint32_t, uint64_t> lag;  // actor id -> policy lag
   std::optional<double> last_eval;
   std::map<uint64_t, std::vector<double>> evals;  // learner step -> returns
@@ -146,6 +145,7 @@ int main(int argc, char** argv) {
       "--per-epsilon", Fmt(train.per_epsilon),
       "--samples-per-insert", Fmt(samples_per_insert),
       "--min-size", std::to_string(train.min_replay_size),
+      "--block-inserts",  // actors wait for the learner: holds the update-to-data ratio
       "--checkpoint", out + "/checkpoints/replay.ckpt",
       "--checkpoint-seconds", Fmt(o.replay_checkpoint_seconds)};
   if (!train.demos.empty()) replay_args.insert(replay_args.end(), {"--demos", train.demos});
@@ -246,7 +246,6 @@ int main(int argc, char** argv) {
         } else if (s.has_learner()) {
           view.phase = s.learner().phase();
           view.updates = s.learner().step();
-          view.updates_per_s = s.learner().updates_per_s();
         } else if (s.has_actor() && !s.actor().evaluator()) {
           view.lag[s.actor().actor_id()] = s.actor().policy_lag();
         }
@@ -273,8 +272,7 @@ int main(int argc, char** argv) {
     p.env_steps_total = static_cast<uint64_t>(train.env_steps);
     p.updates = view.updates;
     p.last_eval = view.last_eval;
-    p.extra = fmt::format("{:.0f} trans/s | {:.0f} upd/s | lag {}", view.transitions_per_s,
-                          view.updates_per_s, max_lag);
+    p.extra = fmt::format("replay {:.0f} trans/s | lag {}", view.transitions_per_s, max_lag);
     progress.Update(p);
   }
   progress.Finish();
