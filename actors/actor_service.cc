@@ -105,7 +105,10 @@ Status ActorProcess::Open() {
           for (;;) {
             Status s = transitions_->Write(chunk);
             if (s.code() != StatusCode::kDeadlineExceeded) return s;
+            // Between steps here: keep the newest weights and shutdown requests current.
             COL_RETURN_IF_ERROR(PollControl());
+            COL_RETURN_IF_ERROR(PollWeights().status());
+            COL_RETURN_IF_ERROR(PublishStats());
             if (Stopping()) return s;
             ++backpressure_waits_;
             if (backpressure_log_.ShouldLog("backpressure")) {
@@ -140,6 +143,7 @@ Result<bool> ActorProcess::PollWeights() {
   learner_step_ = w.learner_step();
   loop_->set_learner_step(learner_step_);
   ++weights_received_;
+  spdlog::debug("acting with weights version {} (learner step {})", w.version(), learner_step_);
   if (w.publish_time() > 0) {
     last_latency_ms_ = (Now() - w.publish_time()) * 1e3;
     latencies_ms_.push_back(last_latency_ms_);

@@ -231,8 +231,12 @@ int main(int argc, char** argv) {
         if (e.exit_code != 0 || e.signal != 0) rc = 1;
         reason = rc == 0 ? "learner finished its budget" : "col-learner failed (see its log)";
       } else if (e.name == "col-replay") {
-        rc = 1;
-        reason = "col-replay exited (see its log)";
+        // Exit 0: the learner's CONTROL_SHUTDOWN at the end of the budget reached
+        // the replay first; the learner follows.
+        if (e.exit_code != 0 || e.signal != 0) {
+          rc = 1;
+          reason = "col-replay failed (see its log)";
+        }
       } else {
         spdlog::warn("{} exited for good (code {}, signal {})", e.name, e.exit_code, e.signal);
       }

@@ -1,0 +1,369 @@
+// The distributed topology end to end: col-launch brings up col-replay,
+// col-learner, 2 actors and 1 evaluator as real processes on a private DDS
+// domain on loopback, for a short CoL run on LunarLander. The test joins the
+// domain as an observer and checks what crosses the wire: every RL batch holds
+// the exact 25/75 ratio, weight versions advance at the actors, evaluation
+// episodes are recorded; shutdown leaves no process and no shared-memory file
+// of the domain. A second run kills an actor with SIGKILL mid-run; a third
+// checks that a late-joining subscriber gets the current weights at once.
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fcntl.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "envsim/demo_file.h"
+#include "envsim/environment.h"
+#include "envsim/expert.h"
+#include "idl/dds/participant.h"
+#include "idl/dds/reader.h"
+#include "idl/dds/topics.h"
+#include "idl/proto/replay.pb.h"
+#include "idl/proto/stats.pb.h"
+#include "idl/proto/transitions.pb.h"
+#include "idl/proto/weights.pb.h"
+
+extern char** environ;
+
+namespace col {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using std::chrono::milliseconds;
+using std::chrono::seconds;
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Shared-memory files of one DDS domain: Fast DDS names them after the port,
+// and a domain owns ports 7400 + 250 * domain .. + 249.
+std::vector<std::string> ShmFilesOfDomain(int domain) {
+  std::vector<std::string> out;
+  const std::regex re("fastrtps_port(\\d+).*");
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator("/dev/shm", ec)) {
+    std::smatch m;
+    const std::string name = e.path().filename().string();
+    if (!std::regex_search(name, m, re)) continue;
+    const int port = std::stoi(m[1].str());
+    if (port >= 7400 + 250 * domain && port < 7400 + 250 * (domain + 1)) out.push_back(name);
+  }
+  return out;
+}
+
+// Processes whose command line names `needle` (our run folder).
+std::vector<int> ProcessesMentioning(const std::string& needle) {
+  std::vector<int> pids;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator("/proc", ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::string cmd = ReadFile(e.path().string() + "/cmdline");
+    for (char& ch : cmd) {
+      if (ch == '\0') ch = ' ';
+    }
+    if (cmd.find(needle) != std::string::npos && std::stoi(name) != ::getpid()) {
+      pids.push_back(std::stoi(name));
+    }
+  }
+  return pids;
+}
+
+// col-launch as a child process with its output in a file; killed by PID if the
+// test ends first.
+class Launch {
+ public:
+  Launch(const std::vector<std::string>& args, const std::string& log, int domain) {
+    std::vector<std::string> argv = {COL_LAUNCH_BIN};
+    argv.insert(argv.end(), args.begin(), args.end());
+    std::vector<char*> cargs;
+    for (const auto& a : argv) cargs.push_back(const_cast<char*>(a.c_str()));
+    cargs.push_back(nullptr);
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
+    std::vector<std::string> env_strings;
+    for (char** e = environ; *e != nullptr; ++e) env_strings.emplace_back(*e);
+    env_strings.push_back("COL_DDS_DOMAIN=" + std::to_string(domain));
+    std::vector<char*> envp;
+    for (auto& e : env_strings) envp.push_back(e.data());
+    envp.push_back(nullptr);
+    if (posix_spawn(&pid_, cargs[0], &fa, nullptr, cargs.data(), envp.data()) != 0) pid_ = -1;
+    posix_spawn_file_actions_destroy(&fa);
+  }
+  ~Launch() {
+    if (pid_ > 0) {
+      ::kill(pid_, SIGTERM);
+      Wait(seconds(60));
+      if (pid_ > 0) {
+        ::kill(pid_, SIGKILL);
+        ::waitpid(pid_, nullptr, 0);
+      }
+    }
+  }
+  bool running() {
+    if (pid_ <= 0) return false;
+    int status = 0;
+    if (::waitpid(pid_, &status, WNOHANG) == pid_) {
+      pid_ = -1;
+      exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      return false;
+    }
+    return true;
+  }
+  // Waits up to `budget` for the exit; returns the exit code, or -1 if still running.
+  int Wait(seconds budget) {
+    const auto until = Clock::now() + budget;
+    while (running() && Clock::now() < until) std::this_thread::sleep_for(milliseconds(50));
+    return running() ? -1 : exit_code_;
+  }
+  int pid() const { return pid_; }
+
+ private:
+  pid_t pid_ = -1;
+  int exit_code_ = -1;
+};
+
+class TopologyTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    domain_ = 100 + static_cast<int>((::getpid() * 7 + counter_++ * 13) % 120);
+    dir_ = (std::filesystem::temp_directory_path() /
+            ("col-topology." + std::to_string(::getpid()) + "." + std::to_string(counter_)))
+               .string();
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+    // 3 heuristic demonstrations are enough for a short run.
+    auto env = envsim::MakeEnvironment("lunar-lander-continuous");
+    ASSERT_TRUE(env.ok());
+    auto expert = envsim::MakeExpert("lunar-lander-continuous", "heuristic");
+    ASSERT_TRUE(expert.ok());
+    std::vector<DemoEpisode> episodes;
+    for (uint64_t seed = 0; seed < 3; ++seed) {
+      auto ep = envsim::RecordEpisode(**env, **expert, seed);
+      ASSERT_TRUE(ep.ok());
+      episodes.push_back(*ep);
+    }
+    DemoFileHeader header;
+    *header.mutable_env() = (*env)->spec().ToProto();
+    header.set_source(DEMO_SOURCE_SCRIPTED);
+    header.set_expert("heuristic");
+    demos_ = dir_ + "/demos.pb";
+    ASSERT_TRUE(envsim::WriteDemoFile(demos_, header, episodes).ok());
+    dds::ParticipantConfig pc;
+    pc.domain_id = domain_;
+    pc.name = "topology-test-observer";
+    auto p = dds::Participant::Create(pc);
+    ASSERT_TRUE(p.ok()) << p.status().ToString();
+    observer_ = std::move(*p);
+  }
+  void TearDown() override {
+    observer_.reset();
+    std::filesystem::remove_all(dir_);
+  }
+
+  std::vector<std::string> Args(const std::string& out, int env_steps) const {
+    return {"--config", std::string(COL_CONFIG_DIR) + "/col-lunar-dense.toml", "--demos", demos_,
+            "--out", out, "--pretrain-steps", "200", "--env-steps", std::to_string(env_steps),
+            "--eval-every", "1000", "--eval-episodes", "3", "--min-replay-size", "500",
+            "--actors", "2", "--evaluators", "1", "--dds-domain", std::to_string(domain_),
+            "--progress-seconds", "1", "--no-plot"};
+  }
+
+  static int counter_;
+  int domain_ = 0;
+  std::string dir_, demos_;
+  std::unique_ptr<dds::Participant> observer_;
+};
+int TopologyTest::counter_ = 0;
+
+TEST_F(TopologyTest, ShortCoLRunOverDds) {
+  auto batches = dds::Reader<SampleBatch>::Create(*observer_, dds::kSampleBatches);
+  auto stats = dds::Reader<Stats>::Create(*observer_, dds::kStats);
+  ASSERT_TRUE(batches.ok() && stats.ok());
+  const std::string out = dir_ + "/run";
+  Launch launch(Args(out, 4000), dir_ + "/launch.log", domain_);
+  ASSERT_GT(launch.pid(), 0);
+
+  int rl_batches = 0, pretrain_batches = 0, bad_ratio = 0;
+  std::map<uint32_t, uint64_t> first_version, last_version;  // per training actor
+  uint64_t replay_expert = 0, replay_agent = 0;
+  const auto until = Clock::now() + seconds(240);
+  while (launch.running() && Clock::now() < until) {
+    auto b = batches->WaitTake(milliseconds(50));
+    ASSERT_TRUE(b.ok());
+    for (const SampleBatch& sb : *b) {
+      if (!sb.error().empty()) continue;
+      int expert = 0;
+      for (int k : sb.buffer()) expert += k == BUFFER_EXPERT;
+      if (expert == static_cast<int>(sb.batch_size())) {
+        ++pretrain_batches;  // all-expert (pre-training)
+      } else {
+        ++rl_batches;
+        if (expert != 128 || sb.batch_size() != 512) ++bad_ratio;
+      }
+    }
+    auto s = stats->Take();
+    ASSERT_TRUE(s.ok());
+    for (const Stats& st : *s) {
+      if (st.has_actor() && !st.actor().evaluator() && st.actor().policy_version() > 0) {
+        first_version.try_emplace(st.actor().actor_id(), st.actor().policy_version());
+        last_version[st.actor().actor_id()] = st.actor().policy_version();
+      }
+      if (st.has_replay()) {
+        replay_expert = st.replay().expert_size();
+        replay_agent = st.replay().agent_size();
+      }
+    }
+  }
+  const int rc = launch.Wait(seconds(60));
+  ASSERT_EQ(rc, 0) << ReadFile(dir_ + "/launch.log");
+
+  // Both buffers filled as configured; every RL batch is exactly 128 expert + 384 agent.
+  EXPECT_GT(replay_expert, 300u);   // 3 heuristic episodes are > 100 steps each
+  EXPECT_GE(replay_agent, 1000u);
+  EXPECT_GE(pretrain_batches, 150);
+  EXPECT_GT(rl_batches, 500);
+  EXPECT_EQ(bad_ratio, 0);
+  // Weight versions advanced at both training actors.
+  ASSERT_EQ(last_version.size(), 2u);
+  for (const auto& [actor, v] : last_version) EXPECT_GT(v, first_version[actor] + 5) << actor;
+
+  // Evaluation episodes were recorded and turned into metrics rows.
+  const std::string episodes = ReadFile(out + "/episodes.csv");
+  std::istringstream lines(episodes);
+  std::string line;
+  std::getline(lines, line);
+  std::set<int> actors;
+  int evals = 0;
+  while (std::getline(lines, line)) {
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    for (std::string cell; std::getline(ls, cell, ',');) f.push_back(cell);
+    ASSERT_GE(f.size(), 8u) << line;
+    if (f[3] == "1") {
+      ++evals;
+    } else {
+      actors.insert(std::stoi(f[1]));
+    }
+  }
+  EXPECT_EQ(actors, (std::set<int>{0, 1}));
+  EXPECT_GE(evals, 3);
+  const std::string metrics = ReadFile(out + "/metrics.csv");
+  EXPECT_NE(metrics.find(",train,"), std::string::npos) << metrics;
+  EXPECT_TRUE(std::filesystem::exists(out + "/checkpoints/learner.ckpt"));
+  EXPECT_TRUE(std::filesystem::exists(out + "/checkpoints/replay.ckpt"));
+  EXPECT_NE(ReadFile(out + "/logs/col-replay.log").find(" 0 rejected chunks"), std::string::npos);
+
+  // Nothing left behind: no process of the run, no shared-memory file of its domain.
+  EXPECT_TRUE(ProcessesMentioning(out).empty());
+  batches = Status(Cancelled("done"));
+  stats = Status(Cancelled("done"));
+  observer_.reset();
+  EXPECT_TRUE(ShmFilesOfDomain(domain_).empty());
+}
+
+// The actor's pid, from col-launch's "started col-actor-0 (pid N)" line.
+int ActorPid(const std::string& launch_log, int nth_start) {
+  const std::regex re("started col-actor-0 \\(pid (\\d+)\\)");
+  int seen = 0;
+  for (std::sregex_iterator it(launch_log.begin(), launch_log.end(), re), end; it != end; ++it) {
+    if (seen++ == nth_start) return std::stoi((*it)[1].str());
+  }
+  return -1;
+}
+
+TEST_F(TopologyTest, KilledActorIsRestartedAndNoAcceptedDataIsLost) {
+  auto stats = dds::Reader<Stats>::Create(*observer_, dds::kStats);
+  ASSERT_TRUE(stats.ok());
+  const std::string out = dir_ + "/run";
+  Launch launch(Args(out, 6000), dir_ + "/launch.log", domain_);
+  uint64_t inserts_before_kill = 0, inserts_max = 0, agent_size_last = 0;
+  bool killed = false;
+  const auto until = Clock::now() + seconds(240);
+  while (launch.running() && Clock::now() < until) {
+    auto s = stats->WaitTake(milliseconds(100));
+    ASSERT_TRUE(s.ok());
+    for (const Stats& st : *s) {
+      if (!st.has_replay()) continue;
+      // Accepted data never shrinks (capacity 500k: nothing is evicted here).
+      EXPECT_GE(st.replay().agent_size(), agent_size_last);
+      agent_size_last = st.replay().agent_size();
+      inserts_max = std::max<uint64_t>(inserts_max, st.replay().inserts_total());
+    }
+    if (!killed && inserts_max >= 1500) {
+      const int pid = ActorPid(ReadFile(dir_ + "/launch.log"), 0);
+      ASSERT_GT(pid, 0);
+      ASSERT_EQ(::kill(pid, SIGKILL), 0);
+      inserts_before_kill = inserts_max;
+      killed = true;
+    }
+  }
+  ASSERT_TRUE(killed);
+  ASSERT_EQ(launch.Wait(seconds(60)), 0) << ReadFile(dir_ + "/launch.log");
+  const std::string log = ReadFile(dir_ + "/launch.log");
+  EXPECT_NE(log.find("col-actor-0"), std::string::npos);
+  EXPECT_NE(log.find("restarting (1 of"), std::string::npos) << log;
+  EXPECT_GT(ActorPid(log, 1), 0) << "actor 0 was not started again";
+  EXPECT_GT(inserts_max, inserts_before_kill);  // the run went on
+  EXPECT_GE(agent_size_last, inserts_before_kill);
+  // The replay's final count covers everything it had accepted.
+  const std::string replay_log = ReadFile(out + "/logs/col-replay.log");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(replay_log, m, std::regex("stopped: (\\d+) inserts"))) << replay_log;
+  EXPECT_GE(std::stoull(m[1].str()), inserts_max);
+  EXPECT_TRUE(ProcessesMentioning(out).empty());
+}
+
+TEST_F(TopologyTest, LateJoiningSubscriberGetsCurrentWeightsAtOnce) {
+  auto stats = dds::Reader<Stats>::Create(*observer_, dds::kStats);
+  ASSERT_TRUE(stats.ok());
+  const std::string out = dir_ + "/run";
+  Launch launch(Args(out, 3000), dir_ + "/launch.log", domain_);
+  uint64_t learner_version = 0;
+  const auto until = Clock::now() + seconds(180);
+  while (launch.running() && Clock::now() < until && learner_version < 3) {
+    auto s = stats->WaitTake(milliseconds(100));
+    ASSERT_TRUE(s.ok());
+    for (const Stats& st : *s) {
+      if (st.has_learner()) learner_version = st.learner().weights_version();
+    }
+  }
+  ASSERT_GE(learner_version, 3u) << "the learner never published weights";
+  // A new reader, as a late actor would open it: durable weights arrive at once.
+  const auto t0 = Clock::now();
+  auto weights = dds::Reader<WeightSnapshot>::Create(*observer_, dds::kWeights);
+  ASSERT_TRUE(weights.ok());
+  auto got = weights->WaitTake(milliseconds(2000));
+  const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  ASSERT_TRUE(got.ok());
+  ASSERT_FALSE(got->empty()) << "no weights within 2 s of joining";
+  EXPECT_GE(got->back().version(), learner_version);
+  EXPECT_GT(got->back().tensors_size(), 0);
+  RecordProperty("late_join_ms", std::to_string(ms));
+  std::printf("late-joining subscriber got weights version %lu after %.1f ms\n",
+              static_cast<unsigned long>(got->back().version()), ms);
+  ASSERT_EQ(launch.Wait(seconds(120)), 0) << ReadFile(dir_ + "/launch.log");
+}
+
+}  // namespace
+}  // namespace col
