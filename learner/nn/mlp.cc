@@ -181,6 +181,8 @@ void Mlp::Backward(MlpTape* tape, ConstMatrixRef d_out, MlpParams* grads, Matrix
 int Mlp::ScratchSize() const {
   int widest = spec_.output_dim;
   for (int h : spec_.hidden) widest = std::max(widest, h);
+  // Each half starts on a 64-byte boundary when the scratch does (see ForwardOne).
+  widest = (widest + 15) / 16 * 16;
   return 2 * widest;
 }
 
@@ -192,7 +194,11 @@ void Mlp::ForwardOne(const float* x, const float* side, float* y, float* scratch
     const auto uk = static_cast<size_t>(k);
     const auto& w = params_.w[uk];
     const int main = spec_.MainInputWidth(k);
-    float* out_buf = k == layers - 1 ? y : scratch + (k % 2) * half;
+    // Every layer, the last included, writes into the scratch: Eigen peels
+    // unaligned heads of a product with scalar code that rounds differently from
+    // its FMA packets, so results would depend on where the caller's buffers
+    // happen to lie (and differ between processes under ASLR).
+    float* out_buf = scratch + (k % 2) * half;
     Eigen::Map<Vector> z(out_buf, w.rows());
     z.noalias() = w.leftCols(main) * Eigen::Map<const Vector>(in, main);
     if (spec_.side_input_dim > 0 && k == spec_.side_input_layer) {
@@ -204,6 +210,7 @@ void Mlp::ForwardOne(const float* x, const float* side, float* y, float* scratch
     Activate(spec_.LayerActivation(k), z);
     in = out_buf;
   }
+  std::copy_n(in, spec_.output_dim, y);
 }
 
 void PolyakUpdate(const Mlp& source, float tau, Mlp* target) {

@@ -94,7 +94,8 @@ class Mlp {
                 Matrix* d_input) const;
 
   // Single sample, allocation-free: x has input_dim floats, side side_input_dim
-  // (or null), y receives output_dim floats; scratch holds ScratchSize() floats.
+  // (or null), y receives output_dim floats; scratch holds ScratchSize() floats and
+  // should be 64-byte aligned for results that do not depend on its address.
   void ForwardOne(const float* x, const float* side, float* y, float* scratch) const;
   int ScratchSize() const;
 

@@ -1,5 +1,8 @@
 #include "learner/nn/policy.h"
 
+#include <algorithm>
+#include <cstdlib>
+
 #include <sstream>
 #include <vector>
 
@@ -59,7 +62,11 @@ PolicyNetwork::PolicyNetwork(std::unique_ptr<Mlp> mlp, std::string net)
     : mlp_(std::move(mlp)),
       net_(std::move(net)),
       architecture_(mlp_->spec().Architecture()),
-      scratch_(new float[static_cast<size_t>(mlp_->ScratchSize())]) {}
+      scratch_(static_cast<float*>(std::aligned_alloc(
+          64, (static_cast<size_t>(mlp_->ScratchSize() + mlp_->spec().input_dim) * sizeof(float) +
+               63) / 64 * 64))) {
+  COL_CHECK(scratch_ != nullptr);
+}
 
 PolicyNetwork::~PolicyNetwork() = default;
 
@@ -82,7 +89,11 @@ Status PolicyNetwork::Load(const WeightSnapshot& snapshot) {
 void PolicyNetwork::Act(std::span<const float> obs, std::span<float> action) {
   COL_CHECK(static_cast<int>(obs.size()) == obs_dim());
   COL_CHECK(static_cast<int>(action.size()) == action_dim());
-  mlp_->ForwardOne(obs.data(), nullptr, action.data(), scratch_.get());
+  // The input is copied behind the aligned scratch, so nothing depends on where
+  // the caller's obs lies.
+  float* in = scratch_.get() + mlp_->ScratchSize();
+  std::copy(obs.begin(), obs.end(), in);
+  mlp_->ForwardOne(in, nullptr, action.data(), scratch_.get());
 }
 
 int PolicyNetwork::obs_dim() const { return mlp_->spec().input_dim; }

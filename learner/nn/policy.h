@@ -3,6 +3,7 @@
 // owns its scratch buffer): one per actor thread.
 #pragma once
 
+#include <cstdlib>
 #include <memory>
 #include <span>
 #include <string>
@@ -42,7 +43,10 @@ class PolicyNetwork {
   std::unique_ptr<Mlp> mlp_;
   std::string net_;
   std::string architecture_;
-  std::unique_ptr<float[]> scratch_;
+  struct FreeDeleter {
+    void operator()(float* p) const { std::free(p); }
+  };
+  std::unique_ptr<float, FreeDeleter> scratch_;  // 64-byte aligned: ScratchSize() + obs_dim floats
 };
 
 // Parses an architecture string produced by MlpSpec::Architecture().

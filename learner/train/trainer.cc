@@ -337,7 +337,10 @@ Status Run::Execute() {
     last_eval_steps_ = loop_->env_steps();
     COL_RETURN_IF_ERROR(Evaluate("train"));
   }
-  COL_RETURN_IF_ERROR(Checkpoint());
+  // A run that ends where it just checkpointed must not checkpoint again: the
+  // extra checkpoint would reseed the replay, and a run resumed from here would
+  // no longer match one that never stopped.
+  if (loop_->env_steps() != last_ckpt_steps_) COL_RETURN_IF_ERROR(Checkpoint());
   Progress(c_.env_steps > 0 ? "train" : "pretrain", true);
   progress_->Finish();
   return Status::Ok();
