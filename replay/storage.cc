@@ -48,12 +48,18 @@ void TransitionStorage::CopyToBatch(int64_t slot, int row, Batch* b) const {
   const auto r = static_cast<size_t>(row);
   const auto od = static_cast<size_t>(obs_dim_);
   const auto ad = static_cast<size_t>(action_dim_);
-  std::copy_n(obs_.begin() + static_cast<ptrdiff_t>(s * od), od,
-              b->obs.begin() + static_cast<ptrdiff_t>(r * od));
-  std::copy_n(next_obs_.begin() + static_cast<ptrdiff_t>(s * od), od,
-              b->next_obs.begin() + static_cast<ptrdiff_t>(r * od));
-  std::copy_n(action_.begin() + static_cast<ptrdiff_t>(s * ad), ad,
-              b->action.begin() + static_cast<ptrdiff_t>(r * ad));
+  // Plain loops: rows are a few floats, where a memmove call costs more than the copy.
+  const float* src_obs = &obs_[s * od];
+  const float* src_next = &next_obs_[s * od];
+  float* dst_obs = &b->obs[r * od];
+  float* dst_next = &b->next_obs[r * od];
+  for (size_t i = 0; i < od; ++i) {
+    dst_obs[i] = src_obs[i];
+    dst_next[i] = src_next[i];
+  }
+  const float* src_action = &action_[s * ad];
+  float* dst_action = &b->action[r * ad];
+  for (size_t i = 0; i < ad; ++i) dst_action[i] = src_action[i];
   const HotRow& h = hot_[s];
   b->reward[r] = h.reward;
   b->terminal[r] = h.terminal;

@@ -118,6 +118,11 @@ ReplayTable::Waiters ReplayTable::Waiting() const {
   return {sample_waiters_, insert_waiters_};
 }
 
+double ReplayTable::InsertWaitSeconds() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return insert_wait_s_;
+}
+
 BufferSizes ReplayTable::Sizes() const {
   std::lock_guard<std::mutex> lock(mu_);
   return {expert_->size(), agent_->size()};
@@ -147,8 +152,8 @@ Status ReplayTable::InsertChunk(const TransitionChunk& chunk, std::chrono::milli
     std::unique_lock<std::mutex> lock(mu_);
     if (limiter_.CanBlockInserts()) {
       Status st = WaitUntil(
-          can_insert_, lock, timeout, closed_, [&] { return limiter_.CheckInsert(n); }, &insert_waiters_,
-          &wait_s_);
+          can_insert_, lock, timeout, closed_, [&] { return limiter_.CheckInsert(n); },
+          &insert_waiters_, &insert_wait_s_);
       if (closed_) return Cancelled("replay is closed");
       if (!st.ok()) return DeadlineExceeded(st.message());
     } else if (closed_) {
@@ -165,7 +170,7 @@ Status ReplayTable::InsertChunk(const TransitionChunk& chunk, std::chrono::milli
     }
     limiter_.Inserted(n);
     inserts_total_ += static_cast<uint64_t>(n);
-    auto [it, fresh] = actor_next_sequence_.try_emplace(chunk.actor_id(), 0);
+    auto it = actor_next_sequence_.try_emplace(chunk.actor_id(), 0).first;
     if (chunk.sequence() > it->second) sequence_gaps_ += chunk.sequence() - it->second;
     it->second = chunk.sequence() + 1;
   }

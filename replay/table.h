@@ -127,6 +127,8 @@ class ReplayTable {
     int inserters = 0;
   };
   Waiters Waiting() const;
+  // Total seconds InsertChunk calls waited on the rate limiter.
+  double InsertWaitSeconds() const;
 
  private:
   ReplayTable(const EnvSpec& env, const ReplayTableConfig& config,
@@ -169,7 +171,8 @@ class ReplayTable {
   uint64_t stale_priority_updates_ = 0;
   uint64_t sequence_gaps_ = 0;
   uint64_t evicted_before_restore_ = 0;  // evictions counted by a restored checkpoint
-  double wait_s_ = 0.0;
+  double wait_s_ = 0.0;         // samplers' waits (ReplayStats.rate_limiter_wait_s)
+  double insert_wait_s_ = 0.0;  // inserters' waits (InsertWaitSeconds)
   std::map<std::string, uint64_t> rejected_;
   // Stats() rate window.
   std::chrono::steady_clock::time_point last_stats_time_;

@@ -144,6 +144,7 @@ TEST(TableRateLimiterTest, InsertsBlockWhenAskedAndAreReleasedBySamples) {
   actor.join();
   EXPECT_TRUE(inserted.ok()) << inserted.ToString();
   EXPECT_EQ(table->Stats().inserts_total(), 7u);
+  EXPECT_GT(table->InsertWaitSeconds(), 0.0);
   // A batch the band can never admit is refused at once, not after a timeout.
   EXPECT_EQ(table->Sample(8, false, kLong).status().code(), StatusCode::kInvalidArgument);
 }
