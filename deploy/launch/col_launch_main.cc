@@ -57,6 +57,7 @@ struct View {
   std::string phase = "starting";
   uint64_t updates = 0;
   std::map<uint32_t, uint64_t> lag;  // actor id -> policy lag
+  std::map<uint32_t, double> weights_p50_ms;  // actor id -> median publish-to-use latency
   std::optional<double> last_eval;
   std::map<uint64_t, std::vector<double>> evals;  // learner step -> returns
 };
@@ -252,6 +253,9 @@ int main(int argc, char** argv) {
           view.updates = s.learner().step();
         } else if (s.has_actor() && !s.actor().evaluator()) {
           view.lag[s.actor().actor_id()] = s.actor().policy_lag();
+          if (s.actor().weights_received() > 0) {
+            view.weights_p50_ms[s.actor().actor_id()] = s.actor().weights_latency_p50_ms();
+          }
         }
       }
     }
@@ -281,6 +285,9 @@ int main(int argc, char** argv) {
   }
   progress.Finish();
   spdlog::info("stopping: {}", reason);
+  for (const auto& [id, ms] : view.weights_p50_ms) {
+    spdlog::info("actor {}: weights publish-to-use latency p50 {:.2f} ms", id, ms);
+  }
   // Orderly shutdown: actors first (their last chunks reach the replay), then the
   // learner (final checkpoint), then the replay (final checkpoint). After the
   // learner's own CONTROL_SHUTDOWN most are already gone.
