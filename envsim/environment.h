@@ -56,6 +56,10 @@ class Environment {
   virtual StepResult Step(std::span<const float> action, std::span<float> obs) = 0;
 };
 
+// "landed", "crashed", "out_of_bounds", "time_limit", "unstable", "aborted" or
+// "unspecified": the names CSV files and logs use.
+const char* EndReasonName(EndReason end);
+
 // Makes an environment by registry name or gym alias ("LunarLanderContinuous-v2").
 // NotFound lists the known names.
 Result<std::unique_ptr<Environment>> MakeEnvironment(const std::string& name);

@@ -24,6 +24,7 @@
 #include "idl/dds/topics.h"
 #include "idl/proto/stats.pb.h"
 #include "idl/proto/transitions.pb.h"
+#include "learner/train/metrics.h"
 #include "learner/train/progress.h"
 #include "learner/train/train_command.h"
 
@@ -265,9 +266,7 @@ int main(int argc, char** argv) {
         auto& v = view.evals[e.learner_step()];
         v.push_back(e.episode_return());
         if (static_cast<int>(v.size()) == train.eval_episodes) {
-          double sum = 0;
-          for (double r : v) sum += r;
-          view.last_eval = sum / static_cast<double>(v.size());
+          view.last_eval = col::learner::ComputeMeanStderr(v).mean;
           view.evals.erase(e.learner_step());
         }
       }

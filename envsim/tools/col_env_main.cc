@@ -160,18 +160,6 @@ Result<std::unique_ptr<Expert>> MakePolicy(const std::string& name, const Enviro
       std::move(policy), quality, spec.action_low, spec.action_high));
 }
 
-const char* EndName(EndReason end) {
-  switch (end) {
-    case END_LANDED: return "landed";
-    case END_CRASHED: return "crashed";
-    case END_OUT_OF_BOUNDS: return "out_of_bounds";
-    case END_TIME_LIMIT: return "time_limit";
-    case END_UNSTABLE: return "unstable";
-    case END_ABORTED: return "aborted";
-    default: return "unspecified";
-  }
-}
-
 double Seconds(std::chrono::steady_clock::duration d) {
   return std::chrono::duration<double>(d).count();
 }
@@ -225,8 +213,8 @@ Status RunRollout(const RolloutOptions& o) {
     landed += r.end == END_LANDED;
     total_steps += length;
     if (out) std::fprintf(out, "%llu,%.10g,%d,%s\n", static_cast<unsigned long long>(seed), ret,
-                          length, EndName(r.end));
-    spdlog::debug("seed {}: return {:.2f} length {} {}", seed, ret, length, EndName(r.end));
+                          length, EndReasonName(r.end));
+    spdlog::debug("seed {}: return {:.2f} length {} {}", seed, ret, length, EndReasonName(r.end));
   }
   const double secs = Seconds(std::chrono::steady_clock::now() - t0);
   if (out && std::fclose(out) != 0) return DataLoss("--out " + o.out + ": write failed");
@@ -364,7 +352,7 @@ Status RunInspect(const std::string& path) {
   for (size_t i = 0; i < file.episodes.size(); ++i) {
     const DemoEpisode& e = file.episodes[i];
     std::printf("%zu,%llu,%.3f,%u,%s\n", i, static_cast<unsigned long long>(e.seed()),
-                e.episode_return(), e.num_steps(), EndName(e.end()));
+                e.episode_return(), e.num_steps(), EndReasonName(e.end()));
     total_return += e.episode_return();
     steps += e.num_steps();
     landed += e.end() == END_LANDED;

@@ -11,7 +11,6 @@
 #include <spdlog/spdlog.h>
 
 #include "envsim/environment.h"
-#include "idl/checkpoint_file.h"
 #include "idl/dds/reader.h"
 #include "idl/dds/topics.h"
 #include "idl/dds/writer.h"
@@ -26,7 +25,6 @@ namespace col::learner {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr char kLearnerCheckpointFormat[] = "col.learner.v1";
 
 double Now() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
@@ -242,15 +240,11 @@ Status LearnerProcess::DrainEpisodes() {
     auto& v = eval_returns_[e.learner_step()];
     v.push_back(e.episode_return());
     if (static_cast<int>(v.size()) == t_.eval_episodes) {
-      double sum = 0, sq = 0;
-      for (double r : v) sum += r;
-      const double n = static_cast<double>(v.size()), mean = sum / n;
-      for (double r : v) sq += (r - mean) * (r - mean);
-      const double se = n > 1 ? std::sqrt(sq / (n - 1) / n) : 0.0;
-      last_eval_ = mean;
+      const MeanStderr m = ComputeMeanStderr(v);
+      last_eval_ = m.mean;
       spdlog::info("evaluation of learner step {}: mean return {:.1f} +- {:.1f}", e.learner_step(),
-                   mean, se);
-      COL_RETURN_IF_ERROR(WriteRow(mean, se));
+                   m.mean, m.stderr_of_mean);
+      COL_RETURN_IF_ERROR(WriteRow(m.mean, m.stderr_of_mean));
       eval_returns_.erase(e.learner_step());
     }
   }
@@ -304,15 +298,12 @@ Status LearnerProcess::Checkpoint() {
   ck.set_phase(PhaseName());
   (*ck.mutable_counters())["wall_s"] = wall_offset_ + Seconds(Clock::now() - start_);
   last_ckpt_steps_ = env_steps_;
-  return WriteCheckpointFile(t_.out + "/checkpoints/learner.ckpt", kLearnerCheckpointFormat,
-                             ck.SerializeAsString());
+  return WriteLearnerCheckpoint(t_.out + "/checkpoints/learner.ckpt", ck);
 }
 
 Status LearnerProcess::Restore() {
   const std::string path = t_.out + "/checkpoints/learner.ckpt";
-  COL_ASSIGN_OR_RETURN(std::string payload, ReadCheckpointFile(path, kLearnerCheckpointFormat));
-  LearnerCheckpoint ck;
-  if (!ck.ParseFromString(payload)) return DataLoss(path + ": payload does not parse");
+  COL_ASSIGN_OR_RETURN(LearnerCheckpoint ck, ReadLearnerCheckpoint(path));
   COL_RETURN_IF_ERROR(spec_.CheckCompatible(ck.env()).WithContext(path));
   COL_RETURN_IF_ERROR(learner_->LoadCheckpoint(ck));
   version_ = ck.weights_version();

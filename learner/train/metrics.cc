@@ -1,10 +1,14 @@
 #include "learner/train/metrics.h"
 
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 
 #include <fmt/format.h>
+
+#include "envsim/environment.h"
+#include "idl/checkpoint_file.h"
 
 namespace col::learner {
 
@@ -15,16 +19,28 @@ const char* RunWriter::kEpisodesHeader =
     "wall_time,actor_id,episode_id,evaluation,seed,return,length,end,policy_version,"
     "learner_step,actor_env_steps";
 
-const char* EndName(EndReason end) {
-  switch (end) {
-    case END_LANDED: return "landed";
-    case END_CRASHED: return "crashed";
-    case END_OUT_OF_BOUNDS: return "out_of_bounds";
-    case END_TIME_LIMIT: return "time_limit";
-    case END_UNSTABLE: return "unstable";
-    case END_ABORTED: return "aborted";
-    default: return "";
-  }
+MeanStderr ComputeMeanStderr(const std::vector<double>& values) {
+  MeanStderr r;
+  if (values.empty()) return r;
+  const double n = static_cast<double>(values.size());
+  for (double v : values) r.mean += v;
+  r.mean /= n;
+  if (values.size() < 2) return r;
+  double sq = 0;
+  for (double v : values) sq += (v - r.mean) * (v - r.mean);
+  r.stderr_of_mean = std::sqrt(sq / (n - 1) / n);
+  return r;
+}
+
+Status WriteLearnerCheckpoint(const std::string& path, const LearnerCheckpoint& checkpoint) {
+  return WriteCheckpointFile(path, kLearnerCheckpointFormat, checkpoint.SerializeAsString());
+}
+
+Result<LearnerCheckpoint> ReadLearnerCheckpoint(const std::string& path) {
+  COL_ASSIGN_OR_RETURN(std::string payload, ReadCheckpointFile(path, kLearnerCheckpointFormat));
+  LearnerCheckpoint checkpoint;
+  if (!checkpoint.ParseFromString(payload)) return DataLoss(path + ": payload does not parse");
+  return checkpoint;
 }
 
 Result<std::unique_ptr<CsvFile>> CsvFile::Open(const std::string& path, const std::string& header,
@@ -77,7 +93,7 @@ Status RunWriter::WriteEpisode(const EpisodeSummary& e) {
   return episodes_->WriteLine(fmt::format("{:.3f},{},{},{},{},{:.4f},{},{},{},{},{}", e.wall_time(),
                                           e.actor_id(), e.episode_id(), e.evaluation() ? 1 : 0,
                                           e.seed(), e.episode_return(), e.length(),
-                                          EndName(e.end()), e.policy_version(), e.learner_step(),
+                                          envsim::EndReasonName(e.end()), e.policy_version(), e.learner_step(),
                                           e.actor_env_steps()));
 }
 

@@ -8,8 +8,10 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "idl/base/status.h"
+#include "idl/proto/checkpoint.pb.h"
 #include "idl/proto/transitions.pb.h"
 
 namespace col::learner {
@@ -67,7 +69,18 @@ class RunWriter {
   std::unique_ptr<CsvFile> episodes_;
 };
 
-// "landed", "crashed", "out_of_bounds", "time_limit", "unstable", "aborted", or "".
-const char* EndName(EndReason end);
+// Mean and standard error of the mean (0 for fewer than two values).
+struct MeanStderr {
+  double mean = 0.0;
+  double stderr_of_mean = 0.0;
+};
+MeanStderr ComputeMeanStderr(const std::vector<double>& values);
+
+// Learner checkpoint files: a checksummed envelope (idl/checkpoint_file.h) of
+// format "col.learner.v1" around a LearnerCheckpoint.
+inline constexpr char kLearnerCheckpointFormat[] = "col.learner.v1";
+Status WriteLearnerCheckpoint(const std::string& path, const LearnerCheckpoint& checkpoint);
+// NotFound, DataLoss (truncated, corrupt, wrong format) naming the file.
+Result<LearnerCheckpoint> ReadLearnerCheckpoint(const std::string& path);
 
 }  // namespace col::learner

@@ -17,7 +17,6 @@
 #include "actors/noise_factory.h"
 #include "envsim/demo_file.h"
 #include "envsim/environment.h"
-#include "idl/checkpoint_file.h"
 #include "learner/col/col_learner.h"
 #include "learner/train/metrics.h"
 #include "learner/train/progress.h"
@@ -28,7 +27,6 @@ namespace col::learner {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr char kLearnerCheckpointFormat[] = "col.learner.v1";
 
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
@@ -215,17 +213,15 @@ Status Run::Evaluate(const char* phase) {
   for (int i = 0; i < c_.eval_episodes; ++i) seeds.push_back(c_.eval_seed + i);
   eval_loop_->set_learner_step(learner_->learner_step());
   const auto episodes = eval_loop_->Evaluate(seeds);
-  double sum = 0, sq = 0;
-  for (const auto& e : episodes) sum += e.episode_return();
-  const double n = static_cast<double>(episodes.size());
-  const double mean = sum / n;
-  for (const auto& e : episodes) sq += (e.episode_return() - mean) * (e.episode_return() - mean);
-  const double stderr_ = n > 1 ? std::sqrt(sq / (n - 1) / n) : 0.0;
-  last_eval_ = mean;
+  std::vector<double> returns;
+  for (const auto& e : episodes) returns.push_back(e.episode_return());
+  const MeanStderr m = ComputeMeanStderr(returns);
+  last_eval_ = m.mean;
   spdlog::info("evaluation at env step {} (update {}): mean return {:.1f} +- {:.1f} over {} "
                "episodes",
-               loop_->env_steps(), learner_->learner_step(), mean, stderr_, episodes.size());
-  return WriteRow(phase, mean, stderr_);
+               loop_->env_steps(), learner_->learner_step(), m.mean, m.stderr_of_mean,
+               episodes.size());
+  return WriteRow(phase, m.mean, m.stderr_of_mean);
 }
 
 Status Run::WriteRow(const char* phase, std::optional<double> eval_mean,
@@ -371,8 +367,7 @@ Status Run::Checkpoint() {
   n["pretrain_evaluated"] = pretrain_evaluated_ ? 1.0 : 0.0;
   if (last_eval_) n["last_eval"] = *last_eval_;
   last_ckpt_steps_ = loop_->env_steps();
-  COL_RETURN_IF_ERROR(WriteCheckpointFile(dir + "/learner.ckpt", kLearnerCheckpointFormat,
-                                          ck.SerializeAsString()));
+  COL_RETURN_IF_ERROR(WriteLearnerCheckpoint(dir + "/learner.ckpt", ck));
   spdlog::info("checkpoint {} at env step {}, update {}", checkpoints_, loop_->env_steps(),
                learner_->learner_step());
   return Status::Ok();
@@ -380,10 +375,7 @@ Status Run::Checkpoint() {
 
 Status Run::Restore() {
   const std::string dir = CheckpointDir();
-  COL_ASSIGN_OR_RETURN(std::string payload,
-                       ReadCheckpointFile(dir + "/learner.ckpt", kLearnerCheckpointFormat));
-  LearnerCheckpoint ck;
-  if (!ck.ParseFromString(payload)) return DataLoss(dir + "/learner.ckpt: payload does not parse");
+  COL_ASSIGN_OR_RETURN(LearnerCheckpoint ck, ReadLearnerCheckpoint(dir + "/learner.ckpt"));
   COL_RETURN_IF_ERROR(spec_.CheckCompatible(ck.env()).WithContext(dir + "/learner.ckpt"));
   COL_RETURN_IF_ERROR(replay::RestoreCheckpoint(dir + "/replay.ckpt", table_.get()));
   const auto& n = ck.counters();
