@@ -31,6 +31,9 @@
         <receiveBufferSize>4194304</receiveBufferSize>
         <interfaceWhiteList>
           <address>127.0.0.1</address><!-- COL_DDS_INTERFACE -->
+          <!-- Loopback too: Fast DDS sends to its own host's addresses through
+               127.0.0.1, so without it processes on one host never match. -->
+          <address>127.0.0.1</address>
         </interfaceWhiteList>
       </transport_descriptor>
     </transport_descriptors>

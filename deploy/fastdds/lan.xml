@@ -28,6 +28,9 @@
         <receiveBufferSize>4194304</receiveBufferSize>
         <interfaceWhiteList>
           <address>127.0.0.1</address><!-- COL_DDS_INTERFACE -->
+          <!-- Loopback too: Fast DDS sends to its own host's addresses through
+               127.0.0.1, so without it processes on one host never match. -->
+          <address>127.0.0.1</address>
         </interfaceWhiteList>
       </transport_descriptor>
     </transport_descriptors>
@@ -46,7 +49,10 @@
               <sec>1</sec>
             </leaseAnnouncement>
           </discovery_config>
-          <!-- SPDP on the standard multicast group; everything else unicast. -->
+          <!-- SPDP on the standard multicast group (port 7400 + 250 * domain);
+               everything else unicast. No explicit initial peers: the default
+               is that group with the right port (an explicit locator without
+               a port breaks discovery). -->
           <metatrafficMulticastLocatorList>
             <locator>
               <udpv4>
@@ -54,13 +60,6 @@
               </udpv4>
             </locator>
           </metatrafficMulticastLocatorList>
-          <initialPeersList>
-            <locator>
-              <udpv4>
-                <address>239.255.0.1</address>
-              </udpv4>
-            </locator>
-          </initialPeersList>
         </builtin>
         <userTransports>
           <transport_id>col_udp_lan</transport_id>

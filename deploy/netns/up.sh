@@ -56,10 +56,9 @@ quiet_ns() {
 
 ip netns add "$NETNS_BRIDGE_NS"
 quiet_ns "$NETNS_BRIDGE_NS"
-ip -n "$NETNS_BRIDGE_NS" link add "$NETNS_BRIDGE" type bridge
-if [[ $multicast == off ]]; then
-  ip -n "$NETNS_BRIDGE_NS" link set "$NETNS_BRIDGE" type bridge mcast_snooping 0
-fi
+# No IGMP snooping: the bridge floods multicast like a plain switch without a
+# querier would, so group membership never depends on the order hosts joined.
+ip -n "$NETNS_BRIDGE_NS" link add "$NETNS_BRIDGE" type bridge mcast_snooping 0
 ip -n "$NETNS_BRIDGE_NS" link set "$NETNS_BRIDGE" up
 
 for ((i = 0; i < hosts; i++)); do

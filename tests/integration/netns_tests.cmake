@@ -1,0 +1,23 @@
+# The multi-host tests on network namespaces (deploy/netns). Included from
+# tests/integration/CMakeLists.txt.
+
+# netns_monitor prints what reaches a namespace over DDS (stats, chunks per actor).
+if(TARGET col_dds)
+  add_executable(netns_monitor ${CMAKE_CURRENT_SOURCE_DIR}/netns_monitor.cc)
+  target_link_libraries(netns_monitor PRIVATE col_dds col_proto col_base CLI11::CLI11)
+  col_warnings(netns_monitor)
+endif()
+
+# Registered unconditionally: without root, the col binaries or netns_monitor it
+# fails with the reason (it never skips).
+foreach(mode lan ds)
+  add_test(NAME netns_${mode}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_test.sh --mode ${mode}
+                   --bin-dir ${CMAKE_BINARY_DIR}/bin)
+  set_tests_properties(netns_${mode} PROPERTIES
+    TIMEOUT 240
+    # Both modes use root-only network namespaces and keep the 2 cores busy.
+    RUN_SERIAL TRUE
+    LABELS "integration;netns"
+    ENVIRONMENT "COL_SOURCE_DIR=${CMAKE_SOURCE_DIR};COL_BINARY_DIR=${CMAKE_BINARY_DIR}")
+endforeach()
