@@ -1,5 +1,6 @@
 // netns_monitor: a passive observer for the netns integration test. It joins a
-// col DDS domain like any col process and prints one line per event on stdout:
+// col DDS domain like any col process and prints one line per event on stdout
+// (t = Unix time in seconds, so a test can relate lines to what it did when):
 //   t=SECONDS stats replay inserts_total=N agent_size=N rejected=N
 //   t=SECONDS stats learner step=N phase=P weights_version=V
 //   t=SECONDS stats actor id=I env_steps=N chunks_sent=N weights_received=N policy_version=V
@@ -102,8 +103,9 @@ col::Status Run(const MonitorConfig& c, const std::atomic<bool>& stop) {
   auto last_announce = start - std::chrono::seconds(1);
   std::map<uint32_t, ChunkCount> counts;  // actor id -> chunks seen
   while (!stop.load()) {
-    const double t = std::chrono::duration<double>(Clock::now() - start).count();
-    if (c.seconds > 0 && t >= c.seconds) break;
+    if (c.seconds > 0 && Clock::now() - start >= std::chrono::duration<double>(c.seconds)) break;
+    const double t =
+        std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
     COL_ASSIGN_OR_RETURN(auto got, stats.WaitTake(std::chrono::milliseconds(50)));
     for (const col::Stats& s : got) PrintStats(t, s);
     if (chunks.has_value()) {
