@@ -1,4 +1,19 @@
-# col_actors: the actor side (adder, rollout loop).
-add_library(col_actors STATIC adder.cc)
-target_link_libraries(col_actors PUBLIC col_envsim col_base col_proto)
+# col_actors_noise: exploration noise for the actors (one implementation per file).
+add_library(col_actors_noise STATIC noise/gaussian.cc noise/ornstein_uhlenbeck.cc)
+target_link_libraries(col_actors_noise PUBLIC col_base)
+col_warnings(col_actors_noise)
+
+# col_actors: the actor side: adder, rollout loop, the policy backed by the
+# learner's network, and the actor service.
+add_library(col_actors STATIC adder.cc environment_loop.cc network_policy.cc noise_factory.cc)
+target_link_libraries(col_actors PUBLIC col_envsim col_actors_noise col_base col_proto
+  PRIVATE col_learner)
 col_warnings(col_actors)
+
+add_library(col_actor_service STATIC actor_service.cc)
+target_link_libraries(col_actor_service PUBLIC col_actors col_dds)
+col_warnings(col_actor_service)
+
+add_executable(col-actor tools/col_actor_main.cc)
+target_link_libraries(col-actor PRIVATE col_actor_service CLI11::CLI11)
+col_warnings(col-actor)
