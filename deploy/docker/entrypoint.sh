@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# Entry point of the col image: col-entrypoint COMMAND [ARGS...].
+#   col-replay | col-learner | col-actor | col-launch
+#       runs the role with the DDS flags for this container appended: profile
+#       COL_DDS_PROFILE (default: COL_DS_PROFILE, the Discovery Server client;
+#       no shared memory, which cannot cross containers without shared IPC),
+#       rendered for interface COL_DDS_INTERFACE (default eth0) and the server in
+#       ROS_DISCOVERY_SERVER; domain COL_DDS_DOMAIN. A col-actor without
+#       --actor-id gets one from the container's address (unique per replica of
+#       a scaled service) and a seed derived from it and COL_SEED.
+#   health ROLE [FILE SECONDS]
+#       exit 0 while PID 1 runs and, if given, FILE changed within SECONDS.
+#   anything else (col-env, col-train, fast-discovery-server, bash) runs as is.
+set -euo pipefail
+
+die() { echo "col-entrypoint: $*" >&2; exit 2; }
+[[ $# -ge 1 ]] || die "usage: col-entrypoint COMMAND [ARGS...]"
+cmd=$1
+shift
+
+if [[ $cmd == health ]]; then
+  kill -0 1 2>/dev/null || exit 1
+  if [[ $# -ge 3 ]]; then
+    [[ -f $2 ]] || exit 1
+    age=$(($(date +%s) - $(stat -c %Y "$2")))
+    ((age <= $3)) || exit 1
+  fi
+  exit 0
+fi
+
+case "$cmd" in
+  col-replay|col-learner|col-actor|col-launch) ;;
+  *) exec "$cmd" "$@" ;;
+esac
+
+share=/usr/local/share/col
+profile=${COL_DDS_PROFILE:-${COL_DS_PROFILE:-discovery-server}}
+iface=${COL_DDS_INTERFACE:-eth0}
+file=/tmp/col-dds-$profile.xml
+COL_FASTDDS_DIR=$share/fastdds "$share/netns/dds-profile.sh" "$profile" "$iface" > "$file" ||
+  die "could not render DDS profile '$profile' for interface $iface"
+extra=(--dds-profile "$profile" --dds-profile-file "$file" --dds-domain "${COL_DDS_DOMAIN:-0}")
+
+if [[ $cmd == col-actor && " $* " != *" --actor-id "* ]]; then
+  addr=$(ip -4 -o addr show dev "$iface" | awk '{split($4, p, "/"); print p[1]; exit}')
+  [[ -n $addr ]] || die "no IPv4 address on $iface to derive --actor-id from"
+  IFS=. read -r _ _ o3 o4 <<< "$addr"
+  id=$((o3 * 256 + o4))
+  extra+=(--actor-id "$id" --seed "$((${COL_SEED:-0} * 100000 + id))")
+  echo "col-entrypoint: col-actor id $id (from $addr)" >&2
+fi
+exec "$cmd" "$@" "${extra[@]}"
