@@ -75,6 +75,20 @@ multicast=on
 profile=$COL_LAN_PROFILE
 [[ $mode == ds ]] && profile=$COL_DS_PROFILE
 
+if [[ $mode == ds ]]; then
+  # The bridge really drops multicast: two lan-profile monitors never meet.
+  lan=$COL_LAN_PROFILE
+  "$netns/run.sh" --run-id "$run" --mode lan exec 1 probe-1 -- "$bin_dir/netns_monitor" \
+    --no-transitions --announce probe-1 --seconds 4 --dds-domain "$COL_DDS_DOMAIN" \
+    --dds-profile "$lan" --dds-profile-file "$state/host1/$lan.xml"
+  ip netns exec "colhost0-$run" "$bin_dir/netns_monitor" --no-transitions --seconds 4 \
+    --dds-domain "$COL_DDS_DOMAIN" --dds-profile "$lan" \
+    --dds-profile-file "$state/host0/$lan.xml" > "$work/probe.log" 2>&1
+  grep -q "source=probe-1" "$work/probe.log" &&
+    fail "multicast discovery crossed the bridge although up.sh --multicast off should drop it"
+  note "ok: multicast discovery does not cross the bridge"
+fi
+
 # The monitor is started first so that it sees every process from the start;
 # its DDS flags are exactly the ones run.sh gives the replay's host.
 monitor_log=$state/logs/monitor.log
