@@ -4,6 +4,7 @@
 # (entrypoint.sh) adds the DDS flags for the container's network.
 # Build from the repository root:
 #   docker build -f deploy/docker/Dockerfile -t col .
+# deploy/docker/Dockerfile.dockerignore keeps build/ and .git/ out of the context (BuildKit).
 FROM debian:12 AS build
 WORKDIR /src
 # The same dependency script as a bare-metal machine; first alone, so the layer

@@ -33,7 +33,7 @@ case "$cmd" in
   *) exec "$cmd" "$@" ;;
 esac
 
-share=/usr/local/share/col
+share=${COL_SHARE_DIR:-/usr/local/share/col}  # where the Dockerfile installs profiles and scripts
 profile=${COL_DDS_PROFILE:-${COL_DS_PROFILE:-discovery-server}}
 iface=${COL_DDS_INTERFACE:-eth0}
 file=/tmp/col-dds-$profile.xml
