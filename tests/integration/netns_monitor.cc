@@ -3,7 +3,7 @@
 // (t = Unix time in seconds, so a test can relate lines to what it did when):
 //   t=SECONDS stats replay inserts_total=N agent_size=N rejected=N
 //   t=SECONDS stats learner step=N phase=P weights_version=V
-//   t=SECONDS stats actor id=I env_steps=N chunks_sent=N weights_received=N policy_version=V
+//   t=SECONDS stats actor id=I env_steps=N chunks_sent=N weights_received=N policy_version=V ...
 //   t=SECONDS chunks actor=I chunks=N steps=N      (col/transitions seen here, once a second)
 //   t=SECONDS stats other source=NAME              (another monitor's --announce)
 // Run in the replay's namespace, the "chunks" lines prove an actor host's
@@ -55,10 +55,11 @@ void PrintStats(double t, const col::Stats& s) {
   if (s.has_replay()) {
     uint64_t rejected = 0;
     for (const auto& [reason, n] : s.replay().rejected()) rejected += n;
-    std::printf("t=%.2f stats replay inserts_total=%llu agent_size=%llu rejected=%llu\n", t,
-                static_cast<unsigned long long>(s.replay().inserts_total()),
-                static_cast<unsigned long long>(s.replay().agent_size()),
-                static_cast<unsigned long long>(rejected));
+    std::printf(
+        "t=%.2f stats replay inserts_total=%llu agent_size=%llu rejected=%llu inserts_per_s=%.1f\n",
+        t, static_cast<unsigned long long>(s.replay().inserts_total()),
+        static_cast<unsigned long long>(s.replay().agent_size()),
+        static_cast<unsigned long long>(rejected), s.replay().inserts_per_s());
   } else if (s.has_learner()) {
     std::printf("t=%.2f stats learner step=%llu phase=%s weights_version=%llu\n", t,
                 static_cast<unsigned long long>(s.learner().step()), s.learner().phase().c_str(),
@@ -67,11 +68,12 @@ void PrintStats(double t, const col::Stats& s) {
     const col::ActorStats& a = s.actor();
     std::printf(
         "t=%.2f stats actor id=%u env_steps=%llu chunks_sent=%llu weights_received=%llu "
-        "policy_version=%llu evaluator=%d\n",
+        "policy_version=%llu evaluator=%d weights_latency_p50_ms=%.2f\n",
         t, a.actor_id(), static_cast<unsigned long long>(a.env_steps()),
         static_cast<unsigned long long>(a.chunks_sent()),
         static_cast<unsigned long long>(a.weights_received()),
-        static_cast<unsigned long long>(a.policy_version()), a.evaluator() ? 1 : 0);
+        static_cast<unsigned long long>(a.policy_version()), a.evaluator() ? 1 : 0,
+        a.weights_latency_p50_ms());
   } else {
     std::printf("t=%.2f stats other source=%s\n", t, s.source().c_str());
   }

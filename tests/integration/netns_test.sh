@@ -177,5 +177,8 @@ rejoin_s=$(awk -v up="$t_up" '/chunks actor=2 / { t = substr($1, 3) + 0;
   if (t >= up) { printf "%.1f", t - up; exit } }' "$monitor_log")
 note "host 2 rejoined: first chunk ${rejoin_s}s after link-up; acting version" \
   "$(last "stats actor id=2 " policy_version) (learner published $version_at_up at link-up)"
+note "measured: replay inserts/s $(last "stats replay " inserts_per_s)," \
+  "weights publish-to-use p50 ms: host 1 $(last "stats actor id=1 " weights_latency_p50_ms)," \
+  "host 2 $(last "stats actor id=2 " weights_latency_p50_ms)"
 ok=1
 note "PASS"
