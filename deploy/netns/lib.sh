@@ -1,3 +1,4 @@
+# shellcheck shell=bash
 # Shared by deploy/netns/*.sh (sourced, not run): the topology, the names of one
 # run's namespaces and its state folder, and small helpers. Every name carries
 # the run id, so parallel runs never collide.
@@ -28,8 +29,11 @@ netns_require_root() {
 netns_names() {
   local run=$1
   [[ $run =~ ^[a-z0-9]{1,8}$ ]] || netns_die "run id '$run' must be 1-8 of [a-z0-9]"
+  # shellcheck disable=SC2034  # used by the scripts that source this file
   NETNS_RUN=$run
+  # shellcheck disable=SC2034
   NETNS_BRIDGE_NS=colnet-$run
+  # shellcheck disable=SC2034
   NETNS_BRIDGE=colbr
   NETNS_STATE=${COL_NETNS_STATE_ROOT:-/tmp}/col-netns-$run
 }

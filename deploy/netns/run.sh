@@ -35,7 +35,7 @@ while [[ $# -gt 0 ]]; do
     --demos) demos=$2; shift 2 ;;
     --out) out=$2; shift 2 ;;
     --print) print=1; shift ;;
-    exec) sub=exec; shift; break ;;
+    exec) sub="exec"; shift; break ;;
     *) netns_die "unknown argument '$1' (see the header of $0)" ;;
   esac
 done
@@ -54,9 +54,9 @@ else
   netns_load "$run"
 fi
 
-dds_flags() {  # dds_flags HOST: the DDS flags of a process on HOST
-  echo "--dds-domain $COL_DDS_DOMAIN --dds-profile $profile" \
-       "--dds-profile-file $NETNS_STATE/host$1/$profile.xml"
+dds_flags() {  # dds_flags HOST: sets dds to the DDS flags of a process on HOST
+  dds=(--dds-domain "$COL_DDS_DOMAIN" --dds-profile "$profile"
+       --dds-profile-file "$NETNS_STATE/host$1/$profile.xml")
 }
 
 # start HOST NAME COMMAND...: runs COMMAND in HOST's namespace in the background.
@@ -103,14 +103,16 @@ if [[ $mode == ds ]]; then
   start 0 discovery-server fast-discovery-server -i "$COL_DS_ID" -l "$(netns_host_addr 0)" \
     -p "$COL_DS_PORT"
 fi
+dds_flags 0
 # shellcheck disable=SC2086  # the *_FLAGS and *_EXTRA strings are word lists
 start 0 col-replay "$bin_dir/col-replay" $COL_REPLAY_FLAGS --demos "$demos" \
-  ${COL_REPLAY_EXTRA:-} $(dds_flags 0)
+  ${COL_REPLAY_EXTRA:-} "${dds[@]}"
 # shellcheck disable=SC2086
 start 0 col-learner "$bin_dir/col-learner" $COL_LEARNER_FLAGS --out "$out" \
-  ${COL_LEARNER_EXTRA:-} $(dds_flags 0)
+  ${COL_LEARNER_EXTRA:-} "${dds[@]}"
 for ((i = 1; i < NETNS_HOSTS; i++)); do
+  dds_flags "$i"
   # shellcheck disable=SC2086
   start "$i" "col-actor-$i" "$bin_dir/col-actor" $COL_ACTOR_FLAGS --actor-id "$i" \
-    --seed "$((COL_SEED * 1000 + i))" ${COL_ACTOR_EXTRA:-} $(dds_flags "$i")
+    --seed "$((COL_SEED * 1000 + i))" ${COL_ACTOR_EXTRA:-} "${dds[@]}"
 done
