@@ -95,10 +95,13 @@ monitor_log=$state/logs/monitor.log
 "$netns/run.sh" --run-id "$run" --mode "$mode" exec 0 monitor -- "$bin_dir/netns_monitor" \
   --dds-domain "$COL_DDS_DOMAIN" --dds-profile "$profile" \
   --dds-profile-file "$state/host0/$profile.xml"
-# A short CoL run that never reaches its budget while the test watches.
-COL_LEARNER_EXTRA="--pretrain-steps 30 --env-steps 10000000 --min-replay-size 200 --batch-size 64 --stats-seconds 0.5" \
-COL_ACTOR_EXTRA="--stats-seconds 0.5" \
-COL_REPLAY_EXTRA="--stats-seconds 0.5" \
+# A short CoL run that never reaches its budget while the test watches; stats
+# twice a second where a binary has the flag.
+has_flag() { "$bin_dir/$1" ${2:+"$2"} --help 2>&1 | grep -q -- "$3"; }
+fast_stats() { if has_flag "$@" --stats-seconds; then echo "--stats-seconds 0.5"; fi; }
+COL_LEARNER_EXTRA="--pretrain-steps 30 --env-steps 10000000 --min-replay-size 200 --batch-size 64 $(fast_stats col-learner "")" \
+COL_ACTOR_EXTRA="$(fast_stats col-actor "")" \
+COL_REPLAY_EXTRA="$(fast_stats col-replay serve)" \
   "$netns/run.sh" --run-id "$run" --mode "$mode" --bin-dir "$bin_dir" --demos "$work/demos.pb" \
   --out "$work/run"
 
