@@ -101,7 +101,7 @@ has_flag() { "$bin_dir/$1" ${2:+"$2"} --help 2>&1 | grep -q -- "$3"; }
 fast_stats() { if has_flag "$@" --stats-seconds; then echo "--stats-seconds 0.5"; fi; }
 COL_LEARNER_EXTRA="--pretrain-steps 30 --env-steps 10000000 --min-replay-size 200 --batch-size 64 $(fast_stats col-learner "")" \
 COL_ACTOR_EXTRA="$(fast_stats col-actor "")" \
-COL_REPLAY_EXTRA="$(fast_stats col-replay serve)" \
+COL_REPLAY_EXTRA="--min-size 200 --samples-per-insert 64 $(fast_stats col-replay serve)" \
   "$netns/run.sh" --run-id "$run" --mode "$mode" --bin-dir "$bin_dir" --demos "$work/demos.pb" \
   --out "$work/run"
 
