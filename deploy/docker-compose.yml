@@ -32,6 +32,7 @@ x-col-role: &col-role
 services:
   discovery:
     image: ${COL_IMAGE:-col:latest}
+    env_file: topology.env
     command: fast-discovery-server -i ${COL_DS_ID:?run with --env-file deploy/topology.env} -l 0.0.0.0 -p ${COL_DS_PORT:?run with --env-file deploy/topology.env}
     networks:
       - colnet

@@ -10,7 +10,9 @@
 #       a scaled service) and a seed derived from it and COL_SEED.
 #   health ROLE [FILE SECONDS]
 #       exit 0 while PID 1 runs and, if given, FILE changed within SECONDS.
-#   anything else (col-env, col-train, fast-discovery-server, bash) runs as is.
+#   fast-discovery-server ARGS
+#       runs the Discovery Server with its UDP-only profile for COL_DDS_INTERFACE.
+#   anything else (col-env, col-train, bash) runs as is.
 set -euo pipefail
 
 die() { echo "col-entrypoint: $*" >&2; exit 2; }
@@ -28,12 +30,21 @@ if [[ $cmd == health ]]; then
   exit 0
 fi
 
+share=${COL_SHARE_DIR:-/usr/local/share/col}  # where the Dockerfile installs profiles and scripts
+if [[ $cmd == fast-discovery-server ]]; then
+  # UDP only on this container's interface (the server's default transports
+  # include shared memory): the discovery-server-process profile, rendered.
+  iface=${COL_DDS_INTERFACE:-eth0}
+  file=/tmp/col-dds-server.xml
+  COL_FASTDDS_DIR=$share/fastdds "$share/netns/dds-profile.sh" discovery-server "$iface" \
+    "127.0.0.1:${COL_DS_PORT:-11811}" > "$file" || die "could not render the server's profile"
+  exec "$cmd" "$@" -x "discovery-server-process@$file"
+fi
+
 case "$cmd" in
   col-replay|col-learner|col-actor|col-launch) ;;
   *) exec "$cmd" "$@" ;;
 esac
-
-share=${COL_SHARE_DIR:-/usr/local/share/col}  # where the Dockerfile installs profiles and scripts
 profile=${COL_DDS_PROFILE:-${COL_DS_PROFILE:-discovery-server}}
 iface=${COL_DDS_INTERFACE:-eth0}
 file=/tmp/col-dds-$profile.xml

@@ -79,6 +79,27 @@
       </rtps>
     </participant>
 
+    <!-- The server process itself, UDP only so it leaves no shared-memory
+         segments behind (its default transports include SHM):
+           fast-discovery-server -i 0 -l ADDR -p 11811 -x discovery-server-process@FILE
+         -i, -l and -p override the values here. -->
+    <participant profile_name="discovery-server-process">
+      <rtps>
+        <prefix>44.53.00.5f.45.50.52.4f.53.49.4d.41</prefix>
+        <builtin>
+          <discovery_config>
+            <discoveryProtocol>SERVER</discoveryProtocol>
+          </discovery_config>
+        </builtin>
+        <userTransports>
+          <transport_id>col_udp_ds</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <sendSocketBufferSize>4194304</sendSocketBufferSize>
+        <listenSocketBufferSize>4194304</listenSocketBufferSize>
+      </rtps>
+    </participant>
+
     <!-- Reliable-writer timing (same as local.xml): a 10 ms heartbeat repairs
          lost fragments quickly instead of on the 3 s default (pitfall 5);
          answering NACKs at once removes the 5 ms default delay (pitfall 6). -->

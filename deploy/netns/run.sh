@@ -99,9 +99,10 @@ if [[ $mode == ds ]]; then
   command -v fast-discovery-server >/dev/null || ((print == 1)) ||
     netns_die "fast-discovery-server not found (Debian package fastdds-tools)"
   # The server binary itself, not the `fastdds discovery` Python wrapper, so
-  # the recorded PID is the server's.
+  # the recorded PID is the server's; UDP only (its profile in the same file),
+  # so it leaves no shared memory behind.
   start 0 discovery-server fast-discovery-server -i "$COL_DS_ID" -l "$(netns_host_addr 0)" \
-    -p "$COL_DS_PORT"
+    -p "$COL_DS_PORT" -x "discovery-server-process@$NETNS_STATE/host0/$COL_DS_PROFILE.xml"
 fi
 dds_flags 0
 # shellcheck disable=SC2086  # the *_FLAGS and *_EXTRA strings are word lists
