@@ -54,7 +54,7 @@ cleanup() {
     keep=${COL_BINARY_DIR:-$work}/Testing/netns-$mode
     rm -rf "$keep"
     mkdir -p "$keep"
-    cp -r "$state/logs" "$work/monitor.log" "$keep/" 2>/dev/null
+    cp -r "$state/logs" "$keep/" 2>/dev/null
     echo "netns_test[$mode] logs kept in $keep" >&2
   fi
   "$netns/down.sh" --run-id "$run" --grace 10 >&2
@@ -86,6 +86,8 @@ if [[ $mode == ds ]]; then
     --dds-profile-file "$state/host0/$lan.xml" > "$work/probe.log" 2>&1
   grep -q "source=probe-1" "$work/probe.log" &&
     fail "multicast discovery crossed the bridge although up.sh --multicast off should drop it"
+  # ...while the announcing probe did run (it reads its own announcements).
+  grep -q "source=probe-1" "$state/logs/probe-1.log" || fail "the multicast probe on host 1 did not run"
   note "ok: multicast discovery does not cross the bridge"
 fi
 
@@ -97,7 +99,11 @@ monitor_log=$state/logs/monitor.log
   --dds-profile-file "$state/host0/$profile.xml"
 # A short CoL run that never reaches its budget while the test watches; stats
 # twice a second where a binary has the flag.
-has_flag() { "$bin_dir/$1" ${2:+"$2"} --help 2>&1 | grep -q -- "$3"; }
+has_flag() {
+  local help
+  help=$("$bin_dir/$1" ${2:+"$2"} --help 2>&1 || true)
+  [[ $help == *"$3"* ]]
+}
 fast_stats() { if has_flag "$@" --stats-seconds; then echo "--stats-seconds 0.5"; fi; }
 COL_LEARNER_EXTRA="--pretrain-steps 30 --env-steps 10000000 --min-replay-size 200 --batch-size 64 $(fast_stats col-learner "")" \
 COL_ACTOR_EXTRA="$(fast_stats col-actor "")" \
