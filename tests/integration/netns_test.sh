@@ -44,6 +44,7 @@ if [[ $mode == ds ]]; then
 fi
 source "$src/deploy/topology.env"
 
+test_deadline=$((SECONDS + 190))
 run=$(head -c 64 /dev/urandom | tr -dc 'a-z0-9' | head -c 6)
 work=$(mktemp -d "/tmp/col-netns-test-$run.XXXX")
 state=/tmp/col-netns-$run
@@ -119,11 +120,14 @@ last() {
                for (i = 2; i <= NF; i++) { split($i, kv, "="); if (kv[1] == f) v = kv[2] } }
     END { print v }' "$monitor_log"
 }
-# wait_for SECONDS DESCRIPTION COMMAND...: polls COMMAND until it succeeds.
+# wait_for SECONDS DESCRIPTION COMMAND...: polls COMMAND until it succeeds. No
+# wait runs past the test's own deadline, well inside ctest's 240 s timeout
+# (a ctest timeout kills the script before its cleanup trap can run).
 wait_for() {
   local limit=$1 what=$2
   shift 2
   local deadline=$((SECONDS + limit))
+  ((deadline <= test_deadline)) || deadline=$test_deadline
   until "$@"; do
     ((SECONDS < deadline)) || fail "after ${limit}s: $what"
     sleep 0.5
