@@ -6,13 +6,14 @@
 # profile. PIDs go to the state folder's pids/, output to logs/ (down.sh stops
 # them). Exits non-zero, leaving the run for down.sh, if a start fails.
 #
-# Usage: run.sh --run-id ID --mode lan|ds --bin-dir DIR --demos FILE --out DIR [--print]
+# Usage: run.sh --run-id ID --mode lan|ds --bin-dir DIR --demos FILE --out DIR [--one-host] [--print]
 #        run.sh --run-id ID --mode lan|ds exec HOST NAME -- COMMAND [ARGS...]
 #   --mode lan     multicast discovery (profile COL_LAN_PROFILE)
 #   --mode ds      Discovery Server in host 0 (profile COL_DS_PROFILE), no multicast needed
 #   --bin-dir DIR  folder of col-replay, col-learner, col-actor (build/<preset>/bin)
 #   --demos FILE   demonstrations for the replay's expert buffer (col-env record)
 #   --out DIR      learner run folder (metrics, checkpoints)
+#   --one-host     run the actors in host 0 too (the single-host baseline, same profile)
 #   --print        print the command lines, one per line as "HOST NAME ARGS...", start nothing
 #   exec           start one more recorded process NAME in HOST (e.g. a monitor)
 # Extra flags per role: COL_REPLAY_EXTRA, COL_LEARNER_EXTRA, COL_ACTOR_EXTRA
@@ -26,6 +27,7 @@ bin_dir=
 demos=
 out=
 print=0
+one_host=0
 sub=
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -35,6 +37,7 @@ while [[ $# -gt 0 ]]; do
     --demos) demos=$2; shift 2 ;;
     --out) out=$2; shift 2 ;;
     --print) print=1; shift ;;
+    --one-host) one_host=1; shift ;;
     exec) sub="exec"; shift; break ;;
     *) netns_die "unknown argument '$1' (see the header of $0)" ;;
   esac
@@ -112,8 +115,10 @@ start 0 col-replay "$bin_dir/col-replay" $COL_REPLAY_FLAGS --demos "$demos" \
 start 0 col-learner "$bin_dir/col-learner" $COL_LEARNER_FLAGS --out "$out" \
   ${COL_LEARNER_EXTRA:-} "${dds[@]}"
 for ((i = 1; i < NETNS_HOSTS; i++)); do
-  dds_flags "$i"
+  host=$i
+  ((one_host == 0)) || host=0
+  dds_flags "$host"
   # shellcheck disable=SC2086
-  start "$i" "col-actor-$i" "$bin_dir/col-actor" $COL_ACTOR_FLAGS --actor-id "$i" \
+  start "$host" "col-actor-$i" "$bin_dir/col-actor" $COL_ACTOR_FLAGS --actor-id "$i" \
     --seed "$((COL_SEED * 1000 + i))" ${COL_ACTOR_EXTRA:-} "${dds[@]}"
 done

@@ -61,19 +61,21 @@ void PrintStats(double t, const col::Stats& s) {
         static_cast<unsigned long long>(s.replay().agent_size()),
         static_cast<unsigned long long>(rejected), s.replay().inserts_per_s());
   } else if (s.has_learner()) {
-    std::printf("t=%.2f stats learner step=%llu phase=%s weights_version=%llu\n", t,
-                static_cast<unsigned long long>(s.learner().step()), s.learner().phase().c_str(),
-                static_cast<unsigned long long>(s.learner().weights_version()));
+    std::printf("t=%.2f stats learner step=%llu phase=%s weights_version=%llu updates_per_s=%.1f\n",
+                t, static_cast<unsigned long long>(s.learner().step()),
+                s.learner().phase().c_str(),
+                static_cast<unsigned long long>(s.learner().weights_version()),
+                s.learner().updates_per_s());
   } else if (s.has_actor()) {
     const col::ActorStats& a = s.actor();
     std::printf(
         "t=%.2f stats actor id=%u env_steps=%llu chunks_sent=%llu weights_received=%llu "
-        "policy_version=%llu evaluator=%d weights_latency_p50_ms=%.2f\n",
+        "policy_version=%llu evaluator=%d weights_latency_p50_ms=%.2f env_steps_per_s=%.1f\n",
         t, a.actor_id(), static_cast<unsigned long long>(a.env_steps()),
         static_cast<unsigned long long>(a.chunks_sent()),
         static_cast<unsigned long long>(a.weights_received()),
         static_cast<unsigned long long>(a.policy_version()), a.evaluator() ? 1 : 0,
-        a.weights_latency_p50_ms());
+        a.weights_latency_p50_ms(), a.env_steps_per_s());
   } else {
     std::printf("t=%.2f stats other source=%s\n", t, s.source().c_str());
   }
