@@ -1,12 +1,6 @@
 # Consistency of the deploy files: docker-compose.yml validates, and the compose
 # services, the netns scripts and the DDS profiles name the same processes,
-# flags and profiles (deploy/topology.env is their one source). Registered once
-# even when both tests/CMakeLists.txt and tests/integration add this folder.
-get_property(col_deploy_tests_added GLOBAL PROPERTY COL_DEPLOY_TESTS_ADDED)
-if(col_deploy_tests_added)
-  return()
-endif()
-set_property(GLOBAL PROPERTY COL_DEPLOY_TESTS_ADDED TRUE)
+# flags and profiles (deploy/topology.env is their one source).
 add_test(NAME deploy_topology_check
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/topology_check.sh
                  --bin-dir ${CMAKE_BINARY_DIR}/bin)
