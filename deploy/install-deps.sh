@@ -17,6 +17,7 @@ PACKAGES=(
   libbenchmark-dev                               # benchmarks
   python3 python3-matplotlib                     # deploy/plot.py figures
   iproute2 procps                                # network namespaces for multi-host tests; pgrep/ps
+  docker-compose                                 # tests/deploy: validates deploy/docker-compose.yml (no engine)
 )
 
 quiet=0

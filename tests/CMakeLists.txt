@@ -25,7 +25,7 @@ col_test(base_test
   SOURCES base/status_test.cc base/log_test.cc base/checkpoint_file_test.cc proto/roundtrip_test.cc
   LIBS col_base col_proto col_files)
 
-foreach(sub dds envsim replay learner actors integration bench)
+foreach(sub dds envsim replay learner actors integration deploy bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()

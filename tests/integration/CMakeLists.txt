@@ -4,3 +4,4 @@ target_compile_definitions(topology_test PRIVATE
   COL_LAUNCH_BIN="$<TARGET_FILE:col-launch>"
   COL_CONFIG_DIR="${CMAKE_SOURCE_DIR}/deploy/configs")
 add_dependencies(topology_test col-launch col-replay col-learner col-actor)
+include(${CMAKE_CURRENT_SOURCE_DIR}/netns_tests.cmake)
