@@ -11,6 +11,7 @@
 #include "actors/environment_loop.h"
 #include "actors/network_policy.h"
 #include "envsim/environment.h"
+#include "idl/base/clock.h"
 #include "idl/base/log.h"
 #include "idl/dds/reader.h"
 #include "idl/dds/topics.h"
@@ -23,11 +24,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double Now() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
-double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
 class ActorProcess {
  public:
@@ -145,7 +141,7 @@ Result<bool> ActorProcess::PollWeights() {
   ++weights_received_;
   spdlog::debug("acting with weights version {} (learner step {})", w.version(), learner_step_);
   if (w.publish_time() > 0) {
-    last_latency_ms_ = (Now() - w.publish_time()) * 1e3;
+    last_latency_ms_ = (UnixSeconds() - w.publish_time()) * 1e3;
     latencies_ms_.push_back(last_latency_ms_);
   }
   return true;
@@ -165,11 +161,11 @@ Status ActorProcess::PollControl() {
 
 Status ActorProcess::PublishStats() {
   const auto now = Clock::now();
-  const double dt = Seconds(now - stats_t0_);
+  const double dt = ToSeconds(now - stats_t0_);
   if (dt < c_.stats_seconds) return Status::Ok();
   Stats s;
   s.set_source(Name());
-  s.set_wall_time(Now());
+  s.set_wall_time(UnixSeconds());
   ActorStats* a = s.mutable_actor();
   a->set_actor_id(c_.actor_id);
   a->set_env_steps(loop_->env_steps());
@@ -198,7 +194,7 @@ Status ActorProcess::RunTraining() {
     COL_RETURN_IF_ERROR(PollWeights().status());
     const bool no_replay = transitions_->matched_readers() == 0;
     if (!policy_.has_weights() || no_replay) {
-      if (Seconds(Clock::now() - last_wait_log) >= c_.wait_log_seconds) {
+      if (ToSeconds(Clock::now() - last_wait_log) >= c_.wait_log_seconds) {
         spdlog::info("waiting for {} (domain {})",
                      !policy_.has_weights() ? "weights from col-learner on col/weights"
                                             : "col-replay to subscribe to col/transitions",
@@ -229,7 +225,7 @@ Status ActorProcess::RunEvaluator() {
     COL_RETURN_IF_ERROR(PollWeights().status());
     COL_RETURN_IF_ERROR(PublishStats());
     if (!policy_.has_weights()) {
-      if (Seconds(Clock::now() - last_wait_log) >= c_.wait_log_seconds) {
+      if (ToSeconds(Clock::now() - last_wait_log) >= c_.wait_log_seconds) {
         spdlog::info("evaluator waiting for weights from col-learner (domain {})",
                      participant_->domain_id());
         last_wait_log = Clock::now();
@@ -241,7 +237,7 @@ Status ActorProcess::RunEvaluator() {
         !last_eval_step ||
         (c_.eval_every_updates > 0 && learner_step_ >= *last_eval_step + c_.eval_every_updates);
     const bool due_time = c_.eval_every_seconds > 0 &&
-                          Seconds(Clock::now() - last_eval_time) >= c_.eval_every_seconds &&
+                          ToSeconds(Clock::now() - last_eval_time) >= c_.eval_every_seconds &&
                           learner_step_ != *last_eval_step;
     if (!due_updates && !due_time) {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));

@@ -1,5 +1,7 @@
 #include "actors/environment_loop.h"
 
+#include "idl/base/clock.h"
+
 #include <algorithm>
 #include <chrono>
 
@@ -14,10 +16,6 @@ uint64_t SplitMix64(uint64_t x) {
   return x ^ (x >> 31);
 }
 
-double WallTime() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
 
 void Clip(std::span<float> a, const envsim::EnvironmentSpec& spec) {
   for (size_t i = 0; i < a.size(); ++i) a[i] = std::clamp(a[i], spec.action_low[i], spec.action_high[i]);
@@ -77,7 +75,7 @@ EpisodeSummary EnvironmentLoop::Summary(const Slot& s, EndReason end, bool evalu
   e.set_seed(s.seed);
   e.set_env_name(spec().name);
   e.set_actor_env_steps(env_steps_);
-  e.set_wall_time(WallTime());
+  e.set_wall_time(UnixSeconds());
   e.set_learner_step(learner_step_);
   return e;
 }

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "idl/base/clock.h"
 #include "idl/proto/checkpoint.pb.h"
 
 namespace col {
@@ -28,8 +29,7 @@ Status WriteCheckpointFile(const std::string& path, const std::string& format,
   envelope.set_format(format);
   envelope.set_payload(payload);
   envelope.set_checksum(Fnv1a64(payload));
-  envelope.set_created_time(
-      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count());
+  envelope.set_created_time(UnixSeconds());
   std::string bytes;
   if (!envelope.SerializeToString(&bytes)) {
     return Internal("checkpoint " + path + ": serializing failed (over 2 GiB?)");

@@ -11,6 +11,7 @@
 #include <spdlog/spdlog.h>
 
 #include "envsim/environment.h"
+#include "idl/base/clock.h"
 #include "idl/dds/reader.h"
 #include "idl/dds/topics.h"
 #include "idl/dds/writer.h"
@@ -26,11 +27,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double Now() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
-double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
 class LearnerProcess {
  public:
@@ -134,7 +130,7 @@ Status LearnerProcess::Open(const std::string& config_text) {
 Status LearnerProcess::WaitForReplay() {
   auto last_log = Clock::now() - std::chrono::hours(1);
   while (!Stopping() && (requests_->matched_readers() == 0 || batches_->matched_writers() == 0)) {
-    if (Seconds(Clock::now() - last_log) >= 5.0) {
+    if (ToSeconds(Clock::now() - last_log) >= 5.0) {
       spdlog::info("waiting for col-replay on domain {} (col/sample_requests)",
                    participant_->domain_id());
       last_log = Clock::now();
@@ -160,7 +156,7 @@ Status LearnerProcess::Publish() {
   w.set_version(++version_);
   w.set_learner_step(learner_->learner_step());
   w.set_phase(PhaseName());
-  w.set_publish_time(Now());
+  w.set_publish_time(UnixSeconds());
   since_publish_ = 0;
   return weights_->Write(w);
 }
@@ -215,7 +211,7 @@ Status LearnerProcess::WriteRow(std::optional<double> eval_mean,
   row.env_steps = env_steps_;
   row.updates = learner_->learner_step();
   row.phase = PhaseName();
-  row.wall_s = wall_offset_ + Seconds(Clock::now() - start_);
+  row.wall_s = wall_offset_ + ToSeconds(Clock::now() - start_);
   if (train_returns_ > 0) row.train_return_mean = train_return_sum_ / train_returns_;
   train_return_sum_ = 0;
   train_returns_ = 0;
@@ -256,11 +252,11 @@ Status LearnerProcess::DrainEpisodes() {
 }
 
 Status LearnerProcess::PublishStats() {
-  const double dt = Seconds(Clock::now() - stats_t0_);
+  const double dt = ToSeconds(Clock::now() - stats_t0_);
   if (dt < c_.stats_seconds) return Status::Ok();
   Stats s;
   s.set_source("col-learner");
-  s.set_wall_time(Now());
+  s.set_wall_time(UnixSeconds());
   LearnerStats* l = s.mutable_learner();
   l->set_step(learner_->learner_step());
   l->set_phase(PhaseName());
@@ -296,7 +292,7 @@ Status LearnerProcess::Checkpoint() {
   ck.set_env_steps(env_steps_);
   ck.set_weights_version(version_);
   ck.set_phase(PhaseName());
-  (*ck.mutable_counters())["wall_s"] = wall_offset_ + Seconds(Clock::now() - start_);
+  (*ck.mutable_counters())["wall_s"] = wall_offset_ + ToSeconds(Clock::now() - start_);
   last_ckpt_steps_ = env_steps_;
   return WriteLearnerCheckpoint(t_.out + "/checkpoints/learner.ckpt", ck);
 }

@@ -17,6 +17,7 @@
 #include "actors/noise_factory.h"
 #include "envsim/demo_file.h"
 #include "envsim/environment.h"
+#include "idl/base/clock.h"
 #include "learner/col/col_learner.h"
 #include "learner/train/metrics.h"
 #include "learner/train/progress.h"
@@ -28,7 +29,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
 bool UsesDemonstrations(const CoLConfig& c) {
   return c.pretrain_steps > 0 || c.expert_fraction > 0.0;
@@ -230,14 +230,14 @@ Status Run::WriteRow(const char* phase, std::optional<double> eval_mean,
   row.env_steps = loop_->env_steps();
   row.updates = learner_->learner_step();
   row.phase = phase;
-  row.wall_s = wall_offset_ + Seconds(Clock::now() - start_);
+  row.wall_s = wall_offset_ + ToSeconds(Clock::now() - start_);
   if (train_returns_ > 0) row.train_return_mean = train_return_sum_ / train_returns_;
   train_return_sum_ = 0;
   train_returns_ = 0;
   row.eval_return_mean = eval_mean;
   row.eval_return_stderr = eval_stderr;
   losses_.FillAndReset(&row);
-  const double dt = Seconds(Clock::now() - rate_t0_);
+  const double dt = ToSeconds(Clock::now() - rate_t0_);
   if (dt > 0) {
     row.updates_per_s = static_cast<double>(learner_->learner_step() - rate_updates0_) / dt;
     row.env_steps_per_s = static_cast<double>(loop_->env_steps() - rate_steps0_) / dt;
@@ -359,7 +359,7 @@ Status Run::Checkpoint() {
   n["episodes"] = static_cast<double>(loop_->episodes());
   n["chunks_sent"] = static_cast<double>(adder_->chunks_sent());
   n["checkpoints"] = static_cast<double>(checkpoints_);
-  n["wall_s"] = wall_offset_ + Seconds(Clock::now() - start_);
+  n["wall_s"] = wall_offset_ + ToSeconds(Clock::now() - start_);
   n["update_fraction"] = update_fraction_;
   n["last_eval_steps"] = static_cast<double>(last_eval_steps_);
   n["last_log_steps"] = static_cast<double>(last_log_steps_);

@@ -1,5 +1,7 @@
 #include "replay/service/replay_service.h"
 
+#include "idl/base/clock.h"
+
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
@@ -23,11 +25,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using std::chrono::milliseconds;
-
-double WallSeconds() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
 
 // Owns the DDS endpoints and the table; the two worker threads are std::jthread
 // members declared last, so they are joined before anything they use is destroyed.
@@ -179,7 +176,7 @@ void ReplayProcess::ServeLoop() {
 Status ReplayProcess::PublishStats() {
   Stats s;
   s.set_source("col-replay");
-  s.set_wall_time(WallSeconds());
+  s.set_wall_time(UnixSeconds());
   *s.mutable_replay() = table_->Stats();
   // DDS-level rejections (malformed payloads) join the table's own reasons.
   for (const auto& [reason, n] : transitions_->rejected().ToMap()) {
