@@ -39,6 +39,10 @@ endfunction()
 # Every executable lands in build/<preset>/bin, so col-launch finds its siblings.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
+# Linked into every executable that deletes DDS readers, so ASan builds skip one
+# known false report inside libfastrtps (see the file).
+set(COL_ASAN_OPTIONS_SRC ${CMAKE_SOURCE_DIR}/idl/dds/asan_options.cc)
+
 # Every include is rooted at the repository: #include "replay/selectors/interface.h".
 include_directories(${CMAKE_SOURCE_DIR})
 

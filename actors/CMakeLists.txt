@@ -14,6 +14,6 @@ add_library(col_actor_service STATIC actor_service.cc)
 target_link_libraries(col_actor_service PUBLIC col_actors col_dds)
 col_warnings(col_actor_service)
 
-add_executable(col-actor tools/col_actor_main.cc)
+add_executable(col-actor tools/col_actor_main.cc ${COL_ASAN_OPTIONS_SRC})
 target_link_libraries(col-actor PRIVATE col_actor_service CLI11::CLI11)
 col_warnings(col-actor)

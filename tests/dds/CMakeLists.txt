@@ -1,16 +1,16 @@
 col_test(dds_wire_test SOURCES wire_test.cc LIBS col_dds col_proto fastrtps)
 
 # The other process of the transport tests.
-add_executable(dds_peer dds_peer.cc ${CMAKE_SOURCE_DIR}/idl/dds/asan_options.cc)
+add_executable(dds_peer dds_peer.cc ${COL_ASAN_OPTIONS_SRC})
 target_link_libraries(dds_peer PRIVATE col_dds CLI11::CLI11)
 col_warnings(dds_peer)
 
-col_test(dds_transport_test SOURCES transport_test.cc ${CMAKE_SOURCE_DIR}/idl/dds/asan_options.cc LIBS col_dds)
+col_test(dds_transport_test SOURCES transport_test.cc ${COL_ASAN_OPTIONS_SRC} LIBS col_dds)
 target_compile_definitions(dds_transport_test PRIVATE COL_DDS_PEER_PATH="$<TARGET_FILE:dds_peer>")
 add_dependencies(dds_transport_test dds_peer)
 
 # col-dds-bench: transport throughput and latency between two processes (not a
 # test; see docs/performance.md, Transport).
-add_executable(col-dds-bench dds_bench.cc ${CMAKE_SOURCE_DIR}/idl/dds/asan_options.cc)
+add_executable(col-dds-bench dds_bench.cc ${COL_ASAN_OPTIONS_SRC})
 target_link_libraries(col-dds-bench PRIVATE col_dds CLI11::CLI11)
 col_warnings(col-dds-bench)

@@ -1,5 +1,5 @@
 # Integration tests: the real col processes over real Fast DDS on loopback.
-col_test(topology_test SOURCES topology_test.cc LIBS col_dds col_envsim col_proto)
+col_test(topology_test SOURCES topology_test.cc ${COL_ASAN_OPTIONS_SRC} LIBS col_dds col_envsim col_proto)
 target_compile_definitions(topology_test PRIVATE
   COL_LAUNCH_BIN="$<TARGET_FILE:col-launch>"
   COL_CONFIG_DIR="${CMAKE_SOURCE_DIR}/deploy/configs")

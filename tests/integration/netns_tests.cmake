@@ -3,7 +3,7 @@
 
 # netns_monitor prints what reaches a namespace over DDS (stats, chunks per actor).
 if(TARGET col_dds)
-  add_executable(netns_monitor ${CMAKE_CURRENT_SOURCE_DIR}/netns_monitor.cc)
+  add_executable(netns_monitor ${CMAKE_CURRENT_SOURCE_DIR}/netns_monitor.cc ${COL_ASAN_OPTIONS_SRC})
   target_link_libraries(netns_monitor PRIVATE col_dds col_proto col_base CLI11::CLI11)
   col_warnings(netns_monitor)
 endif()
