@@ -123,7 +123,10 @@ def main():
     if a.title:
         ax.set_title(a.title)
     ax.grid(alpha=0.3)
-    ax.legend(loc="lower right")
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(loc="lower right")
+    else:
+        ax.text(0.5, 0.5, "no evaluations yet", transform=ax.transAxes, ha="center")
     fig.tight_layout()
     fig.savefig(a.out, dpi=120)
     print(f"plot.py: wrote {a.out}")

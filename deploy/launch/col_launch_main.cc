@@ -278,6 +278,8 @@ int main(int argc, char** argv) {
     p.env_steps = view.env_steps;
     p.env_steps_total = static_cast<uint64_t>(train.env_steps);
     p.updates = view.updates;
+    p.pretrain_total = static_cast<uint64_t>(train.learner.pretrain_steps);
+    p.pretrain_done = view.phase == "pretrain" ? view.updates : p.pretrain_total;
     p.last_eval = view.last_eval;
     p.extra = fmt::format("replay {:.0f} trans/s | lag {}", view.transitions_per_s, max_lag);
     progress.Update(p);
