@@ -18,9 +18,11 @@ target_link_libraries(col_learner PUBLIC col_base col_proto Eigen3::Eigen)
 # PUBLIC: every translation unit that includes Eigen through the learner's
 # headers must agree on SIMD width and alignment.
 if(COL_NATIVE_ARCH)
-  # With -march=native GCC 12 reports false positives: maybe-uninitialized inside
-  # its AVX-512 intrinsics, and restrict in std::string concatenation (GCC PR105651).
-  target_compile_options(col_learner PUBLIC -march=native -Wno-maybe-uninitialized -Wno-restrict)
+  # With -march=native GCC 12 reports false positives: (maybe-)uninitialized inside
+  # its own AVX-512 intrinsics (_mm512_undefined_ps, GCC PR105593), and restrict in
+  # std::string concatenation (GCC PR105651).
+  target_compile_options(col_learner PUBLIC
+    -march=native -Wno-uninitialized -Wno-maybe-uninitialized -Wno-restrict)
 endif()
 # Eigen's matrix products take their packing buffers from the stack up to this
 # size instead of malloc/free per product (which trimmed and regrew the heap on
