@@ -17,7 +17,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -53,17 +52,27 @@ std::string ReadFile(const std::string& path) {
   return s.str();
 }
 
+// The decimal number right after `prefix` in `text` (searching from `from`), or -1.
+long long NumberAfter(const std::string& text, const std::string& prefix, size_t from = 0,
+                      size_t* end = nullptr) {
+  const size_t at = text.find(prefix, from);
+  if (at == std::string::npos) return -1;
+  size_t i = at + prefix.size(), j = i;
+  while (j < text.size() && text[j] >= '0' && text[j] <= '9') ++j;
+  if (j == i) return -1;
+  if (end) *end = j;
+  return std::stoll(text.substr(i, j - i));
+}
+
 // Shared-memory files of one DDS domain: Fast DDS names them after the port,
 // and a domain owns ports 7400 + 250 * domain .. + 249.
 std::vector<std::string> ShmFilesOfDomain(int domain) {
   std::vector<std::string> out;
-  const std::regex re("fastrtps_port(\\d+).*");
   std::error_code ec;
   for (const auto& e : std::filesystem::directory_iterator("/dev/shm", ec)) {
-    std::smatch m;
     const std::string name = e.path().filename().string();
-    if (!std::regex_search(name, m, re)) continue;
-    const int port = std::stoi(m[1].str());
+    const long long port = NumberAfter(name, "fastrtps_port");
+    if (port < 0) continue;
     if (port >= 7400 + 250 * domain && port < 7400 + 250 * (domain + 1)) out.push_back(name);
   }
   return out;
@@ -284,12 +293,14 @@ TEST_F(TopologyTest, ShortCoLRunOverDds) {
 
 // The actor's pid, from col-launch's "started col-actor-0 (pid N)" line.
 int ActorPid(const std::string& launch_log, int nth_start) {
-  const std::regex re("started col-actor-0 \\(pid (\\d+)\\)");
-  int seen = 0;
-  for (std::sregex_iterator it(launch_log.begin(), launch_log.end(), re), end; it != end; ++it) {
-    if (seen++ == nth_start) return std::stoi((*it)[1].str());
+  size_t from = 0;
+  for (int seen = 0;; ++seen) {
+    size_t end = 0;
+    const long long pid = NumberAfter(launch_log, "started col-actor-0 (pid ", from, &end);
+    if (pid < 0) return -1;
+    if (seen == nth_start) return static_cast<int>(pid);
+    from = end;
   }
-  return -1;
 }
 
 TEST_F(TopologyTest, KilledActorIsRestartedAndNoAcceptedDataIsLost) {
@@ -328,9 +339,9 @@ TEST_F(TopologyTest, KilledActorIsRestartedAndNoAcceptedDataIsLost) {
   EXPECT_GE(agent_size_last, inserts_before_kill);
   // The replay's final count covers everything it had accepted.
   const std::string replay_log = ReadFile(out + "/logs/col-replay.log");
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(replay_log, m, std::regex("stopped: (\\d+) inserts"))) << replay_log;
-  EXPECT_GE(std::stoull(m[1].str()), inserts_max);
+  const long long final_inserts = NumberAfter(replay_log, "stopped: ");
+  ASSERT_GE(final_inserts, 0) << replay_log;
+  EXPECT_GE(static_cast<uint64_t>(final_inserts), inserts_max);
   EXPECT_TRUE(ProcessesMentioning(out).empty());
 }
 
