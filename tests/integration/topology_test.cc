@@ -178,6 +178,8 @@ class TopologyTest : public ::testing::Test {
     header.set_expert("heuristic");
     demos_ = dir_ + "/demos.pb";
     ASSERT_TRUE(envsim::WriteDemoFile(demos_, header, episodes).ok());
+    // Files another run left behind are not this test's to judge.
+    for (const auto& f : ShmFilesOfDomain(domain_)) shm_before_.insert(f);
     dds::ParticipantConfig pc;
     pc.domain_id = domain_;
     pc.name = "topology-test-observer";
@@ -202,6 +204,7 @@ class TopologyTest : public ::testing::Test {
   int domain_ = 0;
   std::string dir_, demos_;
   std::unique_ptr<dds::Participant> observer_;
+  std::set<std::string> shm_before_;  // the domain's shared-memory files before the test
 };
 int TopologyTest::counter_ = 0;
 
@@ -288,7 +291,9 @@ TEST_F(TopologyTest, ShortCoLRunOverDds) {
   batches = Status(Cancelled("done"));
   stats = Status(Cancelled("done"));
   observer_.reset();
-  EXPECT_TRUE(ShmFilesOfDomain(domain_).empty());
+  for (const auto& f : ShmFilesOfDomain(domain_)) {
+    EXPECT_TRUE(shm_before_.count(f)) << "left behind: /dev/shm/" << f;
+  }
 }
 
 // The actor's pid, from col-launch's "started col-actor-0 (pid N)" line.
