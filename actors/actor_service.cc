@@ -96,8 +96,10 @@ Status ActorProcess::Open() {
   if (!c_.evaluator) {
     // The replay's rate limiter holds inserts back when the learner is behind; a
     // chunk is then retried until it is accepted or the actor stops, never dropped.
+    AdderConfig adder = c_.adder;
+    adder.incarnation = NewIncarnation();  // a restart after a crash is new data, not a retransmit
     adder_ = std::make_unique<ChunkAdder>(
-        c_.actor_id, spec, n, c_.adder, [this](TransitionChunk&& chunk) {
+        c_.actor_id, spec, n, adder, [this](TransitionChunk&& chunk) {
           for (;;) {
             Status s = transitions_->Write(chunk);
             if (s.code() != StatusCode::kDeadlineExceeded) return s;

@@ -1,6 +1,15 @@
 #include "actors/adder.h"
 
+#include <random>
+
 namespace col::actors {
+
+uint64_t NewIncarnation() {
+  std::random_device rd;
+  uint64_t x = 0;
+  while (x == 0) x = (static_cast<uint64_t>(rd()) << 32) ^ rd();
+  return x;
+}
 
 ChunkAdder::ChunkAdder(uint32_t actor_id, const envsim::EnvironmentSpec& spec, int slots,
                        AdderConfig config, Sink sink)
@@ -29,6 +38,7 @@ Status ChunkAdder::Add(int slot, uint64_t episode_id, const Step& step) {
     o.chunk.Clear();
     *o.chunk.mutable_env() = spec_proto_;
     o.chunk.set_actor_id(actor_id_);
+    o.chunk.set_incarnation(config_.incarnation);
     o.chunk.set_episode_id(episode_id);
     o.chunk.set_first_step(o.next_step);
     o.chunk.set_policy_version(step.policy_version);

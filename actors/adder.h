@@ -19,7 +19,14 @@ struct AdderConfig {
   int chunk_steps = 64;  // a chunk is sent when it holds this many steps
   // A partial chunk older than this is sent by FlushIfDue (bounds the delay to the replay).
   std::chrono::milliseconds flush_period{200};
+  // Stamped on every chunk (TransitionChunk.incarnation): a nonce of this actor
+  // process, so the replay tells a restarted actor from a retransmit. 0 = unset
+  // (in-process runs); col-actor sets NewIncarnation().
+  uint64_t incarnation = 0;
 };
+
+// A fresh non-zero random incarnation nonce (std::random_device).
+uint64_t NewIncarnation();
 
 // One environment step as the adder sees it.
 struct Step {

@@ -95,6 +95,7 @@ ReplayTable::ReplayTable(const EnvSpec& env, const ReplayTableConfig& config,
       selector_(std::move(selector)),
       limiter_(config.rate_limiter),
       rng_(config.seed),
+      duplicates_(config.duplicates),
       last_stats_time_(Clock::now()) {}
 
 ReplayTable::~ReplayTable() { Close(); }
@@ -133,6 +134,10 @@ void ReplayTable::CountRejection(const std::string& reason, const Status& status
     std::lock_guard<std::mutex> lock(mu_);
     ++rejected_[reason];
   }
+  LogRejection(reason, status);
+}
+
+void ReplayTable::LogRejection(const std::string& reason, const Status& status) {
   uint64_t suppressed = 0;
   if (log_every_.ShouldLog(reason, &suppressed)) {
     spdlog::warn("replay rejected input ({}): {} [{} more of this kind not logged]", reason,
@@ -159,6 +164,15 @@ Status ReplayTable::InsertChunk(const TransitionChunk& chunk, std::chrono::milli
     } else if (closed_) {
       return Cancelled("replay is closed");
     }
+    // Checked after the wait, under the same lock as the append: two copies of a
+    // chunk held by the limiter cannot both pass.
+    if (Status dup = duplicates_.Check(chunk); !dup.ok()) {
+      ++rejected_["duplicate"];
+      lock.unlock();
+      LogRejection("duplicate", dup);
+      return dup;
+    }
+    duplicates_.Accept(chunk);
     const uint64_t first_id = next_item_id_;
     next_item_id_ += static_cast<uint64_t>(n);
     const AgentBuffer::Appended a = agent_->Append(ChunkSource(chunk), first_id);
@@ -407,6 +421,7 @@ ReplayCheckpoint ReplayTable::ToCheckpoint() const {
   c.set_limiter_inserts(limiter_.inserts());
   c.set_limiter_samples(limiter_.samples());
   for (const auto& [actor, seq] : actor_next_sequence_) (*c.mutable_actor_next_sequence())[actor] = seq;
+  duplicates_.Save(c.mutable_chunk_streams());
   std::ostringstream rng;
   rng << rng_;
   c.set_rng_state(rng.str());
@@ -511,6 +526,7 @@ Status ReplayTable::Restore(const ReplayCheckpoint& c) {
   }
   actor_next_sequence_.clear();
   for (const auto& [actor, seq] : c.actor_next_sequence()) actor_next_sequence_[actor] = seq;
+  duplicates_.Restore(c.chunk_streams());
   limiter_.Restore(c.limiter_inserts(), c.limiter_samples());
   rng_ = rng;
   inserts_total_ = c.inserts_total();

@@ -29,6 +29,7 @@
 #include "idl/proto/transitions.pb.h"
 #include "replay/agent_buffer.h"
 #include "replay/batch.h"
+#include "replay/duplicate_filter.h"
 #include "replay/expert_buffer.h"
 #include "replay/rate_limiter.h"
 #include "replay/selectors/registry.h"
@@ -46,6 +47,8 @@ struct ReplayTableConfig {
   uint32_t max_chunk_steps = 4096;
   // Largest num_steps accepted in one demonstrated episode.
   uint32_t max_demo_steps = 100000;
+  // What the filter of re-sent chunks remembers (reason `duplicate`).
+  DuplicateFilterConfig duplicates;
   // Largest batch a Sample may ask for.
   int max_batch_size = 65536;
   // Seed of the sampling RNG.
@@ -68,7 +71,8 @@ class ReplayTable {
   ReplayTable& operator=(const ReplayTable&) = delete;
 
   // Adds a chunk of an actor's experience to the agent buffer. InvalidArgument
-  // (counted by reason) when the chunk fails validation; DeadlineExceeded when
+  // (counted by reason) when the chunk fails validation or repeats steps already
+  // accepted (reason `duplicate`, see duplicate_filter.h); DeadlineExceeded when
   // the rate limiter held it longer than `timeout` (never, by default config);
   // Cancelled after Close.
   Status InsertChunk(const TransitionChunk& chunk, std::chrono::milliseconds timeout = kWaitForever);
@@ -136,6 +140,8 @@ class ReplayTable {
 
   // Counts a rejected input and logs it once per reason and period.
   void CountRejection(const std::string& reason, const Status& status);
+  // The logging half of CountRejection. REQUIRES: mu_ not held.
+  void LogRejection(const std::string& reason, const Status& status);
   // Ok when a batch can be drawn now, else the reason. REQUIRES: mu_ held.
   Status CanSampleLocked(int batch_size, bool expert_only) const;
   // Appends demonstration rows. REQUIRES: mu_ held, episode validated.
@@ -162,6 +168,7 @@ class ReplayTable {
   uint64_t next_item_id_ = 1;                    // GUARDED_BY(mu_)
   uint64_t next_demo_episode_ = 0;               // GUARDED_BY(mu_)
   std::map<uint32_t, uint64_t> actor_next_sequence_;  // GUARDED_BY(mu_)
+  DuplicateFilter duplicates_;                   // GUARDED_BY(mu_)
 
   // Counters. GUARDED_BY(mu_)
   uint64_t inserts_total_ = 0;  // agent transitions accepted

@@ -1,5 +1,6 @@
 #include "replay/selectors/queue.h"
 
+#include <algorithm>
 #include <string>
 
 namespace col::replay {
@@ -43,10 +44,26 @@ void QueueSelector::Select(int batch_size, bool expert_only, const BufferSizes& 
   }
 }
 
+void QueueSelector::SaveState(const std::vector<ItemRef>& items,
+                              PrioritySelectorState* state) const {
+  (void)items;
+  state->Clear();
+  state->mutable_queue_pending_item_id()->Reserve(static_cast<int>(pending_.size()));
+  for (const Pending& p : pending_) state->add_queue_pending_item_id(p.item_id);
+  state->set_queue_dropped(dropped_);
+}
+
 void QueueSelector::RestoreState(const std::vector<ItemRef>& items,
                                  const PrioritySelectorState& state) {
-  (void)items, (void)state;
+  // Pending ids are ascending (insertion order), so membership is a binary search.
+  const auto& ids = state.queue_pending_item_id();
   pending_.clear();
+  for (const ItemRef& item : items) {
+    if (item.buffer == BUFFER_AGENT && std::binary_search(ids.begin(), ids.end(), item.item_id)) {
+      pending_.push_back({item.slot, item.item_id});
+    }
+  }
+  dropped_ = state.queue_dropped();
 }
 
 }  // namespace col::replay

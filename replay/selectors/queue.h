@@ -2,7 +2,8 @@
 // insertion order; a batch waits until batch_size unsampled items exist. Items
 // the FIFO ring evicts before they are sampled are dropped and counted.
 // expert_only batches draw uniformly from the expert buffer (pre-training).
-// A restored queue starts empty: data from before a restart is not replayed.
+// SaveState records the pending items, so a restored queue serves the items not
+// yet handed out again, in the same order.
 // Not thread-safe: one owner (see interface.h).
 #pragma once
 
@@ -19,6 +20,9 @@ class QueueSelector final : public Selector {
   Status CheckReady(int batch_size, bool expert_only, const BufferSizes& sizes) const override;
   void Select(int batch_size, bool expert_only, const BufferSizes& sizes, Rng& rng,
               std::vector<Selection>* out) override;
+  void SaveState(const std::vector<ItemRef>& items, PrioritySelectorState* state) const override;
+  // Keeps pending exactly the restored agent items the checkpoint lists as
+  // pending (a checkpoint of another selector lists none).
   void RestoreState(const std::vector<ItemRef>& items,
                     const PrioritySelectorState& state) override;
 

@@ -52,13 +52,22 @@ ReplayTableConfig TableConfig(const BenchConfig& b, const std::string& selector,
   return c;
 }
 
+// Chunk i of the cycle, as a new episode (the replay rejects a re-sent chunk).
+const TransitionChunk& Fresh(std::vector<TransitionChunk>* chunks, uint64_t i) {
+  TransitionChunk& c = (*chunks)[i % chunks->size()];
+  c.set_episode_id(i);
+  return c;
+}
+
 // Fills a table with `items` agent transitions (and 20 demo episodes of 250 steps).
-Status Fill(ReplayTable* table, const std::vector<TransitionChunk>& chunks, int64_t items) {
+// Episode ids continue from *episode.
+Status Fill(ReplayTable* table, std::vector<TransitionChunk>* chunks, int64_t items,
+            uint64_t* episode) {
   std::vector<DemoEpisode> demos;
   for (uint64_t i = 0; i < 20; ++i) demos.push_back(SyntheticEpisode(table->env(), 250, 1000 + i));
   COL_RETURN_IF_ERROR(table->InsertDemoEpisodes(demos));
-  for (int64_t done = 0, i = 0; done < items; done += chunks[0].num_steps(), ++i) {
-    COL_RETURN_IF_ERROR(table->InsertChunk(chunks[static_cast<size_t>(i) % chunks.size()]));
+  for (int64_t done = 0; done < items; done += (*chunks)[0].num_steps()) {
+    COL_RETURN_IF_ERROR(table->InsertChunk(Fresh(chunks, (*episode)++)));
   }
   return Status::Ok();
 }
@@ -75,17 +84,18 @@ Result<BenchResult> RunBench(const BenchConfig& b) {
     chunks.push_back(SyntheticChunk(env, b.chunk_steps, b.seed + i, 0, i));
   }
   BenchResult r;
+  uint64_t episode = 0;
 
   std::vector<double> insert;
   {
     // Steady state: the ring is full, so every insert also evicts.
     COL_ASSIGN_OR_RETURN(auto table, ReplayTable::Create(env, TableConfig(b, "fixed_ratio",
                                                                           b.fixed_ratio_items)));
-    COL_RETURN_IF_ERROR(Fill(table.get(), chunks, b.fixed_ratio_items));
+    COL_RETURN_IF_ERROR(Fill(table.get(), &chunks, b.fixed_ratio_items, &episode));
     for (int run = 0; run < b.runs; ++run) {
       const Stopwatch watch(b.cpu_time);
-      for (int64_t done = 0, i = 0; done < b.insert_transitions; done += b.chunk_steps, ++i) {
-        COL_RETURN_IF_ERROR(table->InsertChunk(chunks[static_cast<size_t>(i) % chunks.size()]));
+      for (int64_t done = 0; done < b.insert_transitions; done += b.chunk_steps) {
+        COL_RETURN_IF_ERROR(table->InsertChunk(Fresh(&chunks, episode++)));
       }
       insert.push_back(static_cast<double>(b.insert_transitions) / watch.Seconds());
       spdlog::info("insert run {}: {:.3g} transitions/s (chunks of {}, full ring of {})", run,
@@ -97,7 +107,7 @@ Result<BenchResult> RunBench(const BenchConfig& b) {
   {
     COL_ASSIGN_OR_RETURN(auto table, ReplayTable::Create(env, TableConfig(b, "fixed_ratio",
                                                                           b.fixed_ratio_items)));
-    COL_RETURN_IF_ERROR(Fill(table.get(), chunks, b.fixed_ratio_items));
+    COL_RETURN_IF_ERROR(Fill(table.get(), &chunks, b.fixed_ratio_items, &episode));
     Batch batch;
     std::vector<double> us;
     for (int run = 0; run < b.runs; ++run) {
@@ -129,7 +139,7 @@ Result<BenchResult> RunBench(const BenchConfig& b) {
   {
     COL_ASSIGN_OR_RETURN(auto table,
                          ReplayTable::Create(env, TableConfig(b, "prioritized", b.per_items)));
-    COL_RETURN_IF_ERROR(Fill(table.get(), chunks, b.per_items));
+    COL_RETURN_IF_ERROR(Fill(table.get(), &chunks, b.per_items, &episode));
     Batch batch;
     std::mt19937_64 rng(b.seed);
     std::uniform_real_distribution<float> td(0.0f, 2.0f);

@@ -1,5 +1,6 @@
 // col-replay: the replay process. `serve` runs the DDS replay service
-// (replay/service/replay_service.h); `bench` measures the in-process replay.
+// (replay/service/replay_service.h); `bench` measures the in-process replay;
+// `bench-ingest` measures ingest over DDS between real processes.
 // Flags bind onto the config structs; `--config FILE` reads the same options from
 // a TOML file (the serve options in a [serve] section). See docs/replay.md.
 #include <cstdio>
@@ -13,6 +14,7 @@
 #include "idl/dds/flags.h"
 #include "replay/service/replay_service.h"
 #include "replay/tools/bench.h"
+#include "replay/tools/ingest_bench.h"
 
 namespace {
 
@@ -27,6 +29,19 @@ int RunBenchCommand(const col::replay::BenchConfig& config) {
               r.per_update512_us, r.to_checkpoint_s, r.save_checkpoint_s);
   std::printf("insert_per_s=%.0f sample512_us=%.2f per_sample512_us=%.2f\n", r.insert_per_s,
               r.sample512_us, r.per_sample512_us);
+  return 0;
+}
+
+int RunIngestBenchCommand(const col::replay::IngestBenchConfig& config) {
+  if (config.role == "publisher") return col::replay::RunIngestPublisher(config);
+  if (config.role == "sampler") return col::replay::RunIngestSampler(config);
+  auto result = col::replay::RunIngestBench(config);
+  if (!result.ok()) {
+    spdlog::error("bench-ingest failed: {}", result.status().ToString());
+    return 1;
+  }
+  std::printf("ingest_per_s=%.0f chunks_per_s=%.0f batches_per_s=%.1f\n", result->ingest_per_s,
+              result->chunks_per_s, result->batches_per_s);
   return 0;
 }
 
@@ -141,6 +156,35 @@ int main(int argc, char** argv) {
   bench_cmd->add_flag("--cpu-time", bench.cpu_time,
                       "Report thread CPU time instead of wall time (shared machines)");
 
+  col::replay::IngestBenchConfig ingest;
+  CLI::App* ingest_cmd = app.add_subcommand(
+      "bench-ingest",
+      "Measure transitions/s a real col-replay serve ingests over DDS from publisher processes "
+      "while a sampler process asks for batches");
+  ingest_cmd->add_option("--publishers", ingest.publishers, "Publisher processes")
+      ->capture_default_str();
+  ingest_cmd->add_option("--chunk", ingest.chunk_steps, "Steps per TransitionChunk")
+      ->capture_default_str();
+  ingest_cmd->add_option("--seconds", ingest.seconds, "Measured window per run")
+      ->capture_default_str();
+  ingest_cmd->add_option("--warmup", ingest.warmup_seconds, "Seconds of ingest before the window")
+      ->capture_default_str();
+  ingest_cmd->add_option("--runs", ingest.runs, "Repetitions; the median is reported")
+      ->capture_default_str();
+  ingest_cmd->add_option("--batch-size", ingest.batch_size, "Sampler's batch size")
+      ->capture_default_str();
+  ingest_cmd->add_option("--batches-per-s", ingest.batches_per_s,
+                         "Sampler's request rate (0: as fast as answered, one in flight)")
+      ->capture_default_str();
+  ingest_cmd->add_option("--agent-capacity", ingest.agent_capacity,
+                         "Agent FIFO capacity of the served replay")
+      ->capture_default_str();
+  col::dds::AddDdsFlags(*ingest_cmd, &ingest.dds);
+  ingest_cmd->add_option("--role", ingest.role, "internal: run as a publisher or the sampler")
+      ->group("");
+  ingest_cmd->add_option("--actor-id", ingest.actor_id, "internal: publisher's actor id")
+      ->group("");
+
   CLI11_PARSE(app, argc, argv);
   if (col::Status st = col::SetupLogging("col-replay", log_level); !st.ok()) {
     std::fprintf(stderr, "%s\n", st.ToString().c_str());
@@ -148,5 +192,6 @@ int main(int argc, char** argv) {
   }
   if (serve_cmd->parsed()) return RunServeCommand(serve, rate);
   if (bench_cmd->parsed()) return RunBenchCommand(bench);
+  if (ingest_cmd->parsed()) return RunIngestBenchCommand(ingest);
   return 2;
 }

@@ -109,6 +109,48 @@ TEST_F(CheckpointTest, SmallerCapacityKeepsTheNewestItems) {
   EXPECT_EQ(c.priorities().item_id_size(), 75);
 }
 
+TEST_F(CheckpointTest, QueueResumesWithItsUnsampledItemsInOrder) {
+  // Capacity 50 and 64 inserted: the ring wrapped and 14 unsampled items were dropped.
+  auto table = testing::MakeTable(testing::OpenConfig("queue", 50));
+  for (uint64_t i = 0; i < 4; ++i) ASSERT_TRUE(table->InsertChunk(IndexedChunk(16, 16 * i, 1, i)).ok());
+  std::vector<float> before;
+  for (int b = 0; b < 3; ++b) {  // hands out rows 14..37, leaves 38..63 pending
+    auto batch = table->Sample(8, false, milliseconds(0));
+    ASSERT_TRUE(batch.ok()) << batch.status().ToString();
+    before.insert(before.end(), batch->reward.begin(), batch->reward.end());
+  }
+  EXPECT_FLOAT_EQ(before.front(), 14.0f);
+  const std::string path = Path("queue.ckpt");
+  ASSERT_TRUE(SaveCheckpoint(*table, path).ok());
+  EXPECT_EQ(table->ToCheckpoint().priorities().queue_pending_item_id_size(), 26);
+
+  auto restored = testing::MakeTable(testing::OpenConfig("queue", 50));
+  ASSERT_TRUE(RestoreCheckpoint(path, restored.get()).ok());
+  EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(table->ToCheckpoint(),
+                                                                  restored->ToCheckpoint()));
+  // The restored queue serves exactly the items the original had not handed out, in order,
+  // then new ones after them.
+  ASSERT_TRUE(restored->InsertChunk(IndexedChunk(6, 64, 1, 4)).ok());
+  std::vector<float> after;
+  for (int b = 0; b < 4; ++b) {
+    auto batch = restored->Sample(8, false, milliseconds(0));
+    ASSERT_TRUE(batch.ok()) << batch.status().ToString();
+    after.insert(after.end(), batch->reward.begin(), batch->reward.end());
+  }
+  ASSERT_EQ(after.size(), 32u);
+  for (size_t i = 0; i < after.size(); ++i) EXPECT_FLOAT_EQ(after[i], 38.0f + static_cast<float>(i));
+  EXPECT_EQ(restored->Sample(1, false, milliseconds(0)).status().code(),
+            StatusCode::kDeadlineExceeded);
+
+  // A smaller capacity keeps only the newest rows; the pending ones among them stay pending.
+  auto shrunk = testing::MakeTable(testing::OpenConfig("queue", 10));
+  ASSERT_TRUE(RestoreCheckpoint(path, shrunk.get()).ok());
+  auto batch = shrunk->Sample(10, false, milliseconds(0));
+  ASSERT_TRUE(batch.ok()) << batch.status().ToString();
+  EXPECT_FLOAT_EQ(batch->reward.front(), 54.0f);
+  EXPECT_FLOAT_EQ(batch->reward.back(), 63.0f);
+}
+
 TEST_F(CheckpointTest, CorruptTruncatedAndMismatchedFilesAreRefused) {
   auto table = Filled("prioritized");
   const std::string path = Path("good.ckpt");

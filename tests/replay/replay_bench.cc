@@ -26,21 +26,28 @@ std::vector<TransitionChunk> Chunks(uint32_t steps) {
   return chunks;
 }
 
+// Chunk i of the cycle, as a new episode (the replay rejects a re-sent chunk).
+const TransitionChunk& Fresh(std::vector<TransitionChunk>* chunks, uint64_t i) {
+  TransitionChunk& c = (*chunks)[i % chunks->size()];
+  c.set_episode_id(i);
+  return c;
+}
+
 std::unique_ptr<ReplayTable> Filled(const char* selector, int64_t items) {
   auto table = std::move(ReplayTable::Create(LanderSpec(), Config(selector, items))).value();
   std::vector<DemoEpisode> demos;
   for (uint64_t i = 0; i < 20; ++i) demos.push_back(SyntheticEpisode(LanderSpec(), 250, 1000 + i));
   COL_CHECK(table->InsertDemoEpisodes(demos).ok());
-  const auto chunks = Chunks(64);
+  auto chunks = Chunks(64);
   for (int64_t done = 0, i = 0; done < items; done += 64, ++i) {
-    COL_CHECK(table->InsertChunk(chunks[static_cast<size_t>(i) % chunks.size()]).ok());
+    COL_CHECK(table->InsertChunk(Fresh(&chunks, static_cast<uint64_t>(i))).ok());
   }
   return table;
 }
 
 void BM_InsertChunk(benchmark::State& state) {
   const auto steps = static_cast<uint32_t>(state.range(0));
-  const auto chunks = Chunks(steps);
+  auto chunks = Chunks(steps);
   auto table = std::move(ReplayTable::Create(LanderSpec(), Config(state.range(1) ? "prioritized"
                                                                                   : "fixed_ratio",
                                                                   500000)))
@@ -48,10 +55,10 @@ void BM_InsertChunk(benchmark::State& state) {
   // Steady state: fill the ring first, so the loop measures inserts that evict.
   size_t i = 0;
   for (int64_t done = 0; done < 500000; done += steps) {
-    COL_CHECK(table->InsertChunk(chunks[i++ % chunks.size()]).ok());
+    COL_CHECK(table->InsertChunk(Fresh(&chunks, i++)).ok());
   }
   for (auto _ : state) {
-    COL_CHECK(table->InsertChunk(chunks[i++ % chunks.size()]).ok());
+    COL_CHECK(table->InsertChunk(Fresh(&chunks, i++)).ok());
   }
   state.SetItemsProcessed(state.iterations() * steps);
 }

@@ -1,7 +1,8 @@
 // col-replay serve as a real process on a private DDS domain (UDP on loopback,
 // no shared-memory files): transitions and a demonstration in, a sample request
-// answered with the request id echoed, a bad chunk counted, a checkpoint written
-// on SIGTERM, and a restart that restores it.
+// answered with the request id echoed, a bad chunk counted, a retransmitted chunk
+// rejected as duplicate while a restarted actor's chunk is accepted, a checkpoint
+// written on SIGTERM, and a restart that restores it (and still knows the retransmit).
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -30,6 +31,15 @@ namespace {
 
 using std::chrono::milliseconds;
 using std::chrono::seconds;
+
+constexpr uint64_t kIncarnation = 0x1111, kRestartedIncarnation = 0x2222;
+
+// Chunk i of actor 5: episode 16 i, steps 0..15.
+TransitionChunk ActorChunk(uint64_t i, uint64_t incarnation) {
+  TransitionChunk c = testing::IndexedChunk(16, 16 * i, 5, i);
+  c.set_incarnation(incarnation);
+  return c;
+}
 
 // A child process, killed (by its pid) if the test ends before it exits.
 class Child {
@@ -140,20 +150,27 @@ TEST_F(ReplayServiceTest, ServesBatchesCountsRejectsAndCheckpointsOnSigterm) {
     demo.set_source("test");
     *demo.mutable_episode() = testing::IndexedEpisode(10, 0);
     ASSERT_TRUE(demos->Write(demo).ok());
-    for (uint64_t i = 0; i < 4; ++i) {
-      ASSERT_TRUE(transitions->Write(testing::IndexedChunk(16, 16 * i, 5, i)).ok());
-    }
+    for (uint64_t i = 0; i < 4; ++i) ASSERT_TRUE(transitions->Write(ActorChunk(i, kIncarnation)).ok());
     TransitionChunk bad = testing::IndexedChunk(4, 0, 5, 4);
     bad.mutable_env()->set_obs_dim(6);
     ASSERT_TRUE(transitions->Write(bad).ok());
+    // A retransmit of chunk 2, then actor 5 restarted after a crash: a new
+    // incarnation whose episode ids and steps start at 0 again.
+    ASSERT_TRUE(transitions->Write(ActorChunk(2, kIncarnation)).ok());
+    ASSERT_TRUE(transitions->Write(ActorChunk(0, kRestartedIncarnation)).ok());
     auto filled = AwaitStats(
         *stats,
         [](const ReplayStats& s) {
-          return s.agent_size() == 64 && s.expert_size() == 10 && s.rejected().contains("obs_dim");
+          return s.agent_size() == 80 && s.expert_size() == 10 && s.rejected().contains("obs_dim") &&
+                 s.rejected().contains("duplicate");
         },
         seconds(30));
-    ASSERT_TRUE(filled.has_value()) << "the replay never reported 10 expert + 64 agent rows";
+    ASSERT_TRUE(filled.has_value()) << "the replay never reported 10 expert + 80 agent rows";
+    // Conserved: 7 chunks sent = 5 accepted (80 transitions) + 2 rejected.
     EXPECT_EQ(filled->rejected().at("obs_dim"), 1u);
+    EXPECT_EQ(filled->rejected().at("duplicate"), 1u);
+    EXPECT_EQ(filled->rejected().size(), 2u);
+    EXPECT_EQ(filled->inserts_total(), 80u);
 
     SampleRequest request;
     request.set_learner_id(1);
@@ -184,19 +201,29 @@ TEST_F(ReplayServiceTest, ServesBatchesCountsRejectsAndCheckpointsOnSigterm) {
   auto local = testing::MakeTable(testing::OpenConfig("fixed_ratio", 1000));
   ASSERT_TRUE(RestoreCheckpoint(checkpoint_, local.get()).ok());
   EXPECT_EQ(local->Sizes().expert, 10);
-  EXPECT_EQ(local->Sizes().agent, 64);
+  EXPECT_EQ(local->Sizes().agent, 80);
 
-  // A restart with --restore serves the same contents.
+  // A restart with --restore serves the same contents, and a chunk accepted before
+  // the restart is still a duplicate after it.
   {
     auto stats = dds::Reader<Stats>::Create(**participant, dds::kStats);
-    ASSERT_TRUE(stats.ok());
+    auto transitions = dds::Writer<TransitionChunk>::Create(**participant, dds::kTransitions);
+    ASSERT_TRUE(stats.ok() && transitions.ok());
     Child replay(Args(true));
     ASSERT_TRUE(replay.started());
     auto restored = AwaitStats(
-        *stats, [](const ReplayStats& s) { return s.agent_size() == 64; }, seconds(30));
+        *stats, [](const ReplayStats& s) { return s.agent_size() == 80; }, seconds(30));
     ASSERT_TRUE(restored.has_value()) << "the restarted replay did not restore its checkpoint";
     EXPECT_EQ(restored->expert_size(), 10u);
-    EXPECT_EQ(restored->inserts_total(), 64u);
+    EXPECT_EQ(restored->inserts_total(), 80u);
+    ASSERT_TRUE(transitions->WaitForReaders(1, milliseconds(30000)).ok());
+    ASSERT_TRUE(transitions->Write(ActorChunk(3, kIncarnation)).ok());
+    ASSERT_TRUE(transitions->Write(ActorChunk(4, kIncarnation)).ok());
+    auto after = AwaitStats(
+        *stats, [](const ReplayStats& s) { return s.agent_size() == 96; }, seconds(30));
+    ASSERT_TRUE(after.has_value()) << "the restarted replay did not take chunk 4";
+    EXPECT_EQ(after->rejected().at("duplicate"), 2u);
+    EXPECT_EQ(after->inserts_total(), 96u);
     EXPECT_EQ(replay.Terminate(seconds(30)), 0);
   }
 }

@@ -122,6 +122,30 @@ TEST(ReplayTableTest, QueueServesEachAgentItemOnceInOrder) {
   EXPECT_NE(empty.status().message().find("0 unsampled"), std::string::npos);
 }
 
+TEST(ReplayTableTest, ARetransmittedChunkIsRejectedAsDuplicateAndCountsStayConserved) {
+  auto table = testing::MakeTable(testing::OpenConfig("fixed_ratio", 1000));
+  TransitionChunk chunk = IndexedChunk(8, 0, /*actor=*/4, /*sequence=*/0);
+  chunk.set_incarnation(0xabc);
+  ASSERT_TRUE(table->InsertChunk(chunk).ok());
+  const Status st = table->InsertChunk(chunk);
+  EXPECT_EQ(st.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(st.message().find("retransmitted"), std::string::npos) << st.message();
+  // The restarted actor: same actor id, episode and steps, a new incarnation.
+  TransitionChunk restarted = chunk;
+  restarted.set_incarnation(0xdef);
+  EXPECT_TRUE(table->InsertChunk(restarted).ok());
+  const ReplayStats s = table->Stats();
+  EXPECT_EQ(s.inserts_total(), 16u);
+  EXPECT_EQ(s.agent_size(), 16u);
+  EXPECT_EQ(s.rejected().at("duplicate"), 1u);
+  EXPECT_EQ(s.rejected().size(), 1u);
+  // A checkpoint keeps the filter: the retransmit is still a duplicate after a restore.
+  auto restored = testing::MakeTable(testing::OpenConfig("fixed_ratio", 1000));
+  ASSERT_TRUE(restored->Restore(table->ToCheckpoint()).ok());
+  EXPECT_EQ(restored->InsertChunk(chunk).code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(restored->Stats().rejected().at("duplicate"), 2u);
+}
+
 TEST(ReplayTableTest, StatsCountSequenceGapsAndBatchConversionRoundTrips) {
   auto table = testing::MakeTable(testing::OpenConfig("fixed_ratio", 1000));
   ASSERT_TRUE(table->InsertDemoEpisodes({testing::IndexedEpisode(10, 0)}).ok());

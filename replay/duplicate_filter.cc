@@ -1,0 +1,107 @@
+#include "replay/duplicate_filter.h"
+
+#include <algorithm>
+#include <string>
+
+namespace col::replay {
+
+DuplicateFilter::DuplicateFilter(const DuplicateFilterConfig& config) : config_(config) {
+  COL_CHECK(config.episodes_per_stream > 0 && config.max_streams > 0);
+}
+
+int64_t DuplicateFilter::episodes() const {
+  int64_t n = 0;
+  for (const auto& [key, stream] : streams_) n += static_cast<int64_t>(stream.episodes.size());
+  return n;
+}
+
+Status DuplicateFilter::Check(const TransitionChunk& c) const {
+  auto it = streams_.find({c.actor_id(), c.incarnation()});
+  if (it == streams_.end()) return Status::Ok();
+  for (const Episode& e : it->second.episodes) {
+    if (e.episode_id != c.episode_id()) continue;
+    if (c.first_step() >= e.next_step) return Status::Ok();
+    return InvalidArgument(
+        "chunk of actor " + std::to_string(c.actor_id()) + " sequence " +
+        std::to_string(c.sequence()) + ": episode " + std::to_string(c.episode_id()) + " steps " +
+        std::to_string(c.first_step()) + ".." +
+        std::to_string(static_cast<uint64_t>(c.first_step()) + c.num_steps() - 1) +
+        " repeat steps already accepted (up to " + std::to_string(e.next_step - 1) +
+        "): a retransmitted chunk");
+  }
+  return Status::Ok();
+}
+
+void DuplicateFilter::Accept(const TransitionChunk& c) {
+  const Key key{c.actor_id(), c.incarnation()};
+  auto it = streams_.find(key);
+  if (it == streams_.end()) {
+    if (static_cast<int>(streams_.size()) >= config_.max_streams) {
+      auto lru = std::min_element(streams_.begin(), streams_.end(), [](const auto& a, const auto& b) {
+        return a.second.last_use < b.second.last_use;
+      });
+      streams_.erase(lru);
+    }
+    it = streams_.emplace(key, Stream{}).first;
+    it->second.episodes.reserve(static_cast<size_t>(config_.episodes_per_stream));
+  }
+  Stream& s = it->second;
+  s.last_use = ++tick_;
+  const uint64_t end = static_cast<uint64_t>(c.first_step()) + c.num_steps();
+  const auto next = static_cast<uint32_t>(std::min<uint64_t>(end, UINT32_MAX));
+  for (Episode& e : s.episodes) {
+    if (e.episode_id == c.episode_id()) {
+      e.next_step = std::max(e.next_step, next);
+      e.last_use = tick_;
+      return;
+    }
+  }
+  if (static_cast<int>(s.episodes.size()) >= config_.episodes_per_stream) {
+    auto lru = std::min_element(s.episodes.begin(), s.episodes.end(),
+                                [](const Episode& a, const Episode& b) {
+                                  return a.last_use < b.last_use;
+                                });
+    *lru = {c.episode_id(), next, tick_};
+  } else {
+    s.episodes.push_back({c.episode_id(), next, tick_});
+  }
+}
+
+void DuplicateFilter::Save(google::protobuf::RepeatedPtrField<ChunkStreamState>* out) const {
+  out->Clear();
+  std::vector<std::pair<uint64_t, const std::pair<const Key, Stream>*>> order;
+  order.reserve(streams_.size());
+  for (const auto& entry : streams_) order.emplace_back(entry.second.last_use, &entry);
+  std::sort(order.begin(), order.end());
+  for (const auto& [use, entry] : order) {
+    ChunkStreamState* st = out->Add();
+    st->set_actor_id(entry->first.first);
+    st->set_incarnation(entry->first.second);
+    std::vector<Episode> episodes = entry->second.episodes;
+    std::sort(episodes.begin(), episodes.end(),
+              [](const Episode& a, const Episode& b) { return a.last_use < b.last_use; });
+    for (const Episode& e : episodes) {
+      st->add_episode_id(e.episode_id);
+      st->add_next_step(e.next_step);
+    }
+  }
+}
+
+void DuplicateFilter::Restore(const google::protobuf::RepeatedPtrField<ChunkStreamState>& in) {
+  streams_.clear();
+  tick_ = 0;
+  // Keep the newest max_streams streams and episodes_per_stream episodes of each.
+  const int first_stream = std::max(0, in.size() - config_.max_streams);
+  for (int i = first_stream; i < in.size(); ++i) {
+    const ChunkStreamState& st = in.Get(i);
+    Stream& s = streams_[{st.actor_id(), st.incarnation()}];
+    s.episodes.clear();
+    const int n = std::min(st.episode_id_size(), st.next_step_size());
+    for (int k = std::max(0, n - config_.episodes_per_stream); k < n; ++k) {
+      s.episodes.push_back({st.episode_id(k), st.next_step(k), ++tick_});
+    }
+    s.last_use = ++tick_;
+  }
+}
+
+}  // namespace col::replay

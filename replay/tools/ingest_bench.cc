@@ -1,0 +1,423 @@
+#include "replay/tools/ingest_bench.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <spdlog/spdlog.h>
+
+#include "idl/base/signals.h"
+#include "idl/dds/reader.h"
+#include "idl/dds/topics.h"
+#include "idl/dds/writer.h"
+#include "idl/proto/stats.pb.h"
+#include "replay/batch.h"
+#include "replay/synthetic.h"
+
+extern char** environ;
+
+namespace col::replay {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using std::chrono::milliseconds;
+using std::chrono::seconds;
+
+// A child process with stdout sent to a file. Killed (SIGKILL, by its pid) and
+// reaped if it is still running when this object goes.
+class Child {
+ public:
+  Child(const std::vector<std::string>& argv, const std::string& stdout_path) {
+    std::vector<char*> args;
+    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, stdout_path.c_str(),
+                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (posix_spawn(&pid_, args[0], &actions, nullptr, args.data(), environ) != 0) pid_ = -1;
+    posix_spawn_file_actions_destroy(&actions);
+  }
+  ~Child() {
+    if (pid_ > 0) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+    }
+  }
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+
+  bool started() const { return pid_ > 0; }
+  void Signal(int sig) const {
+    if (pid_ > 0) ::kill(pid_, sig);
+  }
+  // Waits (bounded) for the exit; the exit status, or -1 (killed by a signal, or
+  // still running after `budget`).
+  int Wait(seconds budget) {
+    const auto until = Clock::now() + budget;
+    while (pid_ > 0 && Clock::now() < until) {
+      int status = 0;
+      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
+        pid_ = -1;
+        return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+      }
+      std::this_thread::sleep_for(milliseconds(20));
+    }
+    return -1;
+  }
+
+ private:
+  pid_t pid_ = -1;
+};
+
+std::string SelfPath() { return std::filesystem::read_symlink("/proc/self/exe").string(); }
+
+// The DDS flags every child gets, so all processes meet on one private domain.
+std::vector<std::string> DdsArgs(const dds::ParticipantConfig& c, int domain) {
+  std::vector<std::string> a = {"--dds-profile", c.profile, "--dds-domain", std::to_string(domain)};
+  if (!c.profile_file.empty()) {
+    a.push_back("--dds-profile-file");
+    a.push_back(c.profile_file);
+  }
+  return a;
+}
+
+std::vector<std::string> Concat(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+// The value of `key=` in the file's text, or nullopt.
+std::optional<uint64_t> ReadCounter(const std::string& path, const std::string& key) {
+  std::ifstream in(path);
+  std::string word;
+  while (in >> word) {
+    if (word.rfind(key + "=", 0) == 0) return std::stoull(word.substr(key.size() + 1));
+  }
+  return std::nullopt;
+}
+
+// The next col-replay stats message before `deadline`.
+std::optional<ReplayStats> NextReplayStats(dds::Reader<Stats>& reader, Clock::time_point deadline,
+                                           double* wall_time) {
+  while (Clock::now() < deadline) {
+    auto got = reader.WaitTake(milliseconds(100));
+    if (!got.ok()) return std::nullopt;
+    for (const Stats& s : *got) {
+      if (s.source() == "col-replay" && s.has_replay()) {
+        *wall_time = s.wall_time();
+        return s.replay();
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+uint64_t RejectedTotal(const ReplayStats& s) {
+  uint64_t n = 0;
+  for (const auto& [reason, count] : s.rejected()) n += count;
+  return n;
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+struct RunResult {
+  double ingest_per_s = 0.0;
+  double batches_per_s = 0.0;
+};
+
+Result<RunResult> RunOnce(const IngestBenchConfig& c, int domain, int run,
+                          const std::filesystem::path& dir) {
+  dds::ParticipantConfig pc = c.dds;
+  pc.domain_id = domain;
+  pc.name = "col-replay-bench-ingest";
+  COL_ASSIGN_OR_RETURN(auto participant, dds::Participant::Create(pc));
+  COL_ASSIGN_OR_RETURN(auto stats, dds::Reader<Stats>::Create(*participant, dds::kStats));
+  const std::string self = SelfPath();
+  const std::vector<std::string> dds_args = DdsArgs(c.dds, domain);
+  const std::vector<std::string> head = {self, "--log-level", "warn"};
+
+  Child replay(Concat(Concat(head, {"serve", "--env", "lunar-lander-continuous", "--agent-capacity",
+                                    std::to_string(c.agent_capacity), "--no-ratio", "--min-size",
+                                    "1000", "--stats-seconds", "0.5"}),
+                      dds_args),
+               (dir / "replay.out").string());
+  if (!replay.started()) return Internal("bench-ingest: could not start " + self + " serve");
+  double wall = 0.0;
+  if (!NextReplayStats(*stats, Clock::now() + seconds(30), &wall)) {
+    return Unavailable("bench-ingest: col-replay serve sent no stats within 30 s (domain " +
+                       std::to_string(domain) + ")");
+  }
+
+  const std::vector<std::string> role = Concat(head, {"bench-ingest", "--chunk",
+                                                      std::to_string(c.chunk_steps)});
+  Child sampler(Concat(Concat(role, {"--role", "sampler", "--batch-size",
+                                     std::to_string(c.batch_size), "--batches-per-s",
+                                     std::to_string(c.batches_per_s)}),
+                       dds_args),
+                (dir / "sampler.out").string());
+  std::vector<std::unique_ptr<Child>> publishers;
+  for (int i = 0; i < c.publishers; ++i) {
+    publishers.push_back(std::make_unique<Child>(
+        Concat(Concat(role, {"--role", "publisher", "--actor-id", std::to_string(i + 1)}), dds_args),
+        (dir / ("publisher" + std::to_string(i) + ".out")).string()));
+    if (!publishers.back()->started()) return Internal("bench-ingest: could not start a publisher");
+  }
+  if (!sampler.started()) return Internal("bench-ingest: could not start the sampler");
+
+  // Warm up from the first accepted transition, then measure one window.
+  std::optional<ReplayStats> s;
+  const auto give_up = Clock::now() + seconds(60);
+  while ((s = NextReplayStats(*stats, give_up, &wall)) && s->inserts_total() == 0) {
+  }
+  if (!s) return Unavailable("bench-ingest: the replay accepted no transition within 60 s");
+  const double first = wall;
+  const auto window_deadline =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
+                         c.warmup_seconds + c.seconds + 30.0));
+  while ((s = NextReplayStats(*stats, window_deadline, &wall)) && wall < first + c.warmup_seconds) {
+  }
+  if (!s) return Unavailable("bench-ingest: replay stats stopped during the warmup");
+  const ReplayStats s0 = *s;
+  const double t0 = wall;
+  while ((s = NextReplayStats(*stats, window_deadline, &wall)) && wall < t0 + c.seconds) {
+  }
+  if (!s) return Unavailable("bench-ingest: replay stats stopped during the measurement");
+  const ReplayStats s1 = *s;
+  const double dt = wall - t0;
+  RunResult r;
+  r.ingest_per_s = static_cast<double>(s1.inserts_total() - s0.inserts_total()) / dt;
+  r.batches_per_s = static_cast<double>(s1.batches_served() - s0.batches_served()) / dt;
+
+  // Stop the clients, then check that the replay accounts for every published chunk.
+  sampler.Signal(SIGTERM);
+  for (auto& p : publishers) p->Signal(SIGTERM);
+  uint64_t published = 0;
+  for (int i = 0; i < c.publishers; ++i) {
+    const int code = publishers[static_cast<size_t>(i)]->Wait(seconds(30));
+    const std::string out = (dir / ("publisher" + std::to_string(i) + ".out")).string();
+    const auto n = ReadCounter(out, "published_chunks");
+    if (code != 0 || !n) {
+      return Internal("bench-ingest: publisher " + std::to_string(i + 1) + " exited with " +
+                      std::to_string(code) + " and no published_chunks line");
+    }
+    published += *n;
+  }
+  const int sampler_code = sampler.Wait(seconds(30));
+  const uint64_t received = ReadCounter((dir / "sampler.out").string(), "batches_received").value_or(0);
+  const uint64_t errors = ReadCounter((dir / "sampler.out").string(), "errors").value_or(0);
+  const uint64_t expected = published * c.chunk_steps;
+  const auto drain = Clock::now() + seconds(30);
+  ReplayStats last = s1;
+  while (last.inserts_total() + RejectedTotal(last) * c.chunk_steps < expected &&
+         (s = NextReplayStats(*stats, drain, &wall))) {
+    last = *s;
+  }
+  replay.Signal(SIGTERM);
+  const int replay_code = replay.Wait(seconds(30));
+  spdlog::info("bench-ingest run {}: {:.0f} transitions/s ({:.0f} chunks of {}/s) from {} "
+               "publishers, {:.1f} batches of {}/s served; published {} chunks, replay stored {} "
+               "transitions, rejected {}; sampler got {} batches ({} errors)",
+               run, r.ingest_per_s, r.ingest_per_s / c.chunk_steps, c.chunk_steps, c.publishers,
+               r.batches_per_s, c.batch_size, published, last.inserts_total(), RejectedTotal(last),
+               received, errors);
+  if (last.inserts_total() != expected || RejectedTotal(last) != 0) {
+    return DataLoss("bench-ingest: publishers sent " + std::to_string(expected) +
+                    " transitions, the replay accepted " + std::to_string(last.inserts_total()) +
+                    " and rejected " + std::to_string(RejectedTotal(last)) + " chunks");
+  }
+  if (replay_code != 0 || sampler_code != 0) {
+    return Internal("bench-ingest: col-replay serve exited with " + std::to_string(replay_code) +
+                    ", the sampler with " + std::to_string(sampler_code));
+  }
+  return r;
+}
+
+}  // namespace
+
+Result<IngestBenchResult> RunIngestBench(const IngestBenchConfig& c) {
+  if (c.publishers <= 0 || c.chunk_steps == 0 || c.seconds <= 0 || c.runs <= 0 ||
+      c.batch_size <= 0 || c.warmup_seconds < 0 || c.batches_per_s < 0) {
+    return InvalidArgument("bench-ingest: publishers, chunk, seconds, runs and batch size must be "
+                           "positive; warmup and batches-per-s >= 0");
+  }
+  // --dds-domain or $COL_DDS_DOMAIN, else a private one (not 0: the bench floods it).
+  int domain = 100 + static_cast<int>(::getpid() % 100);
+  if (c.dds.domain_id >= 0 || std::getenv("COL_DDS_DOMAIN") != nullptr) {
+    COL_ASSIGN_OR_RETURN(domain, dds::ResolveDomainId(c.dds));
+  }
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("col_bench_ingest_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::vector<double> ingest, batches;
+  Status failure;
+  for (int run = 0; run < c.runs && failure.ok(); ++run) {
+    auto r = RunOnce(c, domain, run, dir);
+    if (!r.ok()) {
+      failure = r.status();
+      break;
+    }
+    ingest.push_back(r->ingest_per_s);
+    batches.push_back(r->batches_per_s);
+  }
+  std::error_code ec;
+  std::filesystem::remove_all(dir, ec);
+  if (!failure.ok()) return failure;
+  IngestBenchResult out;
+  out.ingest_per_s = Median(ingest);
+  out.batches_per_s = Median(batches);
+  out.chunks_per_s = out.ingest_per_s / c.chunk_steps;
+  return out;
+}
+
+int RunIngestPublisher(const IngestBenchConfig& c) {
+  const std::atomic<bool>& stop = InstallStopSignals();
+  dds::ParticipantConfig pc = c.dds;
+  pc.name = "bench-ingest-publisher-" + std::to_string(c.actor_id);
+  auto participant = dds::Participant::Create(pc);
+  if (!participant.ok()) {
+    spdlog::error("{}", participant.status().ToString());
+    return 1;
+  }
+  auto writer = dds::Writer<TransitionChunk>::Create(**participant, dds::kTransitions);
+  if (!writer.ok()) {
+    spdlog::error("{}", writer.status().ToString());
+    return 1;
+  }
+  if (Status st = writer->WaitForReaders(1, milliseconds(30000)); !st.ok()) {
+    spdlog::error("publisher {}: no col-replay on col/transitions: {}", c.actor_id, st.ToString());
+    return 1;
+  }
+  // A pool of valid chunks; each write stamps a fresh identity on one of them,
+  // as col-actor's adder does: episodes of ~1000 steps cut into chunks.
+  const EnvSpec env = LanderSpec();
+  std::vector<TransitionChunk> pool;
+  for (uint64_t i = 0; i < 16; ++i) {
+    pool.push_back(SyntheticChunk(env, c.chunk_steps, 1000003 * c.actor_id + i, c.actor_id));
+  }
+  std::random_device rd;
+  const uint64_t incarnation = (static_cast<uint64_t>(rd()) << 32) ^ rd() ^ 1;
+  const uint64_t chunks_per_episode = std::max<uint64_t>(1, 1000 / c.chunk_steps);
+  uint64_t published = 0;
+  while (!stop.load()) {
+    TransitionChunk& chunk = pool[published % pool.size()];
+    chunk.set_incarnation(incarnation);
+    chunk.set_sequence(published);
+    chunk.set_episode_id(published / chunks_per_episode);
+    chunk.set_first_step(static_cast<uint32_t>((published % chunks_per_episode) * c.chunk_steps));
+    chunk.set_policy_version(published / 100);
+    Status st = writer->Write(chunk);
+    if (st.code() == StatusCode::kDeadlineExceeded) continue;  // held back: retry the same chunk
+    if (!st.ok()) {
+      spdlog::error("publisher {}: {}", c.actor_id, st.ToString());
+      return 1;
+    }
+    ++published;
+  }
+  if (Status st = writer->WaitForAcknowledgments(milliseconds(20000)); !st.ok()) {
+    spdlog::warn("publisher {}: not every chunk acknowledged: {}", c.actor_id, st.ToString());
+  }
+  std::printf("published_chunks=%llu\n", static_cast<unsigned long long>(published));
+  std::fflush(stdout);
+  return 0;
+}
+
+int RunIngestSampler(const IngestBenchConfig& c) {
+  const std::atomic<bool>& stop = InstallStopSignals();
+  dds::ParticipantConfig pc = c.dds;
+  pc.name = "bench-ingest-sampler";
+  auto participant = dds::Participant::Create(pc);
+  if (!participant.ok()) {
+    spdlog::error("{}", participant.status().ToString());
+    return 1;
+  }
+  auto demos = dds::Writer<Demonstration>::Create(**participant, dds::kDemonstrations);
+  auto requests = dds::Writer<SampleRequest>::Create(**participant, dds::kSampleRequests);
+  auto batches = dds::Reader<SampleBatch>::Create(**participant, dds::kSampleBatches);
+  if (!demos.ok() || !requests.ok() || !batches.ok()) {
+    spdlog::error("sampler: DDS endpoints not created");
+    return 1;
+  }
+  if (!demos->WaitForReaders(1, milliseconds(30000)).ok() ||
+      !requests->WaitForReaders(1, milliseconds(30000)).ok() ||
+      !batches->WaitForWriters(1, milliseconds(30000)).ok()) {
+    spdlog::error("sampler: col-replay not matched within 30 s");
+    return 1;
+  }
+  // The expert buffer, so fixed-ratio batches can be made.
+  Demonstration demo;
+  *demo.mutable_env() = LanderSpec();
+  demo.set_source("bench-ingest");
+  *demo.mutable_episode() = SyntheticEpisode(LanderSpec(), 1000, 7);
+  if (Status st = demos->Write(demo); !st.ok()) {
+    spdlog::error("sampler: demonstration not sent: {}", st.ToString());
+    return 1;
+  }
+  uint64_t received = 0, errors = 0, id = 0;
+  const auto period = c.batches_per_s > 0
+                          ? std::chrono::duration_cast<Clock::duration>(
+                                std::chrono::duration<double>(1.0 / c.batches_per_s))
+                          : Clock::duration::zero();
+  auto next = Clock::now();
+  while (!stop.load()) {
+    SampleRequest request;
+    request.set_learner_id(7);
+    request.set_request_id(++id);
+    request.set_batch_size(static_cast<uint32_t>(c.batch_size));
+    request.set_timeout_ms(5000);
+    if (Status st = requests->Write(request); !st.ok()) {
+      spdlog::warn("sampler: request not sent: {}", st.ToString());
+      continue;
+    }
+    bool answered = false;
+    const auto deadline = Clock::now() + seconds(10);
+    while (!answered && !stop.load() && Clock::now() < deadline) {
+      auto got = batches->WaitTake(milliseconds(100));
+      if (!got.ok()) return 1;
+      for (const SampleBatch& b : *got) {
+        if (b.request_id() != id) continue;
+        answered = true;
+        // Parsed as a learner would (the cost of using the batch is part of the load).
+        if (!b.error().empty() || !BatchFromProto(b).ok()) {
+          ++errors;
+        } else {
+          ++received;
+        }
+      }
+    }
+    if (period > Clock::duration::zero()) {
+      next += period;
+      const auto now = Clock::now();
+      if (next > now) {
+        std::this_thread::sleep_until(next);
+      } else {
+        next = now;
+      }
+    }
+  }
+  std::printf("batches_received=%llu errors=%llu\n", static_cast<unsigned long long>(received),
+              static_cast<unsigned long long>(errors));
+  std::fflush(stdout);
+  return 0;
+}
+
+}  // namespace col::replay
