@@ -40,6 +40,8 @@ int RunIngestBenchCommand(const col::replay::IngestBenchConfig& config) {
     spdlog::error("bench-ingest failed: {}", result.status().ToString());
     return 1;
   }
+  std::printf("replay_cpu_us_per_chunk=%.1f publisher_cpu_us_per_chunk=%.1f\n",
+              result->replay_cpu_us_per_chunk, result->publisher_cpu_us_per_chunk);
   std::printf("ingest_per_s=%.0f chunks_per_s=%.0f batches_per_s=%.1f\n", result->ingest_per_s,
               result->chunks_per_s, result->batches_per_s);
   return 0;

@@ -12,9 +12,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <memory>
 #include <optional>
 #include <random>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -64,6 +66,7 @@ class Child {
   Child& operator=(const Child&) = delete;
 
   bool started() const { return pid_ > 0; }
+  pid_t pid() const { return pid_; }
   void Signal(int sig) const {
     if (pid_ > 0) ::kill(pid_, sig);
   }
@@ -129,6 +132,21 @@ std::optional<ReplayStats> NextReplayStats(dds::Reader<Stats>& reader, Clock::ti
   return std::nullopt;
 }
 
+// User + system CPU seconds a process has used (all threads), from /proc; 0 if gone.
+double ProcessCpuSeconds(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t paren = text.rfind(')');  // the command name may hold spaces
+  if (paren == std::string::npos) return 0.0;
+  std::istringstream fields(text.substr(paren + 2));
+  std::string field;
+  double ticks = 0.0;
+  for (int i = 3; i <= 15 && fields >> field; ++i) {
+    if (i == 14 || i == 15) ticks += std::stod(field);  // utime, stime
+  }
+  return ticks / static_cast<double>(::sysconf(_SC_CLK_TCK));
+}
+
 uint64_t RejectedTotal(const ReplayStats& s) {
   uint64_t n = 0;
   for (const auto& [reason, count] : s.rejected()) n += count;
@@ -143,6 +161,8 @@ double Median(std::vector<double> v) {
 struct RunResult {
   double ingest_per_s = 0.0;
   double batches_per_s = 0.0;
+  double replay_cpu_us_per_chunk = 0.0;
+  double publisher_cpu_us_per_chunk = 0.0;
 };
 
 Result<RunResult> RunOnce(const IngestBenchConfig& c, int domain, int run,
@@ -163,7 +183,7 @@ Result<RunResult> RunOnce(const IngestBenchConfig& c, int domain, int run,
                (dir / "replay.out").string());
   if (!replay.started()) return Internal("bench-ingest: could not start " + self + " serve");
   double wall = 0.0;
-  if (!NextReplayStats(*stats, Clock::now() + seconds(30), &wall)) {
+  if (!NextReplayStats(stats, Clock::now() + seconds(30), &wall)) {
     return Unavailable("bench-ingest: col-replay serve sent no stats within 30 s (domain " +
                        std::to_string(domain) + ")");
   }
@@ -187,26 +207,37 @@ Result<RunResult> RunOnce(const IngestBenchConfig& c, int domain, int run,
   // Warm up from the first accepted transition, then measure one window.
   std::optional<ReplayStats> s;
   const auto give_up = Clock::now() + seconds(60);
-  while ((s = NextReplayStats(*stats, give_up, &wall)) && s->inserts_total() == 0) {
+  while ((s = NextReplayStats(stats, give_up, &wall)) && s->inserts_total() == 0) {
   }
   if (!s) return Unavailable("bench-ingest: the replay accepted no transition within 60 s");
   const double first = wall;
   const auto window_deadline =
       Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
                          c.warmup_seconds + c.seconds + 30.0));
-  while ((s = NextReplayStats(*stats, window_deadline, &wall)) && wall < first + c.warmup_seconds) {
+  while ((s = NextReplayStats(stats, window_deadline, &wall)) && wall < first + c.warmup_seconds) {
   }
   if (!s) return Unavailable("bench-ingest: replay stats stopped during the warmup");
   const ReplayStats s0 = *s;
   const double t0 = wall;
-  while ((s = NextReplayStats(*stats, window_deadline, &wall)) && wall < t0 + c.seconds) {
+  auto publishers_cpu = [&] {
+    double sum = 0.0;
+    for (const auto& p : publishers) sum += ProcessCpuSeconds(p->pid());
+    return sum;
+  };
+  const double replay_cpu0 = ProcessCpuSeconds(replay.pid()), publishers_cpu0 = publishers_cpu();
+  while ((s = NextReplayStats(stats, window_deadline, &wall)) && wall < t0 + c.seconds) {
   }
   if (!s) return Unavailable("bench-ingest: replay stats stopped during the measurement");
   const ReplayStats s1 = *s;
+  const double replay_cpu = ProcessCpuSeconds(replay.pid()) - replay_cpu0;
+  const double pub_cpu = publishers_cpu() - publishers_cpu0;
   const double dt = wall - t0;
   RunResult r;
+  const double chunks = static_cast<double>(s1.inserts_total() - s0.inserts_total()) / c.chunk_steps;
   r.ingest_per_s = static_cast<double>(s1.inserts_total() - s0.inserts_total()) / dt;
   r.batches_per_s = static_cast<double>(s1.batches_served() - s0.batches_served()) / dt;
+  r.replay_cpu_us_per_chunk = chunks > 0 ? replay_cpu * 1e6 / chunks : 0.0;
+  r.publisher_cpu_us_per_chunk = chunks > 0 ? pub_cpu * 1e6 / chunks : 0.0;
 
   // Stop the clients, then check that the replay accounts for every published chunk.
   sampler.Signal(SIGTERM);
@@ -229,16 +260,18 @@ Result<RunResult> RunOnce(const IngestBenchConfig& c, int domain, int run,
   const auto drain = Clock::now() + seconds(30);
   ReplayStats last = s1;
   while (last.inserts_total() + RejectedTotal(last) * c.chunk_steps < expected &&
-         (s = NextReplayStats(*stats, drain, &wall))) {
+         (s = NextReplayStats(stats, drain, &wall))) {
     last = *s;
   }
   replay.Signal(SIGTERM);
   const int replay_code = replay.Wait(seconds(30));
   spdlog::info("bench-ingest run {}: {:.0f} transitions/s ({:.0f} chunks of {}/s) from {} "
-               "publishers, {:.1f} batches of {}/s served; published {} chunks, replay stored {} "
+               "publishers, {:.1f} batches of {}/s served; CPU per chunk: replay {:.1f} us "
+               "({:.2f} cores), publishers {:.1f} us; published {} chunks, replay stored {} "
                "transitions, rejected {}; sampler got {} batches ({} errors)",
                run, r.ingest_per_s, r.ingest_per_s / c.chunk_steps, c.chunk_steps, c.publishers,
-               r.batches_per_s, c.batch_size, published, last.inserts_total(), RejectedTotal(last),
+               r.batches_per_s, c.batch_size, r.replay_cpu_us_per_chunk, replay_cpu / dt,
+               r.publisher_cpu_us_per_chunk, published, last.inserts_total(), RejectedTotal(last),
                received, errors);
   if (last.inserts_total() != expected || RejectedTotal(last) != 0) {
     return DataLoss("bench-ingest: publishers sent " + std::to_string(expected) +
@@ -268,7 +301,7 @@ Result<IngestBenchResult> RunIngestBench(const IngestBenchConfig& c) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path() /
                                     ("col_bench_ingest_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
-  std::vector<double> ingest, batches;
+  std::vector<double> ingest, batches, replay_cpu, publisher_cpu;
   Status failure;
   for (int run = 0; run < c.runs && failure.ok(); ++run) {
     auto r = RunOnce(c, domain, run, dir);
@@ -278,6 +311,8 @@ Result<IngestBenchResult> RunIngestBench(const IngestBenchConfig& c) {
     }
     ingest.push_back(r->ingest_per_s);
     batches.push_back(r->batches_per_s);
+    replay_cpu.push_back(r->replay_cpu_us_per_chunk);
+    publisher_cpu.push_back(r->publisher_cpu_us_per_chunk);
   }
   std::error_code ec;
   std::filesystem::remove_all(dir, ec);
@@ -286,6 +321,8 @@ Result<IngestBenchResult> RunIngestBench(const IngestBenchConfig& c) {
   out.ingest_per_s = Median(ingest);
   out.batches_per_s = Median(batches);
   out.chunks_per_s = out.ingest_per_s / c.chunk_steps;
+  out.replay_cpu_us_per_chunk = Median(replay_cpu);
+  out.publisher_cpu_us_per_chunk = Median(publisher_cpu);
   return out;
 }
 

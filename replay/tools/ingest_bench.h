@@ -47,6 +47,10 @@ struct IngestBenchResult {
   double ingest_per_s = 0.0;   // transitions accepted by the replay per second (median)
   double batches_per_s = 0.0;  // batches the replay served per second (median)
   double chunks_per_s = 0.0;   // ingest_per_s / chunk_steps
+  // CPU (user + system, all threads, from /proc) per accepted chunk in the window
+  // (medians): what the rate costs, less sensitive to a busy machine than the rate.
+  double replay_cpu_us_per_chunk = 0.0;
+  double publisher_cpu_us_per_chunk = 0.0;  // all publishers together
 };
 
 // Runs the driver. Each run is logged at info level; a run whose replay did not

@@ -41,6 +41,18 @@ Status AddSteps(ChunkAdder& adder, int slot, uint64_t episode, int n, bool end_t
   return Status::Ok();
 }
 
+TEST(ChunkAdderTest, StampsItsIncarnationOnEveryChunk) {
+  const uint64_t a = NewIncarnation(), b = NewIncarnation();
+  EXPECT_NE(a, 0u);
+  EXPECT_NE(a, b);  // two processes (or a restart) draw different nonces
+  Recorder rec;
+  ChunkAdder adder(7, Spec(), 2, AdderConfig{.chunk_steps = 4, .incarnation = a}, rec.Sink());
+  ASSERT_TRUE(AddSteps(adder, 0, 1, 6, /*end_terminal=*/true).ok());
+  ASSERT_TRUE(AddSteps(adder, 1, 2, 3, /*end_terminal=*/true).ok());
+  ASSERT_EQ(rec.chunks.size(), 3u);
+  for (const auto& c : rec.chunks) EXPECT_EQ(c.incarnation(), a);
+}
+
 TEST(ChunkAdderTest, SplitsEpisodesIntoFullChunksAndSendsTheRestAtTheEnd) {
   Recorder rec;
   ChunkAdder adder(7, Spec(), 1, AdderConfig{.chunk_steps = 4}, rec.Sink());
