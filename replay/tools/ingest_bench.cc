@@ -356,6 +356,12 @@ int RunIngestPublisher(const IngestBenchConfig& c) {
   const uint64_t chunks_per_episode = std::max<uint64_t>(1, 1000 / c.chunk_steps);
   uint64_t published = 0;
   while (!stop.load()) {
+    // A writer whose reader was dropped (a lease missed on a starved machine) would
+    // write into the void at full speed: only write while the replay is matched.
+    if (writer->matched_readers() == 0) {
+      std::this_thread::sleep_for(milliseconds(10));
+      continue;
+    }
     TransitionChunk& chunk = pool[published % pool.size()];
     chunk.set_incarnation(incarnation);
     chunk.set_sequence(published);
