@@ -4,19 +4,29 @@
 
 namespace col::replay {
 
+namespace {
+
+size_t RoundUp(size_t n, size_t to) { return (n + to - 1) / to * to; }
+
+}  // namespace
+
 TransitionStorage::TransitionStorage(int obs_dim, int action_dim)
-    : obs_dim_(obs_dim), action_dim_(action_dim) {
+    : obs_dim_(obs_dim),
+      action_dim_(action_dim),
+      obs_offset_(32),  // after the HotRow
+      next_obs_offset_(obs_offset_ + sizeof(float) * static_cast<size_t>(obs_dim)),
+      action_offset_(next_obs_offset_ + sizeof(float) * static_cast<size_t>(obs_dim)),
+      stride_(RoundUp(action_offset_ + sizeof(float) * static_cast<size_t>(action_dim), kLine)) {
   COL_CHECK(obs_dim > 0 && action_dim > 0);
+  static_assert(sizeof(HotRow) <= 32);
 }
 
 void TransitionStorage::Resize(int64_t rows) {
   const auto n = static_cast<size_t>(rows);
-  obs_.resize(n * static_cast<size_t>(obs_dim_));
-  action_.resize(n * static_cast<size_t>(action_dim_));
-  next_obs_.resize(n * static_cast<size_t>(obs_dim_));
-  hot_.resize(n);
+  lines_.resize(n * (stride_ / kLine));
   actor_id_.resize(n);
   episode_id_.resize(n);
+  rows_ = rows;
 }
 
 void TransitionStorage::Write(int64_t slot, const RowSource& src, int64_t first, int64_t count,
@@ -25,42 +35,36 @@ void TransitionStorage::Write(int64_t slot, const RowSource& src, int64_t first,
   COL_CHECK(first >= 0 && first + count <= src.num_rows);
   const auto s = static_cast<size_t>(slot);
   const auto f = static_cast<size_t>(first);
-  const auto c = static_cast<size_t>(count);
   const auto od = static_cast<size_t>(obs_dim_);
   const auto ad = static_cast<size_t>(action_dim_);
-  std::copy_n(src.obs + f * od, c * od, obs_.begin() + static_cast<ptrdiff_t>(s * od));
-  std::copy_n(src.action + f * ad, c * ad, action_.begin() + static_cast<ptrdiff_t>(s * ad));
-  std::copy_n(src.next_obs + f * od, c * od, next_obs_.begin() + static_cast<ptrdiff_t>(s * od));
-  for (size_t i = 0; i < c; ++i) {
-    HotRow& h = hot_[s + i];
-    h.item_id = src.item_ids ? src.item_ids[f + i] : first_id + i;
-    h.policy_version = src.policy_versions ? src.policy_versions[f + i] : src.policy_version;
-    h.reward = src.reward[f + i];
-    h.terminal = src.terminal[f + i] ? 1 : 0;
-    h.truncated = src.truncated[f + i] ? 1 : 0;
-    actor_id_[s + i] = src.actor_ids ? src.actor_ids[f + i] : src.actor_id;
-    episode_id_[s + i] = src.episode_ids ? src.episode_ids[f + i] : src.episode_id;
+  for (size_t i = 0; i < static_cast<size_t>(count); ++i) {
+    const size_t row = f + i;
+    std::byte* r = Record(static_cast<int64_t>(s + i));
+    HotRow h;
+    h.item_id = src.item_ids ? src.item_ids[row] : first_id + i;
+    h.policy_version = src.policy_versions ? src.policy_versions[row] : src.policy_version;
+    h.reward = src.reward[row];
+    h.terminal = src.terminal[row] ? 1 : 0;
+    h.truncated = src.truncated[row] ? 1 : 0;
+    std::memcpy(r, &h, sizeof(HotRow));
+    std::memcpy(r + obs_offset_, src.obs + row * od, od * sizeof(float));
+    std::memcpy(r + next_obs_offset_, src.next_obs + row * od, od * sizeof(float));
+    std::memcpy(r + action_offset_, src.action + row * ad, ad * sizeof(float));
+    actor_id_[s + i] = src.actor_ids ? src.actor_ids[row] : src.actor_id;
+    episode_id_[s + i] = src.episode_ids ? src.episode_ids[row] : src.episode_id;
   }
 }
 
 void TransitionStorage::CopyToBatch(int64_t slot, int row, Batch* b) const {
-  const auto s = static_cast<size_t>(slot);
   const auto r = static_cast<size_t>(row);
   const auto od = static_cast<size_t>(obs_dim_);
   const auto ad = static_cast<size_t>(action_dim_);
-  // Plain loops: rows are a few floats, where a memmove call costs more than the copy.
-  const float* src_obs = &obs_[s * od];
-  const float* src_next = &next_obs_[s * od];
-  float* dst_obs = &b->obs[r * od];
-  float* dst_next = &b->next_obs[r * od];
-  for (size_t i = 0; i < od; ++i) {
-    dst_obs[i] = src_obs[i];
-    dst_next[i] = src_next[i];
-  }
-  const float* src_action = &action_[s * ad];
-  float* dst_action = &b->action[r * ad];
-  for (size_t i = 0; i < ad; ++i) dst_action[i] = src_action[i];
-  const HotRow& h = hot_[s];
+  const std::byte* rec = Record(slot);
+  std::memcpy(&b->obs[r * od], rec + obs_offset_, od * sizeof(float));
+  std::memcpy(&b->next_obs[r * od], rec + next_obs_offset_, od * sizeof(float));
+  std::memcpy(&b->action[r * ad], rec + action_offset_, ad * sizeof(float));
+  HotRow h;
+  std::memcpy(&h, rec, sizeof(HotRow));
   b->reward[r] = h.reward;
   b->terminal[r] = h.terminal;
   b->truncated[r] = h.truncated;

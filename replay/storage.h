@@ -1,12 +1,16 @@
 // TransitionStorage: the rows the expert and agent buffers keep, addressed by
-// slot, in structure-of-arrays form: one array each for obs, action, next_obs,
-// actor id and episode id, and one array of 32-byte records for the per-row
-// scalars a batch needs (item id, policy version, reward, flags), so that a
-// random row costs four cache lines rather than eight (batch gathers are memory
-// bound). Not thread-safe: one owner (a buffer, inside a ReplayTable's lock).
+// slot. What a batch copies of a row - the scalars (item id, policy version,
+// reward, flags), obs, next_obs and action - sits in one record whose stride is
+// a multiple of the 64-byte cache line (128 bytes for the lander: two lines), so
+// a random row costs two cache misses rather than one per array (batch gathers
+// are memory bound). Actor and episode ids, needed only by checkpoints, are kept
+// in their own arrays. Not thread-safe: one owner (a buffer, inside a
+// ReplayTable's lock).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "idl/proto/checkpoint.pb.h"
@@ -40,7 +44,7 @@ class TransitionStorage {
   int obs_dim() const { return obs_dim_; }
   int action_dim() const { return action_dim_; }
   // Rows allocated.
-  int64_t rows() const { return static_cast<int64_t>(hot_.size()); }
+  int64_t rows() const { return rows_; }
   // Grows or shrinks the allocation to `rows`; kept rows keep their contents.
   void Resize(int64_t rows);
 
@@ -55,49 +59,65 @@ class TransitionStorage {
 
   // Hints the CPU to start loading slot's row (batch gathers are memory bound).
   void Prefetch(int64_t slot) const {
-    const auto s = static_cast<size_t>(slot);
-    __builtin_prefetch(&obs_[s * static_cast<size_t>(obs_dim_)]);
-    __builtin_prefetch(&next_obs_[s * static_cast<size_t>(obs_dim_)]);
-    __builtin_prefetch(&action_[s * static_cast<size_t>(action_dim_)]);
-    __builtin_prefetch(&hot_[s]);
+    const std::byte* r = Record(slot);
+    for (size_t off = 0; off < stride_; off += kLine) __builtin_prefetch(r + off);
   }
 
   // Appends slot's row to a checkpoint block.
   void AppendToBlock(int64_t slot, TransitionBlock* block) const;
 
-  uint64_t item_id(int64_t slot) const { return hot_[static_cast<size_t>(slot)].item_id; }
-  const float* obs(int64_t slot) const { return &obs_[Index(slot, obs_dim_)]; }
-  const float* action(int64_t slot) const { return &action_[Index(slot, action_dim_)]; }
-  float reward(int64_t slot) const { return hot_[static_cast<size_t>(slot)].reward; }
-  const float* next_obs(int64_t slot) const { return &next_obs_[Index(slot, obs_dim_)]; }
-  bool terminal(int64_t slot) const { return hot_[static_cast<size_t>(slot)].terminal != 0; }
-  bool truncated(int64_t slot) const { return hot_[static_cast<size_t>(slot)].truncated != 0; }
+  uint64_t item_id(int64_t slot) const { return Hot(slot).item_id; }
+  const float* obs(int64_t slot) const { return Floats(slot, obs_offset_); }
+  const float* action(int64_t slot) const { return Floats(slot, action_offset_); }
+  float reward(int64_t slot) const { return Hot(slot).reward; }
+  const float* next_obs(int64_t slot) const { return Floats(slot, next_obs_offset_); }
+  bool terminal(int64_t slot) const { return Hot(slot).terminal != 0; }
+  bool truncated(int64_t slot) const { return Hot(slot).truncated != 0; }
   uint32_t actor_id(int64_t slot) const { return actor_id_[static_cast<size_t>(slot)]; }
   uint64_t episode_id(int64_t slot) const { return episode_id_[static_cast<size_t>(slot)]; }
-  uint64_t policy_version(int64_t slot) const {
-    return hot_[static_cast<size_t>(slot)].policy_version;
-  }
+  uint64_t policy_version(int64_t slot) const { return Hot(slot).policy_version; }
+  // Bytes per row record (a multiple of 64).
+  size_t stride() const { return stride_; }
 
  private:
-  static size_t Index(int64_t slot, int dim) {
-    return static_cast<size_t>(slot) * static_cast<size_t>(dim);
-  }
-
-  // The scalars a batch copies, one cache line-aligned record per row.
-  struct alignas(32) HotRow {
+  static constexpr size_t kLine = 64;
+  // The scalars a batch copies, at the start of each record.
+  struct HotRow {
     uint64_t item_id = 0;
     uint64_t policy_version = 0;
     float reward = 0.0f;
     uint8_t terminal = 0;
     uint8_t truncated = 0;
   };
+  // One cache line of record storage (the vector's elements, so records are aligned).
+  struct alignas(kLine) Line {
+    std::byte bytes[kLine];
+  };
+
+  std::byte* Record(int64_t slot) {
+    return lines_.data()->bytes + static_cast<size_t>(slot) * stride_;
+  }
+  const std::byte* Record(int64_t slot) const {
+    return lines_.data()->bytes + static_cast<size_t>(slot) * stride_;
+  }
+  HotRow Hot(int64_t slot) const {
+    HotRow h;
+    std::memcpy(&h, Record(slot), sizeof(HotRow));
+    return h;
+  }
+  // Floats at `offset` in slot's record (written there by memcpy in Write).
+  const float* Floats(int64_t slot, size_t offset) const {
+    return reinterpret_cast<const float*>(Record(slot) + offset);
+  }
 
   const int obs_dim_;
   const int action_dim_;
-  std::vector<float> obs_;       // rows * obs_dim
-  std::vector<float> action_;    // rows * action_dim
-  std::vector<float> next_obs_;  // rows * obs_dim
-  std::vector<HotRow> hot_;      // rows
+  const size_t obs_offset_;       // bytes into a record
+  const size_t next_obs_offset_;
+  const size_t action_offset_;
+  const size_t stride_;           // bytes per record, a multiple of kLine
+  std::vector<Line> lines_;       // rows * stride_ / kLine
+  int64_t rows_ = 0;
   std::vector<uint32_t> actor_id_;    // rows (checkpoints only)
   std::vector<uint64_t> episode_id_;  // rows (checkpoints only)
 };
