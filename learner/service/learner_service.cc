@@ -274,15 +274,9 @@ Status LearnerProcess::PublishStats() {
 }
 
 void LearnerProcess::Progress(bool force) {
-  ProgressState p;
-  p.phase = PhaseName();
-  p.env_steps = env_steps_;
-  p.env_steps_total = static_cast<uint64_t>(t_.env_steps);
-  p.updates = learner_->learner_step();
-  p.pretrain_done = learner_->pretrain_steps_done();
-  p.pretrain_total = static_cast<uint64_t>(t_.learner.pretrain_steps);
-  p.last_eval = last_eval_;
-  progress_->Update(p, force);
+  progress_->Update(MakeProgressState(PhaseName(), env_steps_, static_cast<uint64_t>(t_.env_steps),
+                                      *learner_, last_eval_),
+                    force);
 }
 
 Status LearnerProcess::Checkpoint() {

@@ -1,8 +1,11 @@
 #include "learner/train/progress.h"
 
 #include <cstdio>
+#include <utility>
 
 #include <fmt/format.h>
+
+#include "learner/col/col_learner.h"
 
 namespace col::learner {
 namespace {
@@ -16,6 +19,19 @@ std::string Duration(double s) {
 }
 
 }  // namespace
+
+ProgressState MakeProgressState(std::string phase, uint64_t env_steps, uint64_t env_steps_total,
+                                const CoLLearner& learner, std::optional<double> last_eval) {
+  ProgressState p;
+  p.phase = std::move(phase);
+  p.env_steps = env_steps;
+  p.env_steps_total = env_steps_total;
+  p.updates = learner.learner_step();
+  p.pretrain_done = learner.pretrain_steps_done();
+  p.pretrain_total = static_cast<uint64_t>(learner.config().pretrain_steps);
+  p.last_eval = last_eval;
+  return p;
+}
 
 ProgressLine::ProgressLine(double period_seconds, bool interactive)
     : period_(period_seconds),

@@ -11,6 +11,8 @@
 
 namespace col::learner {
 
+class CoLLearner;
+
 struct ProgressState {
   std::string phase;             // "pretrain" or "train"
   uint64_t env_steps = 0;
@@ -21,6 +23,11 @@ struct ProgressState {
   std::optional<double> last_eval;
   std::string extra;             // appended as is (e.g. "lag 2" for distributed runs)
 };
+
+// The state of a run of `learner`: its update counts and its config's pre-training
+// budget, with the caller's phase, env steps (of `env_steps_total`) and last evaluation.
+ProgressState MakeProgressState(std::string phase, uint64_t env_steps, uint64_t env_steps_total,
+                                const CoLLearner& learner, std::optional<double> last_eval);
 
 class ProgressLine {
  public:

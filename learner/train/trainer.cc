@@ -249,15 +249,9 @@ Status Run::WriteRow(const char* phase, std::optional<double> eval_mean,
 }
 
 void Run::Progress(const char* phase, bool force) {
-  ProgressState p;
-  p.phase = phase;
-  p.env_steps = loop_->env_steps();
-  p.env_steps_total = static_cast<uint64_t>(c_.env_steps);
-  p.updates = learner_->learner_step();
-  p.pretrain_done = learner_->pretrain_steps_done();
-  p.pretrain_total = static_cast<uint64_t>(c_.learner.pretrain_steps);
-  p.last_eval = last_eval_;
-  progress_->Update(p, force);
+  progress_->Update(MakeProgressState(phase, loop_->env_steps(), static_cast<uint64_t>(c_.env_steps),
+                                      *learner_, last_eval_),
+                    force);
 }
 
 Status Run::Pretrain() {
