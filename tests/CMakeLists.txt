@@ -6,6 +6,10 @@ function(col_test name)
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main GTest::gmock)
   col_warnings(${name})
+  if(COL_SANITIZE)
+    # End-to-end tests give their runs smaller budgets and longer deadlines.
+    target_compile_definitions(${name} PRIVATE COL_SANITIZED=1)
+  endif()
   # Tests find shipped files (deploy/, ../shared) through COL_SOURCE_DIR; binaries
   # they run are passed in at compile time ($<TARGET_FILE:...>).
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60

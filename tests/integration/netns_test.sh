@@ -44,7 +44,11 @@ if [[ $mode == ds ]]; then
 fi
 source "$src/deploy/topology.env"
 
-test_deadline=$((SECONDS + 190))
+# Under ASan+UBSan (COL_SANITIZED=1, set by ctest in the asan preset) every wait
+# gets twice as long; the assertions stay the same.
+slow=1
+[[ ${COL_SANITIZED:-0} == 1 ]] && slow=2
+test_deadline=$((SECONDS + 190 * slow))
 run=$(head -c 64 /dev/urandom | tr -dc 'a-z0-9' | head -c 6)
 work=$(mktemp -d "/tmp/col-netns-test-$run.XXXX")
 state=/tmp/col-netns-$run
@@ -121,12 +125,12 @@ last() {
     END { print v }' "$monitor_log"
 }
 # wait_for SECONDS DESCRIPTION COMMAND...: polls COMMAND until it succeeds. No
-# wait runs past the test's own deadline, well inside ctest's 240 s timeout
+# wait runs past the test's own deadline, well inside ctest's timeout (240 s; 480 s under ASan)
 # (a ctest timeout kills the script before its cleanup trap can run).
 wait_for() {
   local limit=$1 what=$2
   shift 2
-  local deadline=$((SECONDS + limit))
+  local deadline=$((SECONDS + limit * slow))
   ((deadline <= test_deadline)) || deadline=$test_deadline
   until "$@"; do
     ((SECONDS < deadline)) || fail "after ${limit}s: $what"

@@ -8,6 +8,14 @@ if(TARGET col_dds)
   col_warnings(netns_monitor)
 endif()
 
+# Under ASan+UBSan (COL_SANITIZE) the processes are slower: COL_SANITIZED=1 gives
+# the script's own deadline more time, and ctest's timeout stays above it.
+set(netns_timeout 240)
+set(netns_env "COL_SOURCE_DIR=${CMAKE_SOURCE_DIR};COL_BINARY_DIR=${CMAKE_BINARY_DIR}")
+if(COL_SANITIZE)
+  set(netns_timeout 480)
+  list(APPEND netns_env "COL_SANITIZED=1")
+endif()
 # Registered unconditionally: without root, the col binaries or netns_monitor it
 # fails with the reason (it never skips).
 foreach(mode lan ds)
@@ -15,9 +23,9 @@ foreach(mode lan ds)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_test.sh --mode ${mode}
                    --bin-dir ${CMAKE_BINARY_DIR}/bin)
   set_tests_properties(netns_${mode} PROPERTIES
-    TIMEOUT 240
+    TIMEOUT ${netns_timeout}
     # Both modes use root-only network namespaces and keep the 2 cores busy.
     RUN_SERIAL TRUE
     LABELS "integration;netns"
-    ENVIRONMENT "COL_SOURCE_DIR=${CMAKE_SOURCE_DIR};COL_BINARY_DIR=${CMAKE_BINARY_DIR}")
+    ENVIRONMENT "${netns_env}")
 endforeach()

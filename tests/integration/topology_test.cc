@@ -6,12 +6,16 @@
 // episodes are recorded; shutdown leaves no process and no shared-memory file
 // of the domain. A second run kills an actor with SIGKILL mid-run; a third
 // checks that a late-joining subscriber gets the current weights at once.
+// Under ASan+UBSan (COL_SANITIZED) every process is several times slower: the
+// runs use smaller networks and batches and get longer deadlines, and the test
+// checks the same properties.
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <fcntl.h>
+#include <sys/file.h>
 
 #include <chrono>
 #include <filesystem>
@@ -45,6 +49,17 @@ using Clock = std::chrono::steady_clock;
 using std::chrono::milliseconds;
 using std::chrono::seconds;
 
+#ifdef COL_SANITIZED
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+// Transitions per gradient step; a quarter of every RL batch is expert data.
+constexpr int kBatchSize = kSanitized ? 128 : 512;
+constexpr int kExpertPerBatch = kBatchSize / 4;
+// How long one run may take before the test gives up on it.
+constexpr seconds kRunDeadline{kSanitized ? 420 : 240};
+
 std::string ReadFile(const std::string& path) {
   std::ifstream in(path);
   std::stringstream s;
@@ -76,6 +91,36 @@ std::vector<std::string> ShmFilesOfDomain(int domain) {
     if (port >= 7400 + 250 * domain && port < 7400 + 250 * (domain + 1)) out.push_back(name);
   }
   return out;
+}
+
+// True if a live process holds `lock` (a Fast DDS port's "_el"/"_sl" listener
+// lock file): its owner keeps an flock on it while the port is open.
+bool LockHeld(const std::string& lock) {
+  const int fd = ::open(lock.c_str(), O_RDONLY);
+  if (fd < 0) return false;
+  const bool held = ::flock(fd, LOCK_EX | LOCK_NB) != 0;
+  ::close(fd);
+  return held;
+}
+
+// Removes the port files of `domain` that no live listener holds, except
+// `keep`, and returns their names. A process killed with SIGKILL never drops
+// its references to the ports of the peers it wrote to, so once those peers end
+// cleanly (removing their lock files) the ports stay in /dev/shm with no lock
+// file: `fastdds shm clean` only judges ports that have one.
+std::vector<std::string> RemoveUnusedPortsOfDomain(int domain, const std::set<std::string>& keep) {
+  std::vector<std::string> removed;
+  for (const std::string& name : ShmFilesOfDomain(domain)) {
+    if (keep.count(name) || name.ends_with("_el") || name.ends_with("_sl")) continue;
+    const std::string path = "/dev/shm/" + name;
+    if (LockHeld(path + "_el") || LockHeld(path + "_sl")) continue;
+    for (const std::string& f : {path, path + "_el", path + "_sl", "/dev/shm/sem." + name + "_mutex"}) {
+      std::error_code ec;
+      std::filesystem::remove(f, ec);
+    }
+    removed.push_back(name);
+  }
+  return removed;
 }
 
 // Processes whose command line names `needle` (our run folder).
@@ -189,15 +234,34 @@ class TopologyTest : public ::testing::Test {
   }
   void TearDown() override {
     observer_.reset();
+    // What a failed run left (a passing one has been checked and left nothing).
+    RemoveUnusedPortsOfDomain(domain_, shm_before_);
     std::filesystem::remove_all(dir_);
   }
 
+  // The shared-memory files of the test's domain that were not there before it.
+  // REQUIRES: observer_ and the run have ended.
+  std::vector<std::string> LeftInShm() const {
+    std::vector<std::string> left;
+    for (const auto& f : ShmFilesOfDomain(domain_)) {
+      if (!shm_before_.count(f)) left.push_back(f);
+    }
+    return left;
+  }
+
   std::vector<std::string> Args(const std::string& out, int env_steps) const {
-    return {"--config", std::string(COL_CONFIG_DIR) + "/col-lunar-dense.toml", "--demos", demos_,
-            "--out", out, "--pretrain-steps", "200", "--env-steps", std::to_string(env_steps),
-            "--eval-every", "1000", "--eval-episodes", "3", "--min-replay-size", "500",
-            "--actors", "2", "--evaluators", "1", "--dds-domain", std::to_string(domain_),
-            "--progress-seconds", "1", "--no-plot"};
+    std::vector<std::string> args = {
+        "--config", std::string(COL_CONFIG_DIR) + "/col-lunar-dense.toml", "--demos", demos_,
+        "--out", out, "--pretrain-steps", "200", "--env-steps", std::to_string(env_steps),
+        "--eval-every", "1000", "--eval-episodes", "3", "--min-replay-size", "500",
+        "--batch-size", std::to_string(kBatchSize), "--actors", "2", "--evaluators", "1",
+        "--dds-domain", std::to_string(domain_), "--progress-seconds", "1", "--no-plot"};
+    if (kSanitized) {  // smaller networks than the config's 3 x 128
+      for (const char* flag : {"--actor-hidden", "--critic-hidden"}) {
+        args.insert(args.end(), {flag, "64", "64"});
+      }
+    }
+    return args;
   }
 
   static int counter_;
@@ -219,7 +283,7 @@ TEST_F(TopologyTest, ShortCoLRunOverDds) {
   int rl_batches = 0, pretrain_batches = 0, bad_ratio = 0;
   std::map<uint32_t, uint64_t> first_version, last_version;  // per training actor
   uint64_t replay_expert = 0, replay_agent = 0;
-  const auto until = Clock::now() + seconds(240);
+  const auto until = Clock::now() + kRunDeadline;
   while (launch.running() && Clock::now() < until) {
     auto b = batches->WaitTake(milliseconds(50));
     ASSERT_TRUE(b.ok());
@@ -231,7 +295,7 @@ TEST_F(TopologyTest, ShortCoLRunOverDds) {
         ++pretrain_batches;  // all-expert (pre-training)
       } else {
         ++rl_batches;
-        if (expert != 128 || sb.batch_size() != 512) ++bad_ratio;
+        if (expert != kExpertPerBatch || sb.batch_size() != kBatchSize) ++bad_ratio;
       }
     }
     auto s = stats->Take();
@@ -250,7 +314,7 @@ TEST_F(TopologyTest, ShortCoLRunOverDds) {
   const int rc = launch.Wait(seconds(60));
   ASSERT_EQ(rc, 0) << ReadFile(dir_ + "/launch.log");
 
-  // Both buffers filled as configured; every RL batch is exactly 128 expert + 384 agent.
+  // Both buffers filled as configured; every RL batch is exactly 1/4 expert, 3/4 agent.
   EXPECT_GT(replay_expert, 300u);   // 3 heuristic episodes are > 100 steps each
   EXPECT_GE(replay_agent, 1000u);
   EXPECT_GE(pretrain_batches, 150);
@@ -291,9 +355,7 @@ TEST_F(TopologyTest, ShortCoLRunOverDds) {
   batches = Status(Cancelled("done"));
   stats = Status(Cancelled("done"));
   observer_.reset();
-  for (const auto& f : ShmFilesOfDomain(domain_)) {
-    EXPECT_TRUE(shm_before_.count(f)) << "left behind: /dev/shm/" << f;
-  }
+  EXPECT_EQ(LeftInShm(), std::vector<std::string>{});
 }
 
 // The actor's pid, from col-launch's "started col-actor-0 (pid N)" line.
@@ -315,7 +377,7 @@ TEST_F(TopologyTest, KilledActorIsRestartedAndNoAcceptedDataIsLost) {
   Launch launch(Args(out, 6000), dir_ + "/launch.log", domain_);
   uint64_t inserts_before_kill = 0, inserts_max = 0, agent_size_last = 0;
   bool killed = false;
-  const auto until = Clock::now() + seconds(240);
+  const auto until = Clock::now() + kRunDeadline;
   while (launch.running() && Clock::now() < until) {
     auto s = stats->WaitTake(milliseconds(100));
     ASSERT_TRUE(s.ok());
@@ -348,6 +410,16 @@ TEST_F(TopologyTest, KilledActorIsRestartedAndNoAcceptedDataIsLost) {
   ASSERT_GE(final_inserts, 0) << replay_log;
   EXPECT_GE(static_cast<uint64_t>(final_inserts), inserts_max);
   EXPECT_TRUE(ProcessesMentioning(out).empty());
+
+  // The killed actor's references keep the ports of the peers it wrote to: one
+  // per peer, at most the 7 other participants (observer, col-launch, replay,
+  // learner, actor 1, evaluator, the restarted actor 0). Removing those leaves
+  // nothing of the run in /dev/shm.
+  stats = Status(Cancelled("done"));
+  observer_.reset();
+  const std::vector<std::string> removed = RemoveUnusedPortsOfDomain(domain_, shm_before_);
+  EXPECT_LE(removed.size(), 7u) << ::testing::PrintToString(removed);
+  EXPECT_EQ(LeftInShm(), std::vector<std::string>{});
 }
 
 TEST_F(TopologyTest, LateJoiningSubscriberGetsCurrentWeightsAtOnce) {
@@ -356,7 +428,7 @@ TEST_F(TopologyTest, LateJoiningSubscriberGetsCurrentWeightsAtOnce) {
   const std::string out = dir_ + "/run";
   Launch launch(Args(out, 3000), dir_ + "/launch.log", domain_);
   uint64_t learner_version = 0;
-  const auto until = Clock::now() + seconds(180);
+  const auto until = Clock::now() + kRunDeadline;
   while (launch.running() && Clock::now() < until && learner_version < 3) {
     auto s = stats->WaitTake(milliseconds(100));
     ASSERT_TRUE(s.ok());
@@ -378,7 +450,11 @@ TEST_F(TopologyTest, LateJoiningSubscriberGetsCurrentWeightsAtOnce) {
   RecordProperty("late_join_ms", std::to_string(ms));
   std::printf("late-joining subscriber got weights version %lu after %.1f ms\n",
               static_cast<unsigned long>(got->back().version()), ms);
-  ASSERT_EQ(launch.Wait(seconds(120)), 0) << ReadFile(dir_ + "/launch.log");
+  ASSERT_EQ(launch.Wait(kRunDeadline), 0) << ReadFile(dir_ + "/launch.log");
+  weights = Status(Cancelled("done"));
+  stats = Status(Cancelled("done"));
+  observer_.reset();
+  EXPECT_EQ(LeftInShm(), std::vector<std::string>{});
 }
 
 }  // namespace

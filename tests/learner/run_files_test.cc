@@ -5,8 +5,10 @@
 #include <fstream>
 #include <sstream>
 
+#include "learner/col/col_learner.h"
 #include "learner/train/metrics.h"
 #include "learner/train/progress.h"
+#include "tests/learner/test_util.h"
 
 namespace col::learner {
 namespace {
@@ -101,6 +103,33 @@ TEST(ProgressLineTest, FormatsPhaseCountsEvalAndEta) {
   EXPECT_NE(pre.find("pre 5000/20000"), std::string::npos) << pre;
   EXPECT_NE(pre.find("ETA 15s"), std::string::npos) << pre;
   EXPECT_NE(pre.find("eval -"), std::string::npos) << pre;
+}
+
+TEST(ProgressLineTest, StateComesFromTheLearnerAndTheCaller) {
+  CoLConfig c;
+  c.actor_hidden = {8};
+  c.critic_hidden = {8};
+  c.batch_size = 16;
+  c.pretrain_steps = 123;
+  auto learner = CoLLearner::Create(c, 4, 2);
+  ASSERT_TRUE(learner.ok()) << learner.status().ToString();
+  UpdateStats stats;
+  for (uint64_t i = 0; i < 3; ++i) {
+    ASSERT_TRUE((*learner)->Update(testing::MakeBatch(16, 4, 2, 16, i), Phase::kPretrain, &stats).ok());
+  }
+  ASSERT_TRUE((*learner)->Update(testing::MakeBatch(16, 4, 2, 4, 9), Phase::kTrain, &stats).ok());
+
+  const ProgressState s = MakeProgressState("train", 4500, 9000, **learner, 17.5);
+  EXPECT_EQ(s.phase, "train");
+  EXPECT_EQ(s.env_steps, 4500u);
+  EXPECT_EQ(s.env_steps_total, 9000u);
+  EXPECT_EQ(s.updates, 4u);
+  EXPECT_EQ(s.pretrain_done, 3u);
+  EXPECT_EQ(s.pretrain_total, 123u);
+  ASSERT_TRUE(s.last_eval.has_value());
+  EXPECT_DOUBLE_EQ(*s.last_eval, 17.5);
+  EXPECT_TRUE(s.extra.empty());
+  EXPECT_FALSE(MakeProgressState("pretrain", 0, 0, **learner, std::nullopt).last_eval.has_value());
 }
 
 }  // namespace
