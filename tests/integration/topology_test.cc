@@ -24,6 +24,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -111,7 +112,12 @@ bool LockHeld(const std::string& lock) {
 std::vector<std::string> RemoveUnusedPortsOfDomain(int domain, const std::set<std::string>& keep) {
   std::vector<std::string> removed;
   for (const std::string& name : ShmFilesOfDomain(domain)) {
-    if (keep.count(name) || name.ends_with("_el") || name.ends_with("_sl")) continue;
+    // Only the port itself ("fastrtps_portN"), not its lock or "sem.*_mutex" files.
+    constexpr std::string_view kPort = "fastrtps_port";
+    if (keep.count(name) || !name.starts_with(kPort) ||
+        name.find_first_not_of("0123456789", kPort.size()) != std::string::npos) {
+      continue;
+    }
     const std::string path = "/dev/shm/" + name;
     if (LockHeld(path + "_el") || LockHeld(path + "_sl")) continue;
     for (const std::string& f : {path, path + "_el", path + "_sl", "/dev/shm/sem." + name + "_mutex"}) {
