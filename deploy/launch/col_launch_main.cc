@@ -1,7 +1,9 @@
 // col-launch: brings up a whole col topology on this machine (col-replay,
 // col-learner, N actors, evaluators) on a private DDS domain, shows one
 // progress line, restarts crashed actors, shuts everything down in order on
-// Ctrl-C or when the learner's budget is reached, and draws the figure.
+// Ctrl-C or when the learner's budget is reached, and draws the figure. With
+// --discovery-server it also runs a Discovery Server and makes every process
+// its client (hosts without multicast, docs/deploy.md).
 // See docs/operations.md.
 #include <unistd.h>
 
@@ -10,12 +12,14 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <thread>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include "deploy/launch/discovery_server.h"
 #include "deploy/launch/supervisor.h"
 #include "idl/base/log.h"
 #include "idl/base/signals.h"
@@ -41,6 +45,9 @@ struct LaunchOptions {
   bool plot = true;               // draw OUT/figure.png with deploy/plot.py at the end
   double replay_checkpoint_seconds = 60;  // replay checkpoint period
   int publish_every = 50;         // learner updates between weight snapshots
+  // ADDR[:PORT]: run fast-discovery-server there (one of this host's IPv4
+  // addresses) and give every process the discovery-server profile ("": none).
+  std::string discovery_server;
 };
 
 std::string SelfDir() {
@@ -86,6 +93,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--publish-every", o.publish_every, "Learner updates between weight snapshots")
       ->capture_default_str();
+  app.add_option("--discovery-server", o.discovery_server,
+                 "Start a Discovery Server (fast-discovery-server) on ADDR[:PORT] (port 11811 "
+                 "if omitted; ADDR: an IPv4 address of this host) and make every process its "
+                 "client (profile discovery-server, rendered into OUT/dds/); replaces "
+                 "--dds-profile and --dds-profile-file");
   bool no_plot = false;
   app.add_flag("--no-plot", no_plot, "Do not draw the figure at the end");
   col::dds::AddDdsFlags(app, &dds);
@@ -117,6 +129,35 @@ int main(int argc, char** argv) {
   const std::string out = train.out;
   std::filesystem::create_directories(out + "/logs");
   std::filesystem::create_directories(out + "/checkpoints");
+  std::optional<ChildSpec> discovery_server;
+  if (!o.discovery_server.empty()) {
+    if (app.count("--dds-profile") > 0 || app.count("--dds-profile-file") > 0) {
+      std::fprintf(stderr,
+                   "col-launch: --discovery-server renders its own profile; drop --dds-profile "
+                   "and --dds-profile-file\n");
+      return 2;
+    }
+    auto addr = col::launch::ParseDiscoveryServerAddress(o.discovery_server);
+    if (!addr.ok()) {
+      std::fprintf(stderr, "col-launch: %s\n", addr.status().ToString().c_str());
+      return 2;
+    }
+    auto files = col::launch::FindDiscoveryServerFiles(o.bin_dir, COL_SOURCE_DIR);
+    if (!files.ok()) {
+      std::fprintf(stderr, "col-launch: %s\n", files.status().ToString().c_str());
+      return 2;
+    }
+    std::filesystem::create_directories(out + "/dds");
+    const std::string profile_path = out + "/dds/discovery-server.xml";
+    if (auto st = col::launch::RenderDiscoveryServerProfile(*files, *addr, profile_path); !st.ok()) {
+      std::fprintf(stderr, "col-launch: %s\n", st.ToString().c_str());
+      return 2;
+    }
+    dds.profile = "discovery-server";
+    dds.profile_file = profile_path;
+    discovery_server = col::launch::DiscoveryServerChild(*files, *addr, profile_path,
+                                                         out + "/logs/discovery-server.log");
+  }
   const std::string config_path = out + "/config.toml";
   {
     std::ofstream f(config_path);
@@ -153,6 +194,8 @@ int main(int argc, char** argv) {
   if (!train.demos.empty()) replay_args.insert(replay_args.end(), {"--demos", train.demos});
   if (train.resume) replay_args.push_back("--restore");
   std::vector<ChildSpec> specs;
+  // The server first: clients ping it every 250 ms until they are matched.
+  if (discovery_server) specs.push_back(*discovery_server);
   specs.push_back({"col-replay", o.bin_dir + "/col-replay", with_dds(replay_args),
                    out + "/logs/col-replay.log", false, 0});
   std::vector<std::string> learner_args = {"--config", config_path, "--out", out,
@@ -208,8 +251,9 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
-  spdlog::info("run folder {}, DDS domain {}, {} actors, {} evaluators", out, dds.domain_id,
-               o.actors, o.evaluators);
+  spdlog::info("run folder {}, DDS domain {}, profile {}, {} actors, {} evaluators{}", out,
+               dds.domain_id, dds.profile, o.actors, o.evaluators,
+               discovery_server ? ", Discovery Server " + o.discovery_server : "");
 
   View view;
   col::learner::ProgressLine progress(train.progress_seconds, isatty(STDERR_FILENO) != 0);
@@ -303,6 +347,8 @@ int main(int argc, char** argv) {
   sup.Stop(actor_names, grace);
   sup.Stop({"col-learner"}, std::chrono::milliseconds(30000));
   sup.Stop({"col-replay"}, std::chrono::milliseconds(30000));
+  // Last: the others need it to the end to see each other's shutdown.
+  sup.Stop({"discovery-server"}, std::chrono::milliseconds(5000));
   stats_reader = col::Status(col::Cancelled("closed"));
   episode_reader = col::Status(col::Cancelled("closed"));
   participant = col::Status(col::Cancelled("closed"));

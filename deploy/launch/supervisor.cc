@@ -67,6 +67,9 @@ Status Supervisor::Spawn(Child& c) {
     ::_exit(127);
   }
   ::close(log);
+  // Also here, not only in the child: Stop() may signal the group before the
+  // child has run its own setpgid. EACCES once the child has exec'd is fine.
+  ::setpgid(pid, pid);
   c.pid = pid;
   c.running = true;
   spdlog::info("started {} (pid {}), log {}", c.spec.name, pid, c.spec.log_path);
@@ -81,6 +84,8 @@ std::vector<Supervisor::Exit> Supervisor::Poll() {
     const pid_t r = ::waitpid(c.pid, &status, WNOHANG);
     if (r != c.pid) continue;
     c.running = false;
+    // Whatever the child started in its group and left behind goes with it.
+    ::kill(-c.pid, SIGTERM);
     Exit e;
     e.name = name;
     if (WIFSIGNALED(status)) e.signal = WTERMSIG(status);
@@ -129,14 +134,22 @@ void Supervisor::Stop(const std::vector<std::string>& names, std::chrono::millis
     if (it == children_.end() || !it->second.running) continue;
     Child& c = it->second;
     c.spec.restart_on_crash = false;
-    ::kill(c.pid, SIGTERM);
+    // The group id is the child's pid (Spawn). It cannot be handed to another
+    // process while any member of the group lives, so signalling -pid after the
+    // child itself was reaped still reaches only what the child left behind.
+    const pid_t group = c.pid;
+    ::kill(-group, SIGTERM);
     const auto deadline = std::chrono::steady_clock::now() + grace;
     int status = 0;
-    while (::waitpid(c.pid, &status, WNOHANG) == 0) {
+    bool reaped = false;
+    while (true) {
+      if (!reaped && ::waitpid(c.pid, &status, WNOHANG) == c.pid) reaped = true;
+      if (reaped && ::kill(-group, 0) != 0) break;  // the child and its whole group are gone
       if (std::chrono::steady_clock::now() >= deadline) {
-        spdlog::warn("{} (pid {}) did not stop within {} ms: SIGKILL", name, c.pid, grace.count());
-        ::kill(c.pid, SIGKILL);
-        ::waitpid(c.pid, &status, 0);
+        spdlog::warn("{} (pid {}) did not stop within {} ms: SIGKILL to its process group", name,
+                     c.pid, grace.count());
+        ::kill(-group, SIGKILL);
+        if (!reaped) ::waitpid(c.pid, &status, 0);
         break;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));

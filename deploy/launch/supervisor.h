@@ -1,7 +1,9 @@
 // Supervisor: starts col's processes as children, each in its own process group
 // with its output in a log file, watches them, restarts the ones marked
-// restartable when they crash, and stops them in order. Not thread-safe: one
-// owner (col-launch's main loop).
+// restartable when they crash, and stops them in order. Signals go to a child's
+// whole process group, so what a child started itself (e.g. the server a
+// wrapper script spawns) stops with it. Not thread-safe: one owner (col-launch's
+// main loop).
 #pragma once
 
 #include <sys/types.h>
@@ -49,8 +51,9 @@ class Supervisor {
   // Names of children still running.
   std::vector<std::string> RunningNames() const;
 
-  // SIGTERM to `names` (in order, one at a time), waiting up to `grace` for each,
-  // then SIGKILL. Children not named are left alone.
+  // SIGTERM to the process group of each of `names` (in order, one at a time),
+  // waiting up to `grace` for the child and everything left in its group, then
+  // SIGKILL to the group. Children not named are left alone.
   void Stop(const std::vector<std::string>& names, std::chrono::milliseconds grace);
 
  private:

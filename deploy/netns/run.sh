@@ -1,23 +1,33 @@
 #!/usr/bin/env bash
 # Starts a col topology on a netns run made by up.sh: in host 0 the Discovery
 # Server (--mode ds), col-replay and col-learner; in each host i >= 1 one
-# col-actor with id i. Flags come from deploy/topology.env (COL_*_FLAGS) plus
+# col-actor with id i; in host 1 also the evaluator (col-actor --eval, id 1000,
+# as in docker-compose.yml). Flags come from deploy/topology.env (COL_*_FLAGS) plus
 # the per-process ones added here; every process gets its host's rendered DDS
 # profile. PIDs go to the state folder's pids/, output to logs/ (down.sh stops
 # them). Exits non-zero, leaving the run for down.sh, if a start fails.
 #
-# Usage: run.sh --run-id ID --mode lan|ds --bin-dir DIR --demos FILE --out DIR [--one-host] [--print]
+# Usage: run.sh --run-id ID --mode lan|ds --bin-dir DIR --demos FILE --out DIR
+#               [--one-host] [--no-evaluator] [--domain N] [--print]
 #        run.sh --run-id ID --mode lan|ds exec HOST NAME -- COMMAND [ARGS...]
 #   --mode lan     multicast discovery (profile COL_LAN_PROFILE)
 #   --mode ds      Discovery Server in host 0 (profile COL_DS_PROFILE), no multicast needed
+#   --mode local   the one-machine default profile local (loopback + shared memory,
+#                  deploy/fastdds/local.xml); only with --one-host (the baseline of
+#                  tests/integration/netns_bench.sh)
 #   --bin-dir DIR  folder of col-replay, col-learner, col-actor (build/<preset>/bin)
 #   --demos FILE   demonstrations for the replay's expert buffer (col-env record)
 #   --out DIR      learner run folder (metrics, checkpoints)
-#   --one-host     run the actors in host 0 too (the single-host baseline, same profile)
+#   --one-host     run the actors and the evaluator in host 0 too (the single-host
+#                  baseline, same profile)
+#   --no-evaluator start no evaluator (benchmarks: actors only)
+#   --domain N     DDS domain (default COL_DDS_DOMAIN); matters only with --mode local,
+#                  whose shared-memory segments /dev/shm (shared by all namespaces)
+#                  names after the domain's ports
 #   --print        print the command lines, one per line as "HOST NAME ARGS...", start nothing
 #   exec           start one more recorded process NAME in HOST (e.g. a monitor)
-# Extra flags per role: COL_REPLAY_EXTRA, COL_LEARNER_EXTRA, COL_ACTOR_EXTRA
-# (word-split), e.g. COL_LEARNER_EXTRA="--pretrain-steps 50 --env-steps 5000".
+# Extra flags per role: COL_REPLAY_EXTRA, COL_LEARNER_EXTRA, COL_ACTOR_EXTRA,
+# COL_EVALUATOR_EXTRA (word-split), e.g. COL_LEARNER_EXTRA="--pretrain-steps 50 --env-steps 5000".
 set -euo pipefail
 source "$(dirname "$0")/lib.sh"
 
@@ -28,6 +38,7 @@ demos=
 out=
 print=0
 one_host=0
+evaluator=1
 sub=
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -38,6 +49,8 @@ while [[ $# -gt 0 ]]; do
     --out) out=$2; shift 2 ;;
     --print) print=1; shift ;;
     --one-host) one_host=1; shift ;;
+    --no-evaluator) evaluator=0; shift ;;
+    --domain) COL_DDS_DOMAIN=$2; shift 2 ;;
     exec) sub="exec"; shift; break ;;
     *) netns_die "unknown argument '$1' (see the header of $0)" ;;
   esac
@@ -45,7 +58,8 @@ done
 case "$mode" in
   lan) profile=$COL_LAN_PROFILE ;;
   ds) profile=$COL_DS_PROFILE ;;
-  *) netns_die "--mode must be lan or ds" ;;
+  local) profile=local ;;
+  *) netns_die "--mode must be lan, ds or local" ;;
 esac
 [[ -n $run ]] || netns_die "--run-id is required (the id up.sh printed)"
 if ((print == 1)); then
@@ -58,8 +72,9 @@ else
 fi
 
 dds_flags() {  # dds_flags HOST: sets dds to the DDS flags of a process on HOST
-  dds=(--dds-domain "$COL_DDS_DOMAIN" --dds-profile "$profile"
-       --dds-profile-file "$NETNS_STATE/host$1/$profile.xml")
+  local file=$NETNS_STATE/host$1/$profile.xml
+  [[ $mode == local ]] && file=$COL_DEPLOY_DIR/fastdds/local.xml
+  dds=(--dds-domain "$COL_DDS_DOMAIN" --dds-profile "$profile" --dds-profile-file "$file")
 }
 
 # start HOST NAME COMMAND...: runs COMMAND in HOST's namespace in the background.
@@ -90,6 +105,7 @@ if [[ $sub == exec ]]; then
 fi
 
 [[ -n $bin_dir && -n $demos && -n $out ]] || netns_die "--bin-dir, --demos and --out are required"
+[[ $mode != local ]] || ((one_host == 1)) || netns_die "--mode local needs --one-host (shared memory and loopback do not cross hosts)"
 if ((print == 0)); then
   for b in col-replay col-learner col-actor; do
     [[ -x $bin_dir/$b ]] || netns_die "$bin_dir/$b not found (build first)"
@@ -122,3 +138,11 @@ for ((i = 1; i < NETNS_HOSTS; i++)); do
   start "$host" "col-actor-$i" "$bin_dir/col-actor" $COL_ACTOR_FLAGS --actor-id "$i" \
     --seed "$((COL_SEED * 1000 + i))" ${COL_ACTOR_EXTRA:-} "${dds[@]}"
 done
+if ((evaluator == 1)); then
+  host=1
+  ((one_host == 0)) || host=0
+  dds_flags "$host"
+  # shellcheck disable=SC2086
+  start "$host" col-evaluator "$bin_dir/col-actor" $COL_EVALUATOR_FLAGS --actor-id 1000 \
+    ${COL_EVALUATOR_EXTRA:-} "${dds[@]}"
+fi

@@ -3,7 +3,7 @@
 #   1. deploy/docker-compose.yml validates (docker-compose config -q, with
 #      deploy/topology.env), and refuses to render without it;
 #   2. the compose services and the netns topology (run.sh --print, both modes)
-#      run the same processes, and each passes its role's flags from
+#      run the same processes (one evaluator in each), and each passes its role's flags from
 #      topology.env (COL_*_FLAGS) unchanged;
 #   3. every flag either of them passes is one the binary accepts (its --help);
 #   4. every DDS profile they select is a participant profile of
@@ -121,6 +121,17 @@ if compose_procs != netns_procs:
                   f"netns runs {sorted(netns_procs)}")
 else:
     print(f"topology_check ok: compose and netns run the same processes {sorted(compose_procs)}")
+
+# Both run one evaluator (col-actor --eval), in both netns modes.
+def evaluators(cmds, mode=None):
+    return sum(1 for key, argv in cmds.items()
+               if argv[0] == "col-actor" and "--eval" in argv and (mode is None or key[0] == mode))
+if evaluators(compose_cmds) != 1:
+    errors.append(f"compose runs {evaluators(compose_cmds)} evaluators, expected 1")
+for mode in ("lan", "ds"):
+    if evaluators(netns_cmds, mode) != 1:
+        errors.append(f"netns --mode {mode} runs {evaluators(netns_cmds, mode)} evaluators, expected 1")
+print("topology_check ok: one evaluator in compose and in the netns topology")
 
 # Each role passes its topology.env flags unchanged, in both places.
 for source, cmds in (("compose", compose_cmds), ("netns", netns_cmds)):

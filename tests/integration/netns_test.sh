@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # col across hosts on one machine: a short CoL run on LunarLander over the
 # deploy/netns topology (host 0: col-replay + col-learner [+ Discovery Server],
-# hosts 1 and 2: one col-actor each), with multicast discovery (--mode lan) or
+# hosts 1 and 2: one col-actor each, host 1 also the evaluator), with multicast discovery (--mode lan) or
 # with multicast dropped by the bridge and a Discovery Server (--mode ds).
 # Asserts, from a netns_monitor in host 0 (the replay's host):
 #   1. chunks of transitions from every actor host reach host 0, and the
 #      replay's insert count grows with nothing rejected;
-#   2. weights reach every actor host (its stats: weights received, version >= 1);
+#   2. weights reach every actor host (its stats: weights received, version >= 1),
+#      and the evaluator's evaluation episodes, like both actors' training
+#      episodes, reach the learner's episodes.csv across the bridge;
 #   3. host 2 cut off the bridge for longer than the DDS lease: nothing from it
 #      arrives, the learner and the replay keep going on host 1's data;
 #   4. host 2 plugged back in: its actor rejoins, its chunks arrive again and it
@@ -108,6 +110,7 @@ has_flag() {
 fast_stats() { if has_flag "$@" --stats-seconds; then echo "--stats-seconds 0.5"; fi; }
 COL_LEARNER_EXTRA="--pretrain-steps 30 --env-steps 10000000 --min-replay-size 200 --batch-size 64 $(fast_stats col-learner "")" \
 COL_ACTOR_EXTRA="$(fast_stats col-actor "")" \
+COL_EVALUATOR_EXTRA="$(fast_stats col-actor "")" \
 COL_REPLAY_EXTRA="--min-size 200 --samples-per-insert 64 $(fast_stats col-replay serve)" \
   "$netns/run.sh" --run-id "$run" --mode "$mode" --bin-dir "$bin_dir" --demos "$work/demos.pb" \
   --out "$work/run"
@@ -157,7 +160,21 @@ done
 wait_for 30 "col-replay accepts transitions" replay_inserts_ge 1
 rejected=$(last "stats replay " rejected)
 [[ ${rejected:-0} == 0 ]] || fail "col-replay rejected $rejected transitions"
-alive col-replay col-learner col-actor-1 col-actor-2
+# episodes.csv: wall_time,actor_id,episode_id,evaluation,... (learner/train/metrics.cc).
+episodes_ge() {  # episodes_ge ACTOR_ID EVALUATION N: that many rows in episodes.csv
+  [[ -f $work/run/episodes.csv ]] || return 1
+  local n
+  n=$(awk -F, -v id="$1" -v ev="$2" 'NR > 1 && $2 == id && $4 == ev { n++ } END { print n + 0 }' \
+    "$work/run/episodes.csv")
+  ((n >= $3))
+}
+wait_for 90 "evaluation episodes of col-evaluator (host 1) reach the learner's episodes.csv" \
+  episodes_ge 1000 1 1
+for a in 1 2; do
+  wait_for 30 "training episodes of col-actor-$a (host $a) reach the learner's episodes.csv" \
+    episodes_ge "$a" 0 1
+done
+alive col-replay col-learner col-actor-1 col-actor-2 col-evaluator
 
 # 3: cut host 2 off for longer than the 10 s lease.
 chunks2_before=$(last "chunks actor=2 " chunks)
@@ -184,12 +201,14 @@ wait_for 45 "col-actor-2 rejoins: its chunks reach host 0 again" \
   chunks_from 2 "$t_up" $((chunks2_before + 1))
 wait_for 45 "col-actor-2 acts with weights >= version $version_at_up (published at link-up)" \
   weights_at 2 "$t_up" "$version_at_up"
-alive col-replay col-learner col-actor-1 col-actor-2
+alive col-replay col-learner col-actor-1 col-actor-2 col-evaluator
 [[ $mode == ds ]] && alive discovery-server
 rejoin_s=$(awk -v up="$t_up" '/chunks actor=2 / { t = substr($1, 3) + 0;
   if (t >= up) { printf "%.1f", t - up; exit } }' "$monitor_log")
 note "host 2 rejoined: first chunk ${rejoin_s}s after link-up; acting version" \
   "$(last "stats actor id=2 " policy_version) (learner published $version_at_up at link-up)"
+note "evaluation episodes in episodes.csv: $(awk -F, 'NR > 1 && $4 == 1 { n++ } END { print n + 0 }' \
+  "$work/run/episodes.csv")"
 note "measured: replay inserts/s $(last "stats replay " inserts_per_s)," \
   "weights publish-to-use p50 ms: host 1 $(last "stats actor id=1 " weights_latency_p50_ms)," \
   "host 2 $(last "stats actor id=2 " weights_latency_p50_ms)"

@@ -21,3 +21,13 @@ foreach(mode lan ds)
     LABELS "integration;netns"
     ENVIRONMENT "COL_SOURCE_DIR=${CMAKE_SOURCE_DIR};COL_BINARY_DIR=${CMAKE_BINARY_DIR}")
 endforeach()
+
+# col-launch --discovery-server in a loopback-only namespace of its own: the run
+# trains through the server it starts, and nothing outlives col-launch.
+add_test(NAME launch_discovery_server
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/launch_ds_test.sh --bin-dir ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(launch_discovery_server PROPERTIES
+  TIMEOUT 300
+  RUN_SERIAL TRUE
+  LABELS "integration;netns"
+  ENVIRONMENT "COL_SOURCE_DIR=${CMAKE_SOURCE_DIR};COL_BINARY_DIR=${CMAKE_BINARY_DIR}")
