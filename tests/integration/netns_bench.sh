@@ -10,14 +10,17 @@
 # receives), actors are not held back by the replay (no --block-inserts, as in the
 # netns test), so the figures are what the actors can push and the learner can pull.
 # Prints one line per run and, with --runs > 1, the medians:
-#   mode=M actors=N one_host=0|1 run=K inserts_per_s=X updates_per_s=Y env_steps_per_s=Z weights_p50_ms=A weights_p90_ms=B
-# inserts_per_s: col-replay's own rate (transitions reaching the replay), mean over
-# the window; updates_per_s: the learner's; env_steps_per_s: summed over actors;
+#   mode=M actors=N one_host=0|1 run=K actors_seen=N inserts_per_s=X updates_per_s=Y env_steps_per_s=Z weights_p50_ms=A weights_p90_ms=B
+# Rates are differences of the processes' own counters over the window: inserts_per_s
+# from col-replay's inserts_total (transitions reaching the replay), updates_per_s
+# from col-learner's step, env_steps_per_s from each actor's env_steps, summed over
+# the actors_seen actors that reported in the window;
 # weights_p50/p90_ms: percentiles of the publish-to-use latency of the newest
 # snapshot (learner publish_time to the actor's swap-in), sampled from every
 # actor's stats twice a second over the window.
 # Usage: netns_bench.sh --bin-dir DIR [--mode lan|ds|local] [--actors N] [--one-host]
-#                       [--seconds S] [--runs K] [--domain D]
+#                       [--seconds S] [--runs K] [--domain D] [--keep DIR]
+#   --keep DIR  copy each run's monitor log to DIR
 set -euo pipefail
 
 bin_dir=
@@ -27,6 +30,7 @@ one_host=
 seconds=30
 runs=1
 domain=197
+keep=
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --bin-dir) bin_dir=$2; shift 2 ;;
@@ -36,6 +40,7 @@ while [[ $# -gt 0 ]]; do
     --seconds) seconds=$2; shift 2 ;;
     --runs) runs=$2; shift 2 ;;
     --domain) domain=$2; shift 2 ;;
+    --keep) keep=$2; shift 2 ;;
     *) echo "netns_bench: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
@@ -81,23 +86,29 @@ one_run() {  # one_run K: prints the result line of run K
   start=$(date +%s)
   sleep "$seconds"
   cp "$state/logs/monitor.log" "$work/monitor-$1.log"
+  if [[ -n $keep ]]; then
+    mkdir -p "$keep"
+    cp "$state/logs/monitor.log" "$keep/monitor-$mode-$actors${one_host:+-one-host}-$(date +%H%M%S).log"
+  fi
   "$netns/down.sh" --run-id "$run" >/dev/null 2>&1 || true
   run=
   awk -v from=$((start + seconds / 2)) -v mode="$mode" -v n="$actors" -v one="${one_host:+1}" -v k="$1" '
     function field(name,   i, kv) { for (i = 2; i <= NF; i++) { split($i, kv, "="); if (kv[1] == name) return kv[2] + 0 } }
-    function pct(p,   i) { return m ? lat[int((m - 1) * p + 0.5) + 1] : 0 }
+    function pct(p) { return m ? lat[int((m - 1) * p + 0.5) + 1] : 0 }
+    function rate(key, t, v) { if (!(key in t0)) { t0[key] = t; v0[key] = v } t1[key] = t; v1[key] = v }
+    function per_s(key) { return (key in t0 && t1[key] > t0[key]) ? (v1[key] - v0[key]) / (t1[key] - t0[key]) : 0 }
     { t = substr($1, 3) + 0; if (t < from) next }
-    / stats replay / { ins += field("inserts_per_s"); ni++ }
-    / stats learner / { upd += field("updates_per_s"); nu++ }
-    / stats actor / && field("weights_received") > 0 {
-      id = field("id"); steps[id] += field("env_steps_per_s"); ns[id]++
-      lat[++m] = field("weights_latency_ms") }
+    / stats replay / { rate("replay", t, field("inserts_total")) }
+    / stats learner / { rate("learner", t, field("step")) }
+    / stats actor / && field("evaluator") == 0 {
+      id = field("id"); seen[id] = 1; rate("actor" id, t, field("env_steps"))
+      if (field("weights_received") > 0) lat[++m] = field("weights_latency_ms") }
     END {
-      total = 0
-      for (id in steps) total += steps[id] / ns[id]
+      total = 0; na = 0
+      for (id in seen) { total += per_s("actor" id); na++ }
       for (i = 2; i <= m; i++) for (j = i; j > 1 && lat[j - 1] > lat[j]; j--) { x = lat[j]; lat[j] = lat[j - 1]; lat[j - 1] = x }
-      printf "mode=%s actors=%d one_host=%d run=%d inserts_per_s=%.0f updates_per_s=%.0f env_steps_per_s=%.0f weights_p50_ms=%.2f weights_p90_ms=%.2f\n",
-        mode, n, one + 0, k, ni ? ins / ni : 0, nu ? upd / nu : 0, total, pct(0.5), pct(0.9)
+      printf "mode=%s actors=%d one_host=%d run=%d actors_seen=%d inserts_per_s=%.0f updates_per_s=%.0f env_steps_per_s=%.0f weights_p50_ms=%.2f weights_p90_ms=%.2f\n",
+        mode, n, one + 0, k, na, per_s("replay"), per_s("learner"), total, pct(0.5), pct(0.9)
     }' "$work/monitor-$1.log"
 }
 
@@ -109,7 +120,7 @@ if ((runs > 1)); then
       line = ""
       for (i = 1; i <= nf; i++) {
         if (key[i] == "run") { line = line " run=median"; continue }
-        if (key[i] == "mode" || key[i] == "actors" || key[i] == "one_host") { line = line " " key[i] "=" v[i, 1]; continue }
+        if (key[i] == "mode" || key[i] == "actors" || key[i] == "one_host" || key[i] == "actors_seen") { line = line " " key[i] "=" v[i, 1]; continue }
         for (r = 1; r <= NR; r++) a[r] = v[i, r] + 0
         for (r = 2; r <= NR; r++) for (j = r; j > 1 && a[j - 1] > a[j]; j--) { x = a[j]; a[j] = a[j - 1]; a[j - 1] = x }
         med = NR % 2 ? a[(NR + 1) / 2] : (a[NR / 2] + a[NR / 2 + 1]) / 2

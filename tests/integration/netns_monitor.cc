@@ -70,12 +70,13 @@ void PrintStats(double t, const col::Stats& s) {
     const col::ActorStats& a = s.actor();
     std::printf(
         "t=%.2f stats actor id=%u env_steps=%llu chunks_sent=%llu weights_received=%llu "
-        "policy_version=%llu evaluator=%d weights_latency_p50_ms=%.2f env_steps_per_s=%.1f\n",
+        "policy_version=%llu evaluator=%d weights_latency_ms=%.2f weights_latency_p50_ms=%.2f "
+        "env_steps_per_s=%.1f\n",
         t, a.actor_id(), static_cast<unsigned long long>(a.env_steps()),
         static_cast<unsigned long long>(a.chunks_sent()),
         static_cast<unsigned long long>(a.weights_received()),
         static_cast<unsigned long long>(a.policy_version()), a.evaluator() ? 1 : 0,
-        a.weights_latency_p50_ms(), a.env_steps_per_s());
+        a.weights_latency_ms(), a.weights_latency_p50_ms(), a.env_steps_per_s());
   } else {
     std::printf("t=%.2f stats other source=%s\n", t, s.source().c_str());
   }
