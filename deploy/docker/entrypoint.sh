@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Entry point of the col image: col-entrypoint COMMAND [ARGS...].
 #   col-replay | col-learner | col-actor | col-launch
-#       runs the role with the DDS flags for this container appended: profile
+#       runs the role with the DDS flags for this container appended (only the
+#       domain for col-launch --discovery-server, which renders its own): profile
 #       COL_DDS_PROFILE (default: COL_DS_PROFILE, the Discovery Server client;
 #       no shared memory, which cannot cross containers without shared IPC),
 #       rendered for interface COL_DDS_INTERFACE (default eth0) and the server in
@@ -45,6 +46,11 @@ case "$cmd" in
   col-replay|col-learner|col-actor|col-launch) ;;
   *) exec "$cmd" "$@" ;;
 esac
+# col-launch --discovery-server runs the server and renders its children's profile
+# itself; it only takes the domain.
+if [[ $cmd == col-launch && " $* " == *" --discovery-server "* ]]; then
+  exec "$cmd" "$@" --dds-domain "${COL_DDS_DOMAIN:-0}"
+fi
 profile=${COL_DDS_PROFILE:-${COL_DS_PROFILE:-discovery-server}}
 iface=${COL_DDS_INTERFACE:-eth0}
 file=/tmp/col-dds-$profile.xml

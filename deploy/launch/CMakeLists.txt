@@ -2,7 +2,11 @@
 if(NOT TARGET col_dds OR NOT TARGET col_train_lib)
   return()
 endif()
-add_executable(col-launch col_launch_main.cc discovery_server.cc supervisor.cc ${COL_ASAN_OPTIONS_SRC})
-target_link_libraries(col-launch PRIVATE col_train_lib col_dds CLI11::CLI11)
+# The supervisor and the Discovery Server helpers, also linked by tests/deploy.
+add_library(col_launch_lib STATIC supervisor.cc discovery_server.cc)
+target_link_libraries(col_launch_lib PUBLIC col_base)
+col_warnings(col_launch_lib)
+add_executable(col-launch col_launch_main.cc ${COL_ASAN_OPTIONS_SRC})
+target_link_libraries(col-launch PRIVATE col_launch_lib col_train_lib col_dds CLI11::CLI11)
 target_compile_definitions(col-launch PRIVATE COL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 col_warnings(col-launch)

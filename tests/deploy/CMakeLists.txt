@@ -8,3 +8,8 @@ set_tests_properties(deploy_topology_check PROPERTIES
   TIMEOUT 120
   LABELS "deploy"
   ENVIRONMENT "COL_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+
+# col-launch's supervisor and Discovery Server helpers (no DDS).
+if(TARGET col_launch_lib)
+  col_test(launch_test SOURCES launch_test.cc LIBS col_launch_lib)
+endif()
