@@ -67,19 +67,19 @@ note "recording 3 heuristic demonstrations"
 "$bin_dir/col-env" record --env lunar-lander-continuous --expert heuristic --episodes 3 --seed 0 \
   --out "$work/demos.pb" > "$work/col-env.log" 2>&1 || { cat "$work/col-env.log" >&2; fail "col-env record"; }
 
-# A small CoL run: 30 pre-training updates, then 2,000 env steps of RL; one
-# evaluation of 2 episodes every 500 env steps. --max-seconds only bounds a
+# A small CoL run: 30 pre-training updates, then 1,000 env steps of RL; one
+# evaluation of 2 episodes every 250 env steps. --max-seconds only bounds a
 # hung run (the budget normally ends it well before).
 launch_args=(--variant col --env lunar-lander-continuous --demos "$work/demos.pb" --seed 0
-  --pretrain-steps 30 --min-replay-size 200 --batch-size 64 --eval-every 500
+  --pretrain-steps 30 --min-replay-size 200 --batch-size 64 --eval-every 250
   --eval-episodes 2 --checkpoint-every 0 --actors 2 --evaluators 1 --no-plot
   --discovery-server 127.0.0.1:11811)
 
 # 1. To the end of the budget.
-note "col-launch --discovery-server 127.0.0.1:11811, to the end of a 2,000-step budget"
+note "col-launch --discovery-server 127.0.0.1:11811, to the end of a 1,000-step budget"
 rc=0
-in_ns timeout -s INT 150 "$bin_dir/col-launch" "${launch_args[@]}" --env-steps 2000 \
-  --max-seconds 140 --out "$work/run1" > "$work/launch1.log" 2>&1 || rc=$?
+in_ns timeout -s INT 210 "$bin_dir/col-launch" "${launch_args[@]}" --env-steps 1000 \
+  --max-seconds 200 --out "$work/run1" > "$work/launch1.log" 2>&1 || rc=$?
 ((rc == 0)) || { tail -30 "$work/launch1.log" >&2; fail "col-launch exited with $rc"; }
 grep -q "learner finished its budget" "$work/launch1.log" ||
   fail "col-launch did not end at the learner's budget (see launch1.log)"

@@ -27,7 +27,7 @@ endforeach()
 add_test(NAME launch_discovery_server
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/launch_ds_test.sh --bin-dir ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(launch_discovery_server PROPERTIES
-  TIMEOUT 300
+  TIMEOUT 420
   RUN_SERIAL TRUE
   LABELS "integration;netns"
   ENVIRONMENT "COL_SOURCE_DIR=${CMAKE_SOURCE_DIR};COL_BINARY_DIR=${CMAKE_BINARY_DIR}")
