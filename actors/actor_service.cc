@@ -17,6 +17,7 @@
 #include "idl/dds/topics.h"
 #include "idl/dds/writer.h"
 #include "idl/proto/control.pb.h"
+#include "idl/proto/credit.pb.h"
 #include "idl/proto/stats.pb.h"
 
 namespace col::actors {
@@ -25,9 +26,17 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 
+// The p-th fraction (0..1) of `v` (reordered), by nth_element.
+double Percentile(std::vector<double> v, double p) {
+  const size_t k = std::min(v.size() - 1, static_cast<size_t>(p * static_cast<double>(v.size())));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
 class ActorProcess {
  public:
-  ActorProcess(const ActorServiceConfig& c, const std::atomic<bool>& stop) : c_(c), stop_(stop) {}
+  ActorProcess(const ActorServiceConfig& c, const std::atomic<bool>& stop)
+      : c_(c), stop_(stop), gate_(c.actor_id, c.credit) {}
   Status Run();
 
  private:
@@ -37,6 +46,11 @@ class ActorProcess {
   // Applies CONTROL_SHUTDOWN.
   Status PollControl();
   Status PublishStats();
+  // Pacing by credit: true when the actor may step now. Otherwise it has sent its
+  // partial chunks and waited (at most 1 ms) for new credit; the caller polls
+  // weights and control and asks again.
+  Result<bool> MayStep();
+  void LogPacing(Pacing p);
   Status RunTraining();
   Status RunEvaluator();
   bool Stopping() const { return stop_.load() || shutdown_; }
@@ -53,6 +67,14 @@ class ActorProcess {
   std::optional<dds::Writer<Stats>> stats_;
   std::optional<dds::Reader<WeightSnapshot>> weights_;
   std::optional<dds::Reader<Control>> control_;
+  std::optional<dds::Reader<InsertCredit>> credit_;  // training actors with pace_by_credit
+  CreditGate gate_;
+  std::optional<Pacing> logged_pacing_;
+  Clock::time_point pacing_since_ = Clock::now();  // when stepping began (grace before "no credit" is logged)
+  std::optional<Clock::time_point> paused_since_;
+  uint64_t credit_pauses_ = 0;
+  double credit_wait_s_ = 0;
+  int num_envs_ = 1;
   NetworkPolicy policy_;
   std::unique_ptr<ChunkAdder> adder_;
   std::unique_ptr<EnvironmentLoop> loop_;
@@ -85,9 +107,14 @@ Status ActorProcess::Open() {
   weights_.emplace(std::move(w));
   COL_ASSIGN_OR_RETURN(auto k, dds::Reader<Control>::Create(*participant_, dds::kControl));
   control_.emplace(std::move(k));
+  if (!c_.evaluator && c_.pace_by_credit) {
+    COL_ASSIGN_OR_RETURN(auto cr, dds::Reader<InsertCredit>::Create(*participant_, dds::kInsertCredit));
+    credit_.emplace(std::move(cr));
+  }
 
   std::vector<std::unique_ptr<envsim::Environment>> envs;
   const int n = c_.evaluator ? 1 : c_.num_envs;
+  num_envs_ = n;
   for (int i = 0; i < n; ++i) {
     COL_ASSIGN_OR_RETURN(auto env, envsim::MakeEnvironment(c_.env));
     envs.push_back(std::move(env));
@@ -178,13 +205,68 @@ Status ActorProcess::PublishStats() {
   a->set_weights_received(weights_received_);
   a->set_weights_latency_ms(last_latency_ms_);
   if (!latencies_ms_.empty()) {
-    std::vector<double> v = latencies_ms_;
-    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-    a->set_weights_latency_p50_ms(v[v.size() / 2]);
+    a->set_weights_latency_p50_ms(Percentile(latencies_ms_, 0.5));
+    a->set_weights_latency_p90_ms(Percentile(latencies_ms_, 0.9));
+  }
+  a->set_write_retries(backpressure_waits_);
+  if (!c_.evaluator) {
+    a->set_pacing(std::string(PacingName(credit_ ? gate_.pacing(now) : Pacing::kNone)));
+    a->set_credit_pauses(credit_pauses_);
+    a->set_credit_wait_s(credit_wait_s_ +
+                         (paused_since_ ? ToSeconds(now - *paused_since_) : 0.0));
   }
   stats_t0_ = now;
   stats_steps0_ = loop_->env_steps();
   return stats_->Write(s);
+}
+
+void ActorProcess::LogPacing(Pacing p) {
+  if (logged_pacing_ == p) return;
+  // Right after start the first credit may still be on its way.
+  if (p == Pacing::kNone && !logged_pacing_ && Clock::now() - pacing_since_ < c_.credit.stale_after) {
+    return;
+  }
+  logged_pacing_ = p;
+  switch (p) {
+    case Pacing::kNone:
+      spdlog::warn("no insert credit from col-replay on {} for {} ms (an older col-replay, or "
+                   "not discovered yet): stepping unpaced; chunks the replay holds back are "
+                   "retried", dds::kInsertCredit.spec.name, c_.credit.stale_after.count());
+      break;
+    case Pacing::kUnlimited:
+      spdlog::info("col-replay does not limit inserts: stepping unpaced");
+      break;
+    case Pacing::kCredit:
+      spdlog::info("pacing by insert credit from col-replay: {} active actors share up to {} "
+                   "transitions", gate_.active_actors(), gate_.capacity_steps());
+      break;
+  }
+}
+
+Result<bool> ActorProcess::MayStep() {
+  if (!credit_) return true;
+  COL_ASSIGN_OR_RETURN(auto credits, credit_->Take());
+  auto now = Clock::now();
+  if (!credits.empty()) gate_.Update(credits.back(), now);
+  LogPacing(gate_.pacing(now));
+  const uint64_t added = adder_->steps_added();
+  if (gate_.MayStep(added, num_envs_, now)) {
+    if (paused_since_) {
+      credit_wait_s_ += ToSeconds(now - *paused_since_);
+      paused_since_.reset();
+    }
+    return true;
+  }
+  if (!paused_since_) {
+    // Granted steps waiting in open chunks go out now, not after the flush period.
+    paused_since_ = now;
+    ++credit_pauses_;
+    COL_RETURN_IF_ERROR(adder_->Flush());
+  }
+  COL_RETURN_IF_ERROR(PublishStats());
+  COL_ASSIGN_OR_RETURN(credits, credit_->WaitTake(std::chrono::milliseconds(1)));
+  if (!credits.empty()) gate_.Update(credits.back(), Clock::now());
+  return false;
 }
 
 Status ActorProcess::RunTraining() {
@@ -202,8 +284,11 @@ Status ActorProcess::RunTraining() {
         last_wait_log = Clock::now();
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      pacing_since_ = Clock::now();
       continue;
     }
+    COL_ASSIGN_OR_RETURN(const bool may_step, MayStep());
+    if (!may_step) continue;
     Status s = loop_->StepAll();
     if (!s.ok()) spdlog::warn("transitions not delivered: {}", s.ToString());
     COL_RETURN_IF_ERROR(adder_->FlushIfDue());

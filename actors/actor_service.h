@@ -10,6 +10,7 @@
 #include <string>
 
 #include "actors/adder.h"
+#include "actors/credit_gate.h"
 #include "actors/noise_factory.h"
 #include "idl/base/status.h"
 #include "idl/dds/participant.h"
@@ -29,6 +30,12 @@ struct ActorServiceConfig {
   uint64_t eval_seed = 1000000; // first evaluation seed
   uint64_t eval_every_updates = 5000;  // learner steps between evaluations (0: only seconds)
   double eval_every_seconds = 0;       // also evaluate when this much time passed (0: off)
+
+  // Pace stepping by col-replay's insert credit (col/insert_credit): pause, still
+  // polling weights and control, while the rate limiter has no room, instead of
+  // blocking in a chunk write. Off: always step (the replay's back-pressure applies).
+  bool pace_by_credit = true;
+  CreditGateConfig credit;      // staleness and resume threshold of the pacing
 
   uint64_t max_env_steps = 0;   // stop after this many env steps (0: run until shutdown)
   double stats_seconds = 2.0;   // period of ActorStats on col/stats

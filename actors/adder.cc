@@ -50,6 +50,7 @@ Status ChunkAdder::Add(int slot, uint64_t episode_id, const Step& step) {
   c.add_truncated(step.truncated);
   c.set_num_steps(static_cast<uint32_t>(n + 1));
   ++o.next_step;
+  ++steps_added_;
   const bool episode_over = step.terminal || step.truncated;
   if (episode_over || static_cast<int>(c.num_steps()) >= config_.chunk_steps) {
     Status s = Send(o);

@@ -57,6 +57,8 @@ class ChunkAdder {
   // Continues the chunk sequence after a restart (the replay drops repeated sequences).
   void set_next_sequence(uint64_t sequence) { sequence_ = sequence; }
   uint64_t steps_sent() const { return steps_sent_; }
+  // Steps added so far: sent, or waiting in an open chunk.
+  uint64_t steps_added() const { return steps_added_; }
 
  private:
   struct Open {
@@ -76,6 +78,7 @@ class ChunkAdder {
   std::vector<Open> open_;
   uint64_t sequence_ = 0;
   uint64_t steps_sent_ = 0;
+  uint64_t steps_added_ = 0;
 };
 
 }  // namespace col::actors

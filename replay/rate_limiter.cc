@@ -1,5 +1,6 @@
 #include "replay/rate_limiter.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -90,6 +91,23 @@ Status RateLimiter::CheckInsert(int64_t n) const {
                               " more transitions");
   }
   return Status::Ok();
+}
+
+std::optional<int64_t> RateLimiter::InsertCredit() const {
+  if (!max_diff_finite_) return std::nullopt;
+  // Below the min size inserts are never held; beyond it each insert needs
+  // diff + samples_per_insert <= max_diff, and diff grows by samples_per_insert each.
+  const int64_t below_min =
+      std::max<int64_t>(0, config_.min_size_to_sample - static_cast<int64_t>(inserts_));
+  const double room = (config_.max_diff - Diff()) / config_.samples_per_insert;
+  const int64_t by_ratio = room >= 1.0 ? static_cast<int64_t>(std::floor(room)) : 0;
+  return std::max(below_min, by_ratio);
+}
+
+std::optional<int64_t> RateLimiter::CreditCapacity() const {
+  if (!max_diff_finite_) return std::nullopt;
+  return static_cast<int64_t>(
+      std::floor((config_.max_diff - config_.min_diff) / config_.samples_per_insert));
 }
 
 Status RateLimiter::CheckBatchFits(int64_t n) const {

@@ -13,6 +13,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <optional>
 
 #include "idl/base/status.h"
 
@@ -56,6 +57,15 @@ class RateLimiter {
   // InvalidArgument when a batch of n could never be served while inserts are
   // held (a finite band narrower than samples_per_insert + n would deadlock).
   Status CheckBatchFits(int64_t n) const;
+
+  // Agent transitions that may be inserted now, one after another, without any
+  // of them waiting (what actors are granted when they pace by credit); nullopt
+  // when inserts never block. Sampling raises it, inserting lowers it.
+  std::optional<int64_t> InsertCredit() const;
+  // The band max_diff - min_diff in transitions: the most credit there is once
+  // sampling has started (before, the inserts missing to min_size_to_sample can
+  // be more). nullopt when inserts never block.
+  std::optional<int64_t> CreditCapacity() const;
 
   void Sampled(int64_t n) { samples_ += static_cast<uint64_t>(n); }
   void Inserted(int64_t n) { inserts_ += static_cast<uint64_t>(n); }

@@ -123,6 +123,15 @@ double ReplayTable::InsertWaitSeconds() const {
   return insert_wait_s_;
 }
 
+ReplayTable::Credit ReplayTable::InsertCredit() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  const std::optional<int64_t> steps = limiter_.InsertCredit();
+  if (!steps) return {};
+  return {.unlimited = false,
+          .steps = *steps,
+          .capacity = std::max(*steps, limiter_.CreditCapacity().value_or(0))};
+}
+
 BufferSizes ReplayTable::Sizes() const {
   std::lock_guard<std::mutex> lock(mu_);
   return {expert_->size(), agent_->size()};

@@ -129,6 +129,14 @@ class ReplayTable {
   Waiters Waiting() const;
   // Total seconds InsertChunk calls waited on the rate limiter.
   double InsertWaitSeconds() const;
+  // What the rate limiter admits now without blocking (RateLimiter::InsertCredit);
+  // the replay service shares it out to the actors.
+  struct Credit {
+    bool unlimited = true;  // inserts never block: steps and capacity are 0
+    int64_t steps = 0;      // agent transitions admitted now
+    int64_t capacity = 0;   // the most credit there can be (>= steps)
+  };
+  Credit InsertCredit() const;
 
  private:
   ReplayTable(const EnvSpec& env, const ReplayTableConfig& config,

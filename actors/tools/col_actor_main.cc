@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
   std::string log_level = "info";
   int chunk_steps = c.adder.chunk_steps;
   int flush_ms = static_cast<int>(c.adder.flush_period.count());
+  bool no_credit_pacing = false;
+  int credit_stale_ms = static_cast<int>(c.credit.stale_after.count());
   app.set_config("--config", "", "TOML file with these flags as keys");
   app.add_option("--env", c.env, "Environment (registry name or gym id)")->capture_default_str();
   app.add_option("--actor-id", c.actor_id, "Unique id of this actor")->capture_default_str();
@@ -32,6 +34,18 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 4096))
       ->capture_default_str();
   app.add_option("--flush-ms", flush_ms, "Longest a partial chunk waits before it is sent")
+      ->capture_default_str();
+  app.add_flag("--no-credit-pacing", no_credit_pacing,
+               "Step without pacing by col-replay's insert credit (chunks the replay holds "
+               "back are retried)");
+  app.add_option("--credit-stale-ms", credit_stale_ms,
+                 "Credit older than this is ignored (the actor steps unpaced)")
+      ->check(CLI::Range(1, 600000))
+      ->capture_default_str();
+  app.add_option("--credit-resume-steps", c.credit.resume_steps,
+                 "A paused actor resumes when this many transitions are granted (capped to "
+                 "half its share)")
+      ->check(CLI::Range(1, 1 << 20))
       ->capture_default_str();
   app.add_flag("--eval", c.evaluator, "Be an evaluator: deterministic policy on fixed seeds");
   app.add_option("--eval-episodes", c.eval_episodes, "Episodes per evaluation")
@@ -53,6 +67,8 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   c.adder.chunk_steps = chunk_steps;
   c.adder.flush_period = std::chrono::milliseconds(flush_ms);
+  c.pace_by_credit = !no_credit_pacing;
+  c.credit.stale_after = std::chrono::milliseconds(credit_stale_ms);
 
   if (auto s = col::SetupLogging("col-actor/" + std::to_string(c.actor_id), log_level); !s.ok()) {
     std::fprintf(stderr, "col-actor: %s\n", s.ToString().c_str());

@@ -58,7 +58,7 @@ struct View {
   std::string phase = "starting";
   uint64_t updates = 0;
   std::map<uint32_t, uint64_t> lag;  // actor id -> policy lag
-  std::map<uint32_t, double> weights_p50_ms;  // actor id -> median publish-to-use latency
+  std::map<uint32_t, col::ActorStats> actors;  // training actor id -> its newest stats
   std::optional<double> last_eval;
   std::map<uint64_t, std::vector<double>> evals;  // learner step -> returns
 };
@@ -254,9 +254,7 @@ int main(int argc, char** argv) {
           view.updates = s.learner().step();
         } else if (s.has_actor() && !s.actor().evaluator()) {
           view.lag[s.actor().actor_id()] = s.actor().policy_lag();
-          if (s.actor().weights_received() > 0) {
-            view.weights_p50_ms[s.actor().actor_id()] = s.actor().weights_latency_p50_ms();
-          }
+          view.actors[s.actor().actor_id()] = s.actor();
         }
       }
     }
@@ -286,8 +284,15 @@ int main(int argc, char** argv) {
   }
   progress.Finish();
   spdlog::info("stopping: {}", reason);
-  for (const auto& [id, ms] : view.weights_p50_ms) {
-    spdlog::info("actor {}: weights publish-to-use latency p50 {:.2f} ms", id, ms);
+  for (const auto& [id, a] : view.actors) {
+    if (a.weights_received() > 0) {
+      spdlog::info("actor {}: weights publish-to-use latency p50 {:.2f} ms, p90 {:.2f} ms over {} "
+                   "snapshots", id, a.weights_latency_p50_ms(), a.weights_latency_p90_ms(),
+                   a.weights_received());
+    }
+    spdlog::info("actor {}: pacing {}, {} credit pauses ({:.1f} s paused), {} write retries", id,
+                 a.pacing().empty() ? "-" : a.pacing(), a.credit_pauses(), a.credit_wait_s(),
+                 a.write_retries());
   }
   // Orderly shutdown: actors first (their last chunks reach the replay), then the
   // learner (final checkpoint), then the replay (final checkpoint). After the

@@ -21,6 +21,7 @@ class PriorityUpdate;
 class Demonstration;
 class Stats;
 class Control;
+class InsertCredit;
 }  // namespace col
 
 namespace col::dds {
@@ -214,6 +215,25 @@ inline constexpr Topic<Control> kControl{{
             .max_blocking_ms = 100},
     .producers = "col-launch, operator",
     .consumers = "every process",
+}};
+
+// Replay -> actors: how many more transitions the rate limiter admits, and each
+// actor's share (pacing by credit). KeepLast 1: only the newest credit matters,
+// and a newer message replaces one a slow actor has not read. Volatile: the
+// replay republishes at least every 250 ms, so a late joiner is current at once.
+inline constexpr Topic<InsertCredit> kInsertCredit{{
+    .name = "col/insert_credit",
+    .message_type = "col.InsertCredit",
+    .qos = {.reliability = Reliability::kReliable,
+            .durability = Durability::kVolatile,
+            .history = HistoryKind::kKeepLast,
+            .depth = 1,
+            .max_samples = 1,
+            .max_payload_bytes = 64u << 10,
+            .initial_payload_bytes = 256,
+            .max_blocking_ms = 100},
+    .producers = "col-replay",
+    .consumers = "col-actor",
 }};
 
 // All of the above, for tools that list or check topics.

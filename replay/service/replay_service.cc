@@ -17,6 +17,7 @@
 #include "idl/dds/topics.h"
 #include "idl/dds/writer.h"
 #include "idl/proto/control.pb.h"
+#include "idl/proto/credit.pb.h"
 #include "replay/checkpoint.h"
 
 namespace col::replay {
@@ -44,6 +45,8 @@ class ReplayProcess {
   Status Setup();
   void IngestLoop();
   void ServeLoop();
+  // Publishes the insert credit whenever it changes (and every 250 ms).
+  void CreditLoop();
   Status PublishStats();
   Status Checkpoint();
   bool Stopping() const { return stopping_.load() || stop_.load(); }
@@ -78,6 +81,8 @@ class ReplayProcess {
   std::optional<dds::Reader<Control>> control_;
   std::optional<dds::Writer<SampleBatch>> batches_;
   std::optional<dds::Writer<Stats>> stats_;
+  std::optional<dds::Writer<InsertCredit>> credit_;  // credit thread; unset without limited inserts
+  CreditLedger ledger_{c_.credit};
   std::vector<std::jthread> workers_;
 };
 
@@ -127,6 +132,10 @@ Status ReplayProcess::Setup() {
   batches_.emplace(std::move(b));
   COL_ASSIGN_OR_RETURN(auto s, dds::Writer<Stats>::Create(*participant_, dds::kStats));
   stats_.emplace(std::move(s));
+  if (c_.credit_period_ms > 0) {
+    COL_ASSIGN_OR_RETURN(auto cr, dds::Writer<InsertCredit>::Create(*participant_, dds::kInsertCredit));
+    credit_.emplace(std::move(cr));
+  }
   spdlog::info("col-replay serving env {} on DDS domain {} (selector {}, agent capacity {})",
                c_.env, participant_->domain_id(), c_.table.selector.name, c_.table.agent_capacity);
   return Status::Ok();
@@ -140,6 +149,7 @@ void ReplayProcess::IngestLoop() {
       // Rejections are counted and logged by the table; only shutdown ends the loop.
       const Status s = table_->InsertChunk(chunk);
       if (s.code() == StatusCode::kCancelled) return;
+      ledger_.Processed(chunk.actor_id(), chunk.sequence(), chunk.num_steps(), Clock::now());
     }
     auto demos = demonstrations_->Take();
     if (!demos.ok()) return Fail(demos.status());
@@ -173,6 +183,29 @@ void ReplayProcess::ServeLoop() {
   }
 }
 
+void ReplayProcess::CreditLoop() {
+  const auto period = milliseconds(c_.credit_period_ms);
+  const auto heartbeat = milliseconds(250);
+  InsertCredit last;
+  auto last_sent = Clock::now() - heartbeat;
+  uint64_t sequence = 0;
+  EveryPeriod log_every(std::chrono::seconds(60));
+  while (!Stopping()) {
+    const auto now = Clock::now();
+    InsertCredit m = ledger_.Grant(table_->InsertCredit(), now);
+    if (now - last_sent >= heartbeat || m.SerializeAsString() != last.SerializeAsString()) {
+      last = m;
+      last_sent = now;
+      m.set_sequence(++sequence);
+      m.set_wall_time(UnixSeconds());
+      if (Status s = credit_->Write(m); !s.ok() && log_every.ShouldLog("credit")) {
+        spdlog::warn("insert credit not sent: {}", s.ToString());
+      }
+    }
+    std::this_thread::sleep_for(period);
+  }
+}
+
 Status ReplayProcess::PublishStats() {
   Stats s;
   s.set_source("col-replay");
@@ -198,6 +231,7 @@ Status ReplayProcess::Run() {
   COL_RETURN_IF_ERROR(Setup());
   workers_.emplace_back([this] { IngestLoop(); });
   workers_.emplace_back([this] { ServeLoop(); });
+  if (credit_) workers_.emplace_back([this] { CreditLoop(); });
   auto last_stats = Clock::now();
   auto last_checkpoint = Clock::now();
   Status status;

@@ -3,10 +3,12 @@
 // col/sample_requests message with one col/sample_batches message (request id
 // echoed), applies col/priorities, publishes col/stats periodically, and
 // checkpoints on a period and at shutdown (SIGINT/SIGTERM or CONTROL_SHUTDOWN).
+// With a blocking rate limiter it publishes the insert credit on
+// col/insert_credit (CreditLedger), so actors pace instead of blocking.
 //
-// RunReplayService has one owner thread; inside, an ingest thread and a serving
-// thread (both joined before it returns) share the thread-safe table. `stop` may
-// be set from a signal handler.
+// RunReplayService has one owner thread; inside, an ingest thread, a serving
+// thread and a credit thread (all joined before it returns) share the
+// thread-safe table. `stop` may be set from a signal handler.
 #pragma once
 
 #include <atomic>
@@ -14,6 +16,7 @@
 
 #include "idl/base/status.h"
 #include "idl/dds/participant.h"
+#include "replay/insert_credit.h"
 #include "replay/table.h"
 
 namespace col::replay {
@@ -34,6 +37,12 @@ struct ReplayServiceConfig {
   bool restore = false;
   // Seconds between ReplayStats messages on col/stats.
   double stats_seconds = 2.0;
+  // Period at which the insert credit is recomputed and, when it changed,
+  // published on col/insert_credit (ms; 0 = never publish: actors fall back to
+  // back-pressure). It is republished unchanged every 250 ms.
+  uint32_t credit_period_ms = 5;
+  // Who shares the credit.
+  CreditLedgerConfig credit;
   // Longest a sample request may wait for the rate limiter, whatever it asks (ms).
   uint32_t max_request_timeout_ms = 60000;
   // DDS profile and domain.

@@ -89,6 +89,11 @@ void AddServeFlags(CLI::App* cmd, col::replay::ReplayServiceConfig* c, RateFlags
   cmd->add_flag("--restore", c->restore, "Restore from --checkpoint at start when it exists");
   cmd->add_option("--stats-seconds", c->stats_seconds, "Seconds between stats messages")
       ->capture_default_str();
+  cmd->add_option("--credit-period-ms", c->credit_period_ms,
+                  "Period of the insert credit on col/insert_credit, which actors pace by "
+                  "(0 = do not publish: actors rely on back-pressure)")
+      ->check(CLI::Range(0, 10000))
+      ->capture_default_str();
   col::dds::AddDdsFlags(*cmd, &c->dds);
 }
 

@@ -218,7 +218,8 @@ TEST_F(TopologyTest, ShortCoLRunOverDds) {
 
   int rl_batches = 0, pretrain_batches = 0, bad_ratio = 0;
   std::map<uint32_t, uint64_t> first_version, last_version;  // per training actor
-  uint64_t replay_expert = 0, replay_agent = 0;
+  std::map<uint32_t, ActorStats> last_actor;                  // per training actor
+  uint64_t replay_expert = 0, replay_agent = 0, replay_inserts = 0;
   const auto until = Clock::now() + seconds(240);
   while (launch.running() && Clock::now() < until) {
     auto b = batches->WaitTake(milliseconds(50));
@@ -240,10 +241,12 @@ TEST_F(TopologyTest, ShortCoLRunOverDds) {
       if (st.has_actor() && !st.actor().evaluator() && st.actor().policy_version() > 0) {
         first_version.try_emplace(st.actor().actor_id(), st.actor().policy_version());
         last_version[st.actor().actor_id()] = st.actor().policy_version();
+        last_actor[st.actor().actor_id()] = st.actor();
       }
       if (st.has_replay()) {
         replay_expert = st.replay().expert_size();
         replay_agent = st.replay().agent_size();
+        replay_inserts = st.replay().inserts_total();
       }
     }
   }
@@ -259,6 +262,17 @@ TEST_F(TopologyTest, ShortCoLRunOverDds) {
   // Weight versions advanced at both training actors.
   ASSERT_EQ(last_version.size(), 2u);
   for (const auto& [actor, v] : last_version) EXPECT_GT(v, first_version[actor] + 5) << actor;
+  // Pacing by insert credit: the actors paused for credit instead of having their
+  // chunk writes time out, and the rate limiter still held the ratio (0.5 updates
+  // per env step, minus the min size and the band; the upper bound holds exactly).
+  for (const auto& [actor, a] : last_actor) {
+    SCOPED_TRACE("actor " + std::to_string(actor));
+    EXPECT_EQ(a.pacing(), "credit");
+    EXPECT_GT(a.credit_pauses(), 0u);
+    EXPECT_LE(a.write_retries(), 2u);
+  }
+  EXPECT_LE(rl_batches, static_cast<int>(replay_inserts / 2));
+  EXPECT_GE(rl_batches, static_cast<int>(replay_inserts * 3 / 10));
 
   // Evaluation episodes were recorded and turned into metrics rows.
   const std::string episodes = ReadFile(out + "/episodes.csv");

@@ -54,6 +54,30 @@ TEST(RateLimiterTest, InsertsBlockOnlyWithAFiniteMaxDiff) {
   EXPECT_TRUE(limiter.CheckBatchFits(7).ok());
 }
 
+TEST(RateLimiterTest, InsertCreditIsExactlyWhatCheckInsertAdmits) {
+  // spi 2, min size 10, error buffer 6: diff within [14, 26].
+  RateLimiter limiter(RateLimiterConfig::SampleToInsertRatio(2.0, 10, 6.0, true));
+  EXPECT_EQ(*limiter.CreditCapacity(), 6);
+  // Inserts the credit one by one: every one is admitted, the next one is not.
+  auto drain = [&] {
+    const int64_t credit = *limiter.InsertCredit();
+    for (int64_t i = 0; i < credit; ++i) {
+      EXPECT_TRUE(limiter.CheckInsert(1).ok()) << i << " of " << credit;
+      limiter.Inserted(1);
+    }
+    EXPECT_FALSE(limiter.CheckInsert(1).ok()) << "after " << credit;
+    EXPECT_EQ(*limiter.InsertCredit(), 0);
+    return credit;
+  };
+  EXPECT_EQ(drain(), 13);  // 10 below the min size, then diff 20 -> 26
+  limiter.Sampled(5);      // diff 21: two more inserts fit (23, 25)
+  EXPECT_EQ(drain(), 2);
+  limiter.Sampled(14);     // diff 11, below the band: more credit than the capacity
+  EXPECT_EQ(drain(), 7);
+  EXPECT_FALSE(
+      RateLimiter(RateLimiterConfig::SampleToInsertRatio(2.0, 10, 6.0, false)).InsertCredit());
+}
+
 TEST(RateLimiterTest, BadConfigsAreRefused) {
   RateLimiterConfig c;
   c.samples_per_insert = 0;

@@ -1,0 +1,51 @@
+#include "replay/insert_credit.h"
+
+#include <algorithm>
+
+namespace col::replay {
+
+CreditLedger::CreditLedger(CreditLedgerConfig config) : config_(config) {}
+
+void CreditLedger::Processed(uint32_t actor, uint64_t sequence, uint64_t steps,
+                             Clock::time_point now) {
+  std::lock_guard<std::mutex> lock(mu_);
+  auto [it, added] = actors_.try_emplace(actor);
+  if (sequence == 0) it->second.processed = 0;
+  it->second.processed += steps;
+  it->second.last_seen = now;
+  if (added && actors_.size() > config_.max_actors) {
+    auto idle = std::min_element(actors_.begin(), actors_.end(), [](const auto& a, const auto& b) {
+      return a.second.last_seen < b.second.last_seen;
+    });
+    actors_.erase(idle);
+  }
+}
+
+InsertCredit CreditLedger::Grant(const ReplayTable::Credit& credit, Clock::time_point now) const {
+  InsertCredit m;
+  if (credit.unlimited) {
+    m.set_unlimited(true);
+    return m;
+  }
+  const uint64_t steps = static_cast<uint64_t>(std::max<int64_t>(0, credit.steps));
+  m.set_credit_steps(steps);
+  m.set_capacity_steps(static_cast<uint64_t>(std::max<int64_t>(credit.steps, credit.capacity)));
+  std::lock_guard<std::mutex> lock(mu_);
+  auto active = [&](const Actor& a) { return now - a.last_seen <= config_.actor_timeout; };
+  const uint64_t n = static_cast<uint64_t>(
+      std::count_if(actors_.begin(), actors_.end(), [&](const auto& a) { return active(a.second); }));
+  m.set_active_actors(static_cast<uint32_t>(n));
+  // An actor outside the active set gets the share it would have if it joined.
+  const uint64_t share = steps / std::max<uint64_t>(1, n);
+  const uint64_t joining_share = steps / (n + 1);
+  for (const auto& [id, a] : actors_) {
+    ActorCredit* c = m.add_actors();
+    c->set_actor_id(id);
+    c->set_processed_steps(a.processed);
+    c->set_limit_steps(a.processed + (active(a) ? share : joining_share));
+  }
+  m.set_new_actor_limit_steps(joining_share);
+  return m;
+}
+
+}  // namespace col::replay

@@ -1,0 +1,57 @@
+// CreditLedger: shares the rate limiter's insert credit among the actors, so
+// they pace their stepping instead of blocking in a write (pacing by credit,
+// docs/architecture.md). It counts, per actor, the transitions the replay has
+// taken off the wire, and turns the table's Credit into the InsertCredit
+// message of col/insert_credit: every actor may have added up to
+// processed + credit / active actors. The bounds are cumulative, so a late or
+// repeated message never grants the same credit twice.
+//
+// Safe for concurrent use: the replay's ingest thread records, its credit
+// thread grants.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <mutex>
+
+#include "idl/proto/credit.pb.h"
+#include "replay/table.h"
+
+namespace col::replay {
+
+struct CreditLedgerConfig {
+  // An actor that sent nothing for this long stops counting as active: the
+  // others share its part of the credit (it keeps its count and gets a share
+  // again when it asks).
+  std::chrono::milliseconds actor_timeout{10000};
+  // Actors remembered at most (ids come from the wire); the longest idle go first.
+  size_t max_actors = 1024;
+};
+
+class CreditLedger {
+ public:
+  using Clock = std::chrono::steady_clock;
+
+  explicit CreditLedger(CreditLedgerConfig config = {});
+
+  // The replay took a chunk of `steps` transitions of `actor` off the wire
+  // (accepted or rejected: no longer in flight). Sequence 0 is a new start of the
+  // actor (a restarted process), which restarts its count.
+  void Processed(uint32_t actor, uint64_t sequence, uint64_t steps, Clock::time_point now);
+
+  // The message for `credit` at `now` (sequence and wall_time left to the sender).
+  InsertCredit Grant(const ReplayTable::Credit& credit, Clock::time_point now) const;
+
+ private:
+  struct Actor {
+    uint64_t processed = 0;
+    Clock::time_point last_seen;
+  };
+
+  const CreditLedgerConfig config_;
+  mutable std::mutex mu_;
+  std::map<uint32_t, Actor> actors_;  // GUARDED_BY(mu_)
+};
+
+}  // namespace col::replay

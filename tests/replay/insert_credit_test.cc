@@ -1,0 +1,91 @@
+#include "replay/insert_credit.h"
+
+#include <gtest/gtest.h>
+
+namespace col::replay {
+namespace {
+
+using Clock = CreditLedger::Clock;
+using std::chrono::milliseconds;
+
+const ActorCredit* Find(const InsertCredit& m, uint32_t actor) {
+  for (const ActorCredit& a : m.actors()) {
+    if (a.actor_id() == actor) return &a;
+  }
+  return nullptr;
+}
+
+ReplayTable::Credit Limited(int64_t steps, int64_t capacity) {
+  return {.unlimited = false, .steps = steps, .capacity = capacity};
+}
+
+TEST(CreditLedgerTest, UnlimitedInsertsGrantNoPacing) {
+  CreditLedger ledger;
+  const InsertCredit m = ledger.Grant(ReplayTable::Credit{}, Clock::now());
+  EXPECT_TRUE(m.unlimited());
+  EXPECT_EQ(m.actors_size(), 0);
+}
+
+TEST(CreditLedgerTest, ActiveActorsShareTheCreditOnTopOfWhatWasProcessed) {
+  CreditLedger ledger;
+  const auto t0 = Clock::now();
+  ledger.Processed(1, 0, 64, t0);
+  ledger.Processed(1, 1, 64, t0);
+  ledger.Processed(2, 0, 30, t0);
+  const InsertCredit m = ledger.Grant(Limited(101, 200), t0);
+  EXPECT_FALSE(m.unlimited());
+  EXPECT_EQ(m.credit_steps(), 101u);
+  EXPECT_EQ(m.capacity_steps(), 200u);
+  EXPECT_EQ(m.active_actors(), 2u);
+  ASSERT_NE(Find(m, 1), nullptr);
+  ASSERT_NE(Find(m, 2), nullptr);
+  EXPECT_EQ(Find(m, 1)->processed_steps(), 128u);
+  EXPECT_EQ(Find(m, 1)->limit_steps(), 128u + 50u);
+  EXPECT_EQ(Find(m, 2)->limit_steps(), 30u + 50u);
+  // The grants together never exceed the credit: no insert has to wait.
+  uint64_t granted = 0;
+  for (const ActorCredit& a : m.actors()) granted += a.limit_steps() - a.processed_steps();
+  EXPECT_LE(granted, m.credit_steps());
+  // A newcomer would be the third.
+  EXPECT_EQ(m.new_actor_limit_steps(), 101u / 3);
+}
+
+TEST(CreditLedgerTest, IdleActorsStopSharingButKeepTheirCount) {
+  CreditLedger ledger(CreditLedgerConfig{.actor_timeout = milliseconds(1000)});
+  const auto t0 = Clock::now();
+  ledger.Processed(1, 0, 10, t0);
+  ledger.Processed(2, 0, 20, t0);
+  ledger.Processed(2, 1, 20, t0 + milliseconds(1500));
+  const InsertCredit m = ledger.Grant(Limited(90, 200), t0 + milliseconds(1600));
+  EXPECT_EQ(m.active_actors(), 1u);
+  EXPECT_EQ(Find(m, 2)->limit_steps(), 40u + 90u);
+  // The idle one keeps its cumulative count and gets a newcomer's share.
+  EXPECT_EQ(Find(m, 1)->processed_steps(), 10u);
+  EXPECT_EQ(Find(m, 1)->limit_steps(), 10u + 45u);
+}
+
+TEST(CreditLedgerTest, SequenceZeroRestartsAnActorsCount) {
+  CreditLedger ledger;
+  const auto t0 = Clock::now();
+  ledger.Processed(7, 0, 64, t0);
+  ledger.Processed(7, 1, 64, t0);
+  ledger.Processed(7, 0, 5, t0);  // the actor process was restarted
+  const InsertCredit m = ledger.Grant(Limited(10, 200), t0);
+  EXPECT_EQ(Find(m, 7)->processed_steps(), 5u);
+  EXPECT_EQ(Find(m, 7)->limit_steps(), 15u);
+}
+
+TEST(CreditLedgerTest, RemembersAtMostMaxActorsDroppingTheLongestIdle) {
+  CreditLedger ledger(CreditLedgerConfig{.max_actors = 2});
+  const auto t0 = Clock::now();
+  ledger.Processed(1, 0, 1, t0);
+  ledger.Processed(2, 0, 1, t0 + milliseconds(1));
+  ledger.Processed(3, 0, 1, t0 + milliseconds(2));
+  const InsertCredit m = ledger.Grant(Limited(10, 200), t0 + milliseconds(3));
+  EXPECT_EQ(m.actors_size(), 2);
+  EXPECT_EQ(Find(m, 1), nullptr);
+  EXPECT_NE(Find(m, 3), nullptr);
+}
+
+}  // namespace
+}  // namespace col::replay
