@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <optional>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
@@ -50,6 +52,7 @@ class ActorProcess {
   // partial chunks and waited (at most 1 ms) for new credit; the caller polls
   // weights and control and asks again.
   Result<bool> MayStep();
+  void TakeCredit(const InsertCredit& credit, Clock::time_point now);
   void LogPacing(Pacing p);
   Status RunTraining();
   Status RunEvaluator();
@@ -72,6 +75,7 @@ class ActorProcess {
   std::optional<Pacing> logged_pacing_;
   Clock::time_point pacing_since_ = Clock::now();  // when stepping began (grace before "no credit" is logged)
   std::optional<Clock::time_point> paused_since_;
+  std::optional<std::pair<Clock::time_point, uint64_t>> last_credit_;  // receipt time, sequence
   uint64_t credit_pauses_ = 0;
   double credit_wait_s_ = 0;
   int num_envs_ = 1;
@@ -243,11 +247,22 @@ void ActorProcess::LogPacing(Pacing p) {
   }
 }
 
+void ActorProcess::TakeCredit(const InsertCredit& credit, Clock::time_point now) {
+  // The replay republishes every 250 ms: a longer gap is worth a debug line.
+  if (last_credit_ && now - last_credit_->first > std::chrono::milliseconds(500)) {
+    spdlog::debug("insert credit {} arrived {:.0f} ms after credit {} (published {:.1f} ms ago)",
+                  credit.sequence(), ToSeconds(now - last_credit_->first) * 1e3,
+                  last_credit_->second, (UnixSeconds() - credit.wall_time()) * 1e3);
+  }
+  last_credit_ = {now, credit.sequence()};
+  gate_.Update(credit, now);
+}
+
 Result<bool> ActorProcess::MayStep() {
   if (!credit_) return true;
   COL_ASSIGN_OR_RETURN(auto credits, credit_->Take());
   auto now = Clock::now();
-  if (!credits.empty()) gate_.Update(credits.back(), now);
+  if (!credits.empty()) TakeCredit(credits.back(), now);
   LogPacing(gate_.pacing(now));
   const uint64_t added = adder_->steps_added();
   if (gate_.MayStep(added, num_envs_, now)) {
@@ -265,7 +280,7 @@ Result<bool> ActorProcess::MayStep() {
   }
   COL_RETURN_IF_ERROR(PublishStats());
   COL_ASSIGN_OR_RETURN(credits, credit_->WaitTake(std::chrono::milliseconds(1)));
-  if (!credits.empty()) gate_.Update(credits.back(), Clock::now());
+  if (!credits.empty()) TakeCredit(credits.back(), Clock::now());
   return false;
 }
 

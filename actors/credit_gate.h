@@ -19,7 +19,7 @@ namespace col::actors {
 
 struct CreditGateConfig {
   // Credit older than this is ignored and the actor steps unpaced.
-  std::chrono::milliseconds stale_after{2000};
+  std::chrono::milliseconds stale_after{5000};
   // A paused actor resumes once this many transitions are granted (capped to
   // half its share of the credit capacity), so it sends chunks, not single steps.
   int64_t resume_steps = 64;

@@ -202,6 +202,10 @@ void ReplayProcess::CreditLoop() {
         spdlog::warn("insert credit not sent: {}", s.ToString());
       }
     }
+    if (const auto took = Clock::now() - now; took > milliseconds(100)) {
+      spdlog::debug("insert credit {} took {:.0f} ms to compute and send", sequence,
+                    std::chrono::duration<double, std::milli>(took).count());
+    }
     std::this_thread::sleep_for(period);
   }
 }

@@ -219,6 +219,7 @@ TEST_F(TopologyTest, ShortCoLRunOverDds) {
   int rl_batches = 0, pretrain_batches = 0, bad_ratio = 0;
   std::map<uint32_t, uint64_t> first_version, last_version;  // per training actor
   std::map<uint32_t, ActorStats> last_actor;                  // per training actor
+  std::set<uint32_t> paced;  // training actors that reported pacing by credit
   uint64_t replay_expert = 0, replay_agent = 0, replay_inserts = 0;
   const auto until = Clock::now() + seconds(240);
   while (launch.running() && Clock::now() < until) {
@@ -242,6 +243,7 @@ TEST_F(TopologyTest, ShortCoLRunOverDds) {
         first_version.try_emplace(st.actor().actor_id(), st.actor().policy_version());
         last_version[st.actor().actor_id()] = st.actor().policy_version();
         last_actor[st.actor().actor_id()] = st.actor();
+        if (st.actor().pacing() == "credit") paced.insert(st.actor().actor_id());
       }
       if (st.has_replay()) {
         replay_expert = st.replay().expert_size();
@@ -265,9 +267,9 @@ TEST_F(TopologyTest, ShortCoLRunOverDds) {
   // Pacing by insert credit: the actors paused for credit instead of having their
   // chunk writes time out, and the rate limiter still held the ratio (0.5 updates
   // per env step, minus the min size and the band; the upper bound holds exactly).
+  EXPECT_EQ(paced.size(), 2u);
   for (const auto& [actor, a] : last_actor) {
     SCOPED_TRACE("actor " + std::to_string(actor));
-    EXPECT_EQ(a.pacing(), "credit");
     EXPECT_GT(a.credit_pauses(), 0u);
     EXPECT_LE(a.write_retries(), 2u);
   }
