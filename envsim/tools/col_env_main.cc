@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <string>
@@ -164,6 +165,17 @@ double Seconds(std::chrono::steady_clock::duration d) {
   return std::chrono::duration<double>(d).count();
 }
 
+// Creates the folders above an output file, as the other col tools do for
+// their --out folders; a file name without folders needs nothing.
+Status CreateParentDirs(const std::string& path) {
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  if (parent.empty()) return Status::Ok();
+  std::error_code ec;
+  std::filesystem::create_directories(parent, ec);
+  if (ec) return Unavailable("--out " + path + ": cannot create " + parent.string() + ": " + ec.message());
+  return Status::Ok();
+}
+
 Status RunList() {
   std::printf("%-34s %7s %10s %9s  %s\n", "name", "obs_dim", "action_dim", "max_steps",
               "action bounds");
@@ -188,6 +200,7 @@ Status RunRollout(const RolloutOptions& o) {
   COL_ASSIGN_OR_RETURN(std::unique_ptr<Expert> policy, MakePolicy(o.policy, spec, o.quality));
   std::FILE* out = nullptr;
   if (!o.out.empty()) {
+    COL_RETURN_IF_ERROR(CreateParentDirs(o.out));
     out = std::fopen(o.out.c_str(), "w");
     if (out == nullptr) return NotFound("--out " + o.out + ": cannot open for writing");
     std::fprintf(out, "seed,return,length,end\n");
@@ -243,6 +256,7 @@ Status RunResetInfo(const ResetInfoOptions& o) {
   if (lander == nullptr) {
     return InvalidArgument("--env " + o.env + ": reset-info is only defined for the lunar lander");
   }
+  COL_RETURN_IF_ERROR(CreateParentDirs(o.out));
   std::FILE* out = std::fopen(o.out.c_str(), "w");
   if (out == nullptr) return NotFound("--out " + o.out + ": cannot open for writing");
   std::fprintf(out, "seed");
@@ -308,6 +322,7 @@ Status RunRecord(const RecordOptions& o, const std::string& command_line) {
   COL_ASSIGN_OR_RETURN(std::unique_ptr<Environment> env, MakeEnvironment(o.env));
   COL_ASSIGN_OR_RETURN(std::unique_ptr<Expert> expert,
                        MakeExpert(env->spec().name, o.expert, o.quality));
+  COL_RETURN_IF_ERROR(CreateParentDirs(o.out));
   DemoFileHeader header;
   *header.mutable_env() = env->spec().ToProto();
   header.set_source(DEMO_SOURCE_SCRIPTED);

@@ -147,6 +147,28 @@ TEST_F(ColEnvTest, RecordThenInspect) {
   EXPECT_NE(out.find("missing.pb"), std::string::npos) << out;
 }
 
+// --out may name folders that do not exist yet (docs/deploy.md records into
+// demos/); a folder that cannot be made is a clear error, not a crash.
+TEST_F(ColEnvTest, RecordCreatesTheOutputsFolders) {
+  const auto demos = dir_ / "new" / "demos" / "h.pb";
+  std::string out;
+  ASSERT_EQ(Run("record --env lunar-lander-continuous --expert heuristic --episodes 1 --seed 0 "
+                "--out " + demos.string(),
+                &out),
+            0)
+      << out;
+  auto file = ReadDemoFile(demos.string());
+  ASSERT_TRUE(file.ok()) << file.status().ToString();
+  EXPECT_EQ(file->episodes.size(), 1u);
+  // A regular file where a folder should be.
+  std::ofstream(dir_ / "plain") << "x";
+  EXPECT_EQ(Run("record --env lunar-lander-continuous --expert heuristic --episodes 1 --seed 0 "
+                "--out " + (dir_ / "plain" / "h.pb").string(),
+                &out),
+            1);
+  EXPECT_NE(out.find("cannot create"), std::string::npos) << out;
+}
+
 TEST_F(ColEnvTest, BenchPrintsStepsPerSecondLast) {
   std::string out;
   ASSERT_EQ(Run("bench --env lunar-lander-continuous --batch 2 --seconds 0.2", &out), 0) << out;

@@ -67,18 +67,22 @@ note "recording 3 heuristic demonstrations"
 "$bin_dir/col-env" record --env lunar-lander-continuous --expert heuristic --episodes 3 --seed 0 \
   --out "$work/demos.pb" > "$work/col-env.log" 2>&1 || { cat "$work/col-env.log" >&2; fail "col-env record"; }
 
-# A small CoL run: 30 pre-training updates, then 1,000 env steps of RL; one
+# A small CoL run: 30 pre-training updates, then 6,000 env steps of RL; one
 # evaluation of 2 episodes every 250 env steps. --max-seconds only bounds a
-# hung run (the budget normally ends it well before).
+# hung run (the budget normally ends it well before). The budget is not smaller
+# on purpose: the first actor to get insert credit may take all of it (the
+# min size plus the rate limiter's band, 1,000 transitions at batch 64) before
+# the second one has stepped, and an episode can last 1,000 steps, so a
+# 1,000-step budget left one actor without a finished episode now and then.
 launch_args=(--variant col --env lunar-lander-continuous --demos "$work/demos.pb" --seed 0
   --pretrain-steps 30 --min-replay-size 200 --batch-size 64 --eval-every 250
   --eval-episodes 2 --checkpoint-every 0 --actors 2 --evaluators 1 --no-plot
   --discovery-server 127.0.0.1:11811)
 
 # 1. To the end of the budget.
-note "col-launch --discovery-server 127.0.0.1:11811, to the end of a 1,000-step budget"
+note "col-launch --discovery-server 127.0.0.1:11811, to the end of a 6,000-step budget"
 rc=0
-in_ns timeout -s INT 210 "$bin_dir/col-launch" "${launch_args[@]}" --env-steps 1000 \
+in_ns timeout -s INT 210 "$bin_dir/col-launch" "${launch_args[@]}" --env-steps 6000 \
   --max-seconds 200 --out "$work/run1" > "$work/launch1.log" 2>&1 || rc=$?
 ((rc == 0)) || { tail -30 "$work/launch1.log" >&2; fail "col-launch exited with $rc"; }
 grep -q "learner finished its budget" "$work/launch1.log" ||

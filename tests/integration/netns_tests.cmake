@@ -39,3 +39,16 @@ set_tests_properties(launch_discovery_server PROPERTIES
   RUN_SERIAL TRUE
   LABELS "integration;netns"
   ENVIRONMENT "COL_SOURCE_DIR=${CMAKE_SOURCE_DIR};COL_BINARY_DIR=${CMAKE_BINARY_DIR}")
+
+# docs/deploy.md's two-host guide, its marked code blocks run as written on two
+# namespaces joined by a veth pair: with the Discovery Server (4a) and multicast (4b).
+foreach(mode ds lan)
+  add_test(NAME two_hosts_guide_${mode}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/two_hosts_test.sh --mode ${mode}
+                   --bin-dir ${CMAKE_BINARY_DIR}/bin)
+  set_tests_properties(two_hosts_guide_${mode} PROPERTIES
+    TIMEOUT 420
+    RUN_SERIAL TRUE
+    LABELS "integration;netns"
+    ENVIRONMENT "${netns_env}")
+endforeach()
