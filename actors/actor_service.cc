@@ -97,12 +97,15 @@ Status ActorProcess::Open() {
   dds::ParticipantConfig pc = c_.dds;
   pc.name = Name();
   COL_ASSIGN_OR_RETURN(participant_, dds::Participant::Create(pc));
-  // Short write deadline: a held-back chunk is retried by the adder's sink, which
-  // checks for shutdown between tries.
-  COL_ASSIGN_OR_RETURN(auto t, dds::Writer<TransitionChunk>::Create(
-                                   *participant_, dds::kTransitions,
-                                   dds::WriterOptions{.max_retry_time = std::chrono::milliseconds(500)}));
-  transitions_.emplace(std::move(t));
+  if (!c_.evaluator) {
+    // Short write deadline: a held-back chunk is retried by the adder's sink, which
+    // checks for shutdown between tries. An evaluator sends no transitions and has
+    // no writer: the replay counts matched writers as actors sharing its credit.
+    COL_ASSIGN_OR_RETURN(auto t, dds::Writer<TransitionChunk>::Create(
+                                     *participant_, dds::kTransitions,
+                                     dds::WriterOptions{.max_retry_time = std::chrono::milliseconds(500)}));
+    transitions_.emplace(std::move(t));
+  }
   COL_ASSIGN_OR_RETURN(auto ep, dds::Writer<EpisodeSummary>::Create(*participant_, dds::kEpisodes));
   episodes_.emplace(std::move(ep));
   COL_ASSIGN_OR_RETURN(auto st, dds::Writer<Stats>::Create(*participant_, dds::kStats));

@@ -21,7 +21,8 @@ void CreditLedger::Processed(uint32_t actor, uint64_t sequence, uint64_t steps,
   }
 }
 
-InsertCredit CreditLedger::Grant(const ReplayTable::Credit& credit, Clock::time_point now) const {
+InsertCredit CreditLedger::Grant(const ReplayTable::Credit& credit, Clock::time_point now,
+                                 int connected) const {
   InsertCredit m;
   if (credit.unlimited) {
     m.set_unlimited(true);
@@ -34,10 +35,13 @@ InsertCredit CreditLedger::Grant(const ReplayTable::Credit& credit, Clock::time_
   auto active = [&](const Actor& a) { return now - a.last_seen <= config_.actor_timeout; };
   const uint64_t n = static_cast<uint64_t>(
       std::count_if(actors_.begin(), actors_.end(), [&](const auto& a) { return active(a.second); }));
-  m.set_active_actors(static_cast<uint32_t>(n));
+  // Connected actors that have not sent yet are counted as sharing (an actor
+  // that is active but not connected any more still counts until it times out).
+  const uint64_t sharing = std::max<uint64_t>(n, static_cast<uint64_t>(std::max(0, connected)));
+  m.set_active_actors(static_cast<uint32_t>(sharing));
   // An actor outside the active set gets the share it would have if it joined.
-  const uint64_t share = steps / std::max<uint64_t>(1, n);
-  const uint64_t joining_share = steps / (n + 1);
+  const uint64_t share = steps / std::max<uint64_t>(1, sharing);
+  const uint64_t joining_share = steps / std::max(n + 1, sharing);
   for (const auto& [id, a] : actors_) {
     ActorCredit* c = m.add_actors();
     c->set_actor_id(id);

@@ -41,7 +41,12 @@ class CreditLedger {
   void Processed(uint32_t actor, uint64_t sequence, uint64_t steps, Clock::time_point now);
 
   // The message for `credit` at `now` (sequence and wall_time left to the sender).
-  InsertCredit Grant(const ReplayTable::Credit& credit, Clock::time_point now) const;
+  // `connected` is how many transition writers are matched (DDS): actors that are up
+  // but have not sent anything yet. The credit is shared among at least that many,
+  // so the first actor to start cannot take a share meant for the ones still
+  // starting (0: count only the active ones).
+  InsertCredit Grant(const ReplayTable::Credit& credit, Clock::time_point now,
+                     int connected = 0) const;
 
  private:
   struct Actor {

@@ -192,7 +192,7 @@ void ReplayProcess::CreditLoop() {
   EveryPeriod log_every(std::chrono::seconds(60));
   while (!Stopping()) {
     const auto now = Clock::now();
-    InsertCredit m = ledger_.Grant(table_->InsertCredit(), now);
+    InsertCredit m = ledger_.Grant(table_->InsertCredit(), now, transitions_->matched_writers());
     if (now - last_sent >= heartbeat || m.SerializeAsString() != last.SerializeAsString()) {
       last = m;
       last_sent = now;

@@ -50,6 +50,31 @@ TEST(CreditLedgerTest, ActiveActorsShareTheCreditOnTopOfWhatWasProcessed) {
   EXPECT_EQ(m.new_actor_limit_steps(), 101u / 3);
 }
 
+// Actors that are up (matched transition writers) but sent nothing yet share the
+// credit from the start: the first one cannot take it all before the others step.
+TEST(CreditLedgerTest, ConnectedActorsShareBeforeTheySend) {
+  CreditLedger ledger;
+  const auto t0 = Clock::now();
+  InsertCredit m = ledger.Grant(Limited(1000, 1000), t0, /*connected=*/2);
+  EXPECT_EQ(m.active_actors(), 2u);
+  EXPECT_EQ(m.new_actor_limit_steps(), 500u);
+  // Without the count the first newcomer would get it all.
+  EXPECT_EQ(ledger.Grant(Limited(1000, 1000), t0).new_actor_limit_steps(), 1000u);
+  // One of the two has sent: it and the one still starting get half each.
+  ledger.Processed(1, 0, 100, t0);
+  m = ledger.Grant(Limited(900, 1000), t0, 2);
+  EXPECT_EQ(m.active_actors(), 2u);
+  EXPECT_EQ(Find(m, 1)->limit_steps(), 100u + 450u);
+  EXPECT_EQ(m.new_actor_limit_steps(), 450u);
+  // More active actors than writers (one went away, not timed out yet): the active count wins.
+  ledger.Processed(2, 0, 10, t0);
+  ledger.Processed(3, 0, 10, t0);
+  m = ledger.Grant(Limited(900, 1000), t0, 2);
+  EXPECT_EQ(m.active_actors(), 3u);
+  EXPECT_EQ(Find(m, 1)->limit_steps(), 100u + 300u);
+  EXPECT_EQ(m.new_actor_limit_steps(), 900u / 4);
+}
+
 TEST(CreditLedgerTest, IdleActorsStopSharingButKeepTheirCount) {
   CreditLedger ledger(CreditLedgerConfig{.actor_timeout = milliseconds(1000)});
   const auto t0 = Clock::now();
