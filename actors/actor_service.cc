@@ -268,6 +268,14 @@ Result<bool> ActorProcess::MayStep() {
   COL_ASSIGN_OR_RETURN(auto credits, credit_->Take());
   auto now = Clock::now();
   if (!credits.empty()) TakeCredit(credits.back(), now);
+  if (!last_credit_ && credit_->matched_writers() > 0 && now - pacing_since_ < c_.credit.stale_after) {
+    // The replay publishes credit (a writer is matched) but none has arrived yet
+    // (at most its 250 ms heartbeat after discovery): wait for it rather than
+    // step unpaced into what the other actors were granted.
+    COL_ASSIGN_OR_RETURN(credits, credit_->WaitTake(std::chrono::milliseconds(1)));
+    if (!credits.empty()) TakeCredit(credits.back(), Clock::now());
+    return false;
+  }
   LogPacing(gate_.pacing(now));
   const uint64_t added = adder_->steps_added();
   if (gate_.MayStep(added, num_envs_, now)) {
