@@ -1,5 +1,5 @@
 # col_base: the error type and logging every col library uses.
-add_library(col_base STATIC base/status.cc base/log.cc base/signals.cc)
+add_library(col_base STATIC base/status.cc base/log.cc base/signals.cc base/subprocess.cc)
 target_link_libraries(col_base PUBLIC spdlog::spdlog Threads::Threads)
 col_warnings(col_base)
 

@@ -26,7 +26,8 @@ function(col_bench name)
 endfunction()
 
 col_test(base_test
-  SOURCES base/status_test.cc base/log_test.cc base/checkpoint_file_test.cc proto/roundtrip_test.cc
+  SOURCES base/status_test.cc base/log_test.cc base/checkpoint_file_test.cc base/subprocess_test.cc
+          proto/roundtrip_test.cc
   LIBS col_base col_proto col_files)
 
 foreach(sub dds envsim replay learner actors integration deploy bench)

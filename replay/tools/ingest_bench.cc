@@ -24,6 +24,7 @@
 #include <spdlog/spdlog.h>
 
 #include "idl/base/signals.h"
+#include "idl/base/subprocess.h"
 #include "idl/dds/reader.h"
 #include "idl/dds/topics.h"
 #include "idl/dds/writer.h"
@@ -70,19 +71,13 @@ class Child {
   void Signal(int sig) const {
     if (pid_ > 0) ::kill(pid_, sig);
   }
-  // Waits (bounded) for the exit; the exit status, or -1 (killed by a signal, or
-  // still running after `budget`).
+  // Waits (bounded) for the exit; the exit status (128 + signal when killed by
+  // one), or -1 when still running after `budget`.
   int Wait(seconds budget) {
-    const auto until = Clock::now() + budget;
-    while (pid_ > 0 && Clock::now() < until) {
-      int status = 0;
-      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
-        pid_ = -1;
-        return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-      }
-      std::this_thread::sleep_for(milliseconds(20));
-    }
-    return -1;
+    if (pid_ <= 0) return -1;
+    const std::optional<int> code = WaitForExit(pid_, budget);
+    if (code) pid_ = -1;
+    return code.value_or(-1);
   }
 
  private:

@@ -33,6 +33,7 @@
 #include "envsim/demo_file.h"
 #include "envsim/environment.h"
 #include "envsim/expert.h"
+#include "idl/base/subprocess.h"
 #include "idl/dds/participant.h"
 #include "idl/dds/reader.h"
 #include "idl/dds/topics.h"
@@ -182,19 +183,22 @@ class Launch {
   }
   bool running() {
     if (pid_ <= 0) return false;
-    int status = 0;
-    if (::waitpid(pid_, &status, WNOHANG) == pid_) {
+    if (const std::optional<int> code = TryReap(pid_)) {
       pid_ = -1;
-      exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      exit_code_ = *code;
       return false;
     }
     return true;
   }
   // Waits up to `budget` for the exit; returns the exit code, or -1 if still running.
   int Wait(seconds budget) {
-    const auto until = Clock::now() + budget;
-    while (running() && Clock::now() < until) std::this_thread::sleep_for(milliseconds(50));
-    return running() ? -1 : exit_code_;
+    if (pid_ > 0) {
+      if (const std::optional<int> code = WaitForExit(pid_, budget, milliseconds(50))) {
+        pid_ = -1;
+        exit_code_ = *code;
+      }
+    }
+    return pid_ > 0 ? -1 : exit_code_;
   }
   int pid() const { return pid_; }
 

@@ -17,6 +17,7 @@
 
 #include <gtest/gtest.h>
 
+#include "idl/base/subprocess.h"
 #include "idl/dds/reader.h"
 #include "idl/dds/topics.h"
 #include "idl/dds/writer.h"
@@ -57,19 +58,13 @@ class Child {
     }
   }
   bool started() const { return pid_ > 0; }
-  // Sends SIGTERM and waits (bounded) for the exit; returns the exit status or -1.
+  // Sends SIGTERM and waits (bounded) for the exit; returns the exit status
+  // (128 + signal when killed by one) or -1 when still running.
   int Terminate(seconds budget) {
     ::kill(pid_, SIGTERM);
-    const auto until = std::chrono::steady_clock::now() + budget;
-    while (std::chrono::steady_clock::now() < until) {
-      int status = 0;
-      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
-        pid_ = -1;
-        return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-      }
-      std::this_thread::sleep_for(milliseconds(20));
-    }
-    return -1;
+    const std::optional<int> code = WaitForExit(pid_, budget);
+    if (code) pid_ = -1;
+    return code.value_or(-1);
   }
 
  private:
