@@ -45,6 +45,7 @@ struct LaunchOptions {
   bool plot = true;               // draw OUT/figure.png with deploy/plot.py at the end
   double replay_checkpoint_seconds = 60;  // replay checkpoint period
   int publish_every = 50;         // learner updates between weight snapshots
+  double stats_seconds = 0;       // every child's col/stats period (0: each one's default)
   // ADDR[:PORT]: run fast-discovery-server there (one of this host's IPv4
   // addresses) and give every process the discovery-server profile ("": none).
   std::string discovery_server;
@@ -92,6 +93,10 @@ int main(int argc, char** argv) {
                  "Replay checkpoint period")
       ->capture_default_str();
   app.add_option("--publish-every", o.publish_every, "Learner updates between weight snapshots")
+      ->capture_default_str();
+  app.add_option("--stats-seconds", o.stats_seconds,
+                 "Period of every child's col/stats messages (0: each one's default, 1-2 s)")
+      ->check(CLI::Range(0.0, 3600.0))
       ->capture_default_str();
   app.add_option("--discovery-server", o.discovery_server,
                  "Start a Discovery Server (fast-discovery-server) on ADDR[:PORT] (port 11811 "
@@ -172,6 +177,7 @@ int main(int argc, char** argv) {
   };
   auto with_log = [&](std::vector<std::string> a) {
     a.insert(a.end(), {"--log-level", flags.log_level()});
+    if (o.stats_seconds > 0) a.insert(a.end(), {"--stats-seconds", Fmt(o.stats_seconds)});
     return a;
   };
   const auto& L = train.learner;
@@ -192,6 +198,7 @@ int main(int argc, char** argv) {
       "--checkpoint", out + "/checkpoints/replay.ckpt",
       "--checkpoint-seconds", Fmt(o.replay_checkpoint_seconds)};
   if (!train.demos.empty()) replay_args.insert(replay_args.end(), {"--demos", train.demos});
+  if (o.stats_seconds > 0) replay_args.insert(replay_args.end(), {"--stats-seconds", Fmt(o.stats_seconds)});
   if (train.resume) replay_args.push_back("--restore");
   std::vector<ChildSpec> specs;
   // The server first: clients ping it every 250 ms until they are matched.

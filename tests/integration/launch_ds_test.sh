@@ -78,6 +78,8 @@ launch_args=(--variant col --env lunar-lander-continuous --demos "$work/demos.pb
   --pretrain-steps 30 --min-replay-size 200 --batch-size 64 --eval-every 250
   --eval-episodes 2 --checkpoint-every 0 --actors 2 --evaluators 1 --no-plot
   --discovery-server 127.0.0.1:11811)
+# Under ASan+UBSan (COL_SANITIZED=1) smaller networks, as in the other end-to-end tests.
+[[ ${COL_SANITIZED:-0} == 1 ]] && launch_args+=(--actor-hidden 64 64 --critic-hidden 64 64)
 
 # 1. To the end of the budget.
 note "col-launch --discovery-server 127.0.0.1:11811, to the end of a 6,000-step budget"

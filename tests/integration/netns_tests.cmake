@@ -38,7 +38,7 @@ set_tests_properties(launch_discovery_server PROPERTIES
   TIMEOUT 420
   RUN_SERIAL TRUE
   LABELS "integration;netns"
-  ENVIRONMENT "COL_SOURCE_DIR=${CMAKE_SOURCE_DIR};COL_BINARY_DIR=${CMAKE_BINARY_DIR}")
+  ENVIRONMENT "${netns_env}")
 
 # docs/deploy.md's two-host guide, its marked code blocks run as written on two
 # namespaces joined by a veth pair: with the Discovery Server (4a) and multicast (4b).

@@ -170,7 +170,10 @@ monitor_a=$!
 # A's col-launch, with a short budget appended: 30 pre-training updates, then
 # 12,000 env steps at batch 64 (the guide's config runs 300,000 at 512).
 budget="--env-steps 12000 --pretrain-steps 30 --min-replay-size 200 --batch-size 64"
-budget+=" --eval-every 4000 --eval-episodes 2 --checkpoint-every 0 --no-plot --max-seconds 300"
+budget+=" --eval-every 4000 --eval-episodes 2 --checkpoint-every 0 --no-plot --max-seconds 300 --stats-seconds 0.5"
+# Under ASan+UBSan (COL_SANITIZED=1) smaller networks than the config's 3 x 128, as
+# in the other end-to-end tests: the same checks, a quarter of the learner's time.
+[[ ${COL_SANITIZED:-0} == 1 ]] && budget+=" --actor-hidden 64 64 --critic-hidden 64 64"
 launch=$(render A "$(block "$mode-A")")
 launch="$launch $budget"
 note "A: step $section, col-launch (budget: $budget)"
