@@ -59,6 +59,8 @@ constexpr bool kSanitized = false;
 // Transitions per gradient step; a quarter of every RL batch is expert data.
 constexpr int kBatchSize = kSanitized ? 128 : 512;
 constexpr int kExpertPerBatch = kBatchSize / 4;
+// Pre-training updates of every run (all-expert batches).
+constexpr int kPretrainSteps = 600;
 // How long one run may take before the test gives up on it.
 constexpr seconds kRunDeadline{kSanitized ? 420 : 240};
 
@@ -262,7 +264,7 @@ class TopologyTest : public ::testing::Test {
   std::vector<std::string> Args(const std::string& out, int env_steps) const {
     std::vector<std::string> args = {
         "--config", std::string(COL_CONFIG_DIR) + "/col-lunar-dense.toml", "--demos", demos_,
-        "--out", out, "--pretrain-steps", "200", "--env-steps", std::to_string(env_steps),
+        "--out", out, "--pretrain-steps", std::to_string(kPretrainSteps), "--env-steps", std::to_string(env_steps),
         "--eval-every", "1000", "--eval-episodes", "3", "--min-replay-size", "500",
         "--batch-size", std::to_string(kBatchSize), "--actors", "2", "--evaluators", "1",
         "--dds-domain", std::to_string(domain_), "--progress-seconds", "1", "--no-plot"};
@@ -332,7 +334,9 @@ TEST_F(TopologyTest, ShortCoLRunOverDds) {
   // Both buffers filled as configured; every RL batch is exactly 1/4 expert, 3/4 agent.
   EXPECT_GT(replay_expert, 300u);   // 3 heuristic episodes are > 100 steps each
   EXPECT_GE(replay_agent, 1000u);
-  EXPECT_GE(pretrain_batches, 150);
+  // The observer may match the replay's batch writer late (discovery under load):
+  // it must see most of the pre-training, not all of it.
+  EXPECT_GE(pretrain_batches, kPretrainSteps / 2);
   EXPECT_GT(rl_batches, 500);
   EXPECT_EQ(bad_ratio, 0);
   // Weight versions advanced at both training actors.
