@@ -52,13 +52,42 @@ def mean_stderr(values):
     return m, math.sqrt(var / n)
 
 
+def snapped(rows, grid):
+    """rows with env steps rounded to the nearest multiple of grid (several evaluations
+    landing on one point are averaged)."""
+    by_step = OrderedDict()
+    for s, r, phase in rows:
+        by_step.setdefault(int(round(s / grid)) * grid, []).append((r, phase))
+    return [(s, sum(r for r, _ in v) / len(v), v[-1][1]) for s, v in by_step.items()]
+
+
+def eval_spacing(rows):
+    """Median gap between consecutive evaluations (env steps), 0 if it cannot be told."""
+    steps = sorted({s for s, _, _ in rows})
+    gaps = sorted(b - a for a, b in zip(steps, steps[1:]) if b > a)
+    return gaps[len(gaps) // 2] if gaps else 0
+
+
 def aligned_curve(runs):
-    """Mean and stderr across runs at the env steps every run has evaluated at."""
-    common = None
-    for rows in runs:
-        steps = {s for s, _, _ in rows}
-        common = steps if common is None else common & steps
-    xs = sorted(common or [])
+    """Mean and stderr across runs at the env steps every run has evaluated at.
+
+    Runs whose evaluations fall on different env steps (col-launch evaluates every N
+    learner updates, so the env step of an evaluation differs a little from run to run)
+    are snapped to a grid of their median evaluation spacing first."""
+    def common_steps(rs):
+        common = None
+        for rows in rs:
+            steps = {s for s, _, _ in rows}
+            common = steps if common is None else common & steps
+        return sorted(common or [])
+
+    xs = common_steps(runs)
+    shortest = min((len(rows) for rows in runs), default=0)
+    if len(runs) > 1 and len(xs) < shortest // 2:
+        grid = max((eval_spacing(rows) for rows in runs), default=0)
+        if grid > 0:
+            runs = [snapped(rows, grid) for rows in runs]
+            xs = common_steps(runs)
     means, errs = [], []
     for x in xs:
         vals = [r for rows in runs for s, r, _ in rows if s == x]
