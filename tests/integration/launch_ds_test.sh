@@ -70,10 +70,10 @@ note "recording 3 heuristic demonstrations"
 # A small CoL run: 30 pre-training updates, then 6,000 env steps of RL; one
 # evaluation of 2 episodes every 250 env steps. --max-seconds only bounds a
 # hung run (the budget normally ends it well before). The budget is not smaller
-# on purpose: the first actor to get insert credit may take all of it (the
-# min size plus the rate limiter's band, 1,000 transitions at batch 64) before
-# the second one has stepped, and an episode can last 1,000 steps, so a
-# 1,000-step budget left one actor without a finished episode now and then.
+# on purpose: an episode can last 1,000 steps and two actors split a short budget
+# unevenly (before the replay shared its credit among the connected actors, the
+# first one took all of the first ~1,000 transitions), so a 1,000-step budget left
+# one actor without a finished episode now and then.
 launch_args=(--variant col --env lunar-lander-continuous --demos "$work/demos.pb" --seed 0
   --pretrain-steps 30 --min-replay-size 200 --batch-size 64 --eval-every 250
   --eval-episodes 2 --checkpoint-every 0 --actors 2 --evaluators 1 --no-plot
