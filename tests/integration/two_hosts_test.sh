@@ -120,8 +120,9 @@ render() {  # render H TEXT
   local h=$1 text=$2
   text=${text//10.0.0.5/$a_addr}
   text=${text//10.0.0.6/$b_addr}
-  text=${text//build\/release\/bin\//$bin_dir/}
+  # /tmp/ first: the build's and the checkout's paths may themselves lie under /tmp.
   text=${text//\/tmp\//$work/$h/tmp/}
+  text=${text//build\/release\/bin\//$bin_dir/}
   # deploy/ at the start of a word (not inside a path like .../deploy/...).
   text=$(printf '%s\n' "$text" | sed -E "s#(^|[[:space:]])deploy/#\\1$src/deploy/#g")
   printf '%s\n' "$text"
