@@ -57,3 +57,28 @@ netns_host_index() {
   [[ $h =~ ^[0-9]+$ ]] && ((h < NETNS_HOSTS)) || netns_die "no host '$1' in run $NETNS_RUN (0..$((NETNS_HOSTS - 1)))"
   echo "$h"
 }
+
+# netns_end NS...: ends every process inside the namespaces (SIGTERM, then SIGKILL to
+# those still there after 10 s; nothing outside them is signalled) and deletes the
+# namespaces. Prints the namespaces that could not be deleted; non-zero if any.
+netns_end() {
+  local ns p left rc=0
+  for ns in "$@"; do
+    for p in $(ip netns pids "$ns" 2>/dev/null); do kill -TERM "$p" 2>/dev/null; done
+  done
+  for _ in $(seq 50); do
+    left=
+    for ns in "$@"; do left+=$(ip netns pids "$ns" 2>/dev/null); done
+    [[ -z $left ]] && break
+    sleep 0.2
+  done
+  for ns in "$@"; do
+    for p in $(ip netns pids "$ns" 2>/dev/null); do kill -KILL "$p" 2>/dev/null; done
+  done
+  sleep 0.2
+  for ns in "$@"; do
+    ip netns del "$ns" 2>/dev/null
+    [[ -e /run/netns/$ns ]] && { echo "$ns"; rc=1; }
+  done
+  return $rc
+}

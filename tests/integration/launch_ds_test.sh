@@ -32,6 +32,8 @@ for b in col-launch col-replay col-learner col-actor col-env; do
   [[ -x $bin_dir/$b ]] || fail "$bin_dir/$b not built"
 done
 command -v fast-discovery-server >/dev/null || fail "fast-discovery-server missing (fastdds-tools)"
+# shellcheck source=../../deploy/netns/lib.sh
+source "$(cd "$(dirname "$0")/../.." && pwd)/deploy/netns/lib.sh"  # netns_end
 
 run=$(head -c 64 /dev/urandom | tr -dc 'a-z0-9' | head -c 6)
 ns=collaunch-$run
@@ -48,13 +50,7 @@ cleanup() {
     echo "launch_ds_test logs kept in $keep" >&2
   fi
   # Only processes inside this test's own namespace are signalled.
-  local p
-  for p in $(ns_pids); do kill -TERM "$p" 2>/dev/null; done
-  for _ in $(seq 50); do [[ -z $(ns_pids) ]] && break; sleep 0.2; done
-  for p in $(ns_pids); do kill -KILL "$p" 2>/dev/null; done
-  sleep 0.2
-  ip netns del "$ns" 2>/dev/null
-  [[ -e /run/netns/$ns ]] && echo "launch_ds_test FAIL: namespace $ns left" >&2
+  netns_end "$ns" >/dev/null || echo "launch_ds_test FAIL: namespace $ns left" >&2
   rm -rf "$work"
 }
 trap cleanup EXIT

@@ -46,6 +46,8 @@ for b in col-launch col-replay col-learner col-actor col-env netns_monitor; do
   [[ -x $bin_dir/$b ]] || fail "$bin_dir/$b not built"
 done
 command -v fast-discovery-server >/dev/null || fail "fast-discovery-server missing (fastdds-tools)"
+# shellcheck source=../../deploy/netns/lib.sh
+source "$src/deploy/netns/lib.sh"  # netns_end
 
 # The code block after the marker line <!-- two-hosts: NAME -->.
 block() {
@@ -81,22 +83,8 @@ cleanup() {
     echo "two_hosts_test logs kept in $keep" >&2
   fi
   # Only processes inside this test's own namespaces are signalled.
-  local ns p
-  for ns in "$ns_a" "$ns_b"; do
-    for p in $(ns_pids "$ns"); do kill -TERM "$p" 2>/dev/null; done
-  done
-  for _ in $(seq 50); do
-    [[ -z $(ns_pids "$ns_a")$(ns_pids "$ns_b") ]] && break
-    sleep 0.2
-  done
-  for ns in "$ns_a" "$ns_b"; do
-    for p in $(ns_pids "$ns"); do kill -KILL "$p" 2>/dev/null; done
-  done
-  sleep 0.2
-  for ns in "$ns_a" "$ns_b"; do
-    ip netns del "$ns" 2>/dev/null
-    [[ -e /run/netns/$ns ]] && echo "two_hosts_test FAIL: namespace $ns left" >&2
-  done
+  local ns
+  for ns in $(netns_end "$ns_a" "$ns_b"); do echo "two_hosts_test FAIL: namespace $ns left" >&2; done
   rm -rf "$work"
 }
 trap cleanup EXIT
