@@ -9,6 +9,13 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+# ccache (Debian's) when present: deploy/test.sh sets CCACHE_BASEDIR to the checkout, so a
+# fresh clone (CI's) reuses the objects of an earlier build on this machine.
+find_program(COL_CCACHE ccache)
+if(COL_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${COL_CCACHE})
+endif()
+
 option(COL_WERROR "Treat warnings in col's own code as errors" ON)
 option(COL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(COL_BUILD_TESTS "Build tests and benchmarks" ON)

@@ -14,6 +14,11 @@ fi
 
 deploy/install-deps.sh --quiet
 
+# ccache keys on paths below the checkout relative to it, so another clone hits the same objects.
+export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$PWD}
+export CCACHE_NOHASHDIR=${CCACHE_NOHASHDIR:-1}
+export CCACHE_MAXSIZE=${CCACHE_MAXSIZE:-8G}
+
 jobs=$(nproc)
 echo "test.sh: configuring preset '$preset'"
 cmake --preset "$preset" >/dev/null
