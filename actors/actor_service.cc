@@ -1,14 +1,14 @@
 #include "actors/actor_service.h"
 
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <chrono>
 #include <optional>
 #include <thread>
 #include <utility>
 #include <vector>
-
-#include <fmt/format.h>
-#include <spdlog/spdlog.h>
 
 #include "actors/environment_loop.h"
 #include "actors/network_policy.h"
@@ -26,7 +26,6 @@ namespace col::actors {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
 
 // The p-th fraction (0..1) of `v` (reordered), by nth_element.
 double Percentile(std::vector<double> v, double p) {
@@ -73,7 +72,8 @@ class ActorProcess {
   std::optional<dds::Reader<InsertCredit>> credit_;  // training actors with pace_by_credit
   CreditGate gate_;
   std::optional<Pacing> logged_pacing_;
-  Clock::time_point pacing_since_ = Clock::now();  // when stepping began (grace before "no credit" is logged)
+  Clock::time_point pacing_since_ =
+      Clock::now();  // when stepping began (grace before "no credit" is logged)
   std::optional<Clock::time_point> paused_since_;
   std::optional<std::pair<Clock::time_point, uint64_t>> last_credit_;  // receipt time, sequence
   uint64_t credit_pauses_ = 0;
@@ -101,9 +101,10 @@ Status ActorProcess::Open() {
     // Short write deadline: a held-back chunk is retried by the adder's sink, which
     // checks for shutdown between tries. An evaluator sends no transitions and has
     // no writer: the replay counts matched writers as actors sharing its credit.
-    COL_ASSIGN_OR_RETURN(auto t, dds::Writer<TransitionChunk>::Create(
-                                     *participant_, dds::kTransitions,
-                                     dds::WriterOptions{.max_retry_time = std::chrono::milliseconds(500)}));
+    COL_ASSIGN_OR_RETURN(auto t,
+                         dds::Writer<TransitionChunk>::Create(
+                             *participant_, dds::kTransitions,
+                             dds::WriterOptions{.max_retry_time = std::chrono::milliseconds(500)}));
     transitions_.emplace(std::move(t));
   }
   COL_ASSIGN_OR_RETURN(auto ep, dds::Writer<EpisodeSummary>::Create(*participant_, dds::kEpisodes));
@@ -115,7 +116,8 @@ Status ActorProcess::Open() {
   COL_ASSIGN_OR_RETURN(auto k, dds::Reader<Control>::Create(*participant_, dds::kControl));
   control_.emplace(std::move(k));
   if (!c_.evaluator && c_.pace_by_credit) {
-    COL_ASSIGN_OR_RETURN(auto cr, dds::Reader<InsertCredit>::Create(*participant_, dds::kInsertCredit));
+    COL_ASSIGN_OR_RETURN(auto cr,
+                         dds::Reader<InsertCredit>::Create(*participant_, dds::kInsertCredit));
     credit_.emplace(std::move(cr));
   }
 
@@ -132,8 +134,8 @@ Status ActorProcess::Open() {
     // chunk is then retried until it is accepted or the actor stops, never dropped.
     AdderConfig adder = c_.adder;
     adder.incarnation = NewIncarnation();  // a restart after a crash is new data, not a retransmit
-    adder_ = std::make_unique<ChunkAdder>(
-        c_.actor_id, spec, n, adder, [this](TransitionChunk&& chunk) {
+    adder_ =
+        std::make_unique<ChunkAdder>(c_.actor_id, spec, n, adder, [this](TransitionChunk&& chunk) {
           for (;;) {
             Status s = transitions_->Write(chunk);
             if (s.code() != StatusCode::kDeadlineExceeded) return s;
@@ -144,8 +146,9 @@ Status ActorProcess::Open() {
             if (Stopping()) return s;
             ++backpressure_waits_;
             if (backpressure_log_.ShouldLog("backpressure")) {
-              spdlog::info("col-replay is holding transitions back (learner behind the "
-                           "update-to-data ratio); retrying");
+              spdlog::info(
+                  "col-replay is holding transitions back (learner behind the "
+                  "update-to-data ratio); retrying");
             }
           }
         });
@@ -156,8 +159,8 @@ Status ActorProcess::Open() {
   };
   LoopConfig lc{.actor_id = c_.actor_id, .seed = c_.seed, .noise = c_.noise};
   if (c_.evaluator) lc.noise.kind = "none";
-  loop_ = std::make_unique<EnvironmentLoop>(std::move(envs), &policy_, adder_.get(), lc,
-                                            on_episode);
+  loop_ =
+      std::make_unique<EnvironmentLoop>(std::move(envs), &policy_, adder_.get(), lc, on_episode);
   return Status::Ok();
 }
 
@@ -221,8 +224,7 @@ Status ActorProcess::PublishStats() {
   if (!c_.evaluator) {
     a->set_pacing(std::string(PacingName(credit_ ? gate_.pacing(now) : Pacing::kNone)));
     a->set_credit_pauses(credit_pauses_);
-    a->set_credit_wait_s(credit_wait_s_ +
-                         (paused_since_ ? ToSeconds(now - *paused_since_) : 0.0));
+    a->set_credit_wait_s(credit_wait_s_ + (paused_since_ ? ToSeconds(now - *paused_since_) : 0.0));
   }
   stats_t0_ = now;
   stats_steps0_ = loop_->env_steps();
@@ -232,22 +234,27 @@ Status ActorProcess::PublishStats() {
 void ActorProcess::LogPacing(Pacing p) {
   if (logged_pacing_ == p) return;
   // Right after start the first credit may still be on its way.
-  if (p == Pacing::kNone && !logged_pacing_ && Clock::now() - pacing_since_ < c_.credit.stale_after) {
+  if (p == Pacing::kNone && !logged_pacing_ &&
+      Clock::now() - pacing_since_ < c_.credit.stale_after) {
     return;
   }
   logged_pacing_ = p;
   switch (p) {
     case Pacing::kNone:
-      spdlog::warn("no insert credit from col-replay on {} for {} ms (an older col-replay, or "
-                   "not discovered yet): stepping unpaced; chunks the replay holds back are "
-                   "retried", dds::kInsertCredit.spec.name, c_.credit.stale_after.count());
+      spdlog::warn(
+          "no insert credit from col-replay on {} for {} ms (an older col-replay, or "
+          "not discovered yet): stepping unpaced; chunks the replay holds back are "
+          "retried",
+          dds::kInsertCredit.spec.name, c_.credit.stale_after.count());
       break;
     case Pacing::kUnlimited:
       spdlog::info("col-replay does not limit inserts: stepping unpaced");
       break;
     case Pacing::kCredit:
-      spdlog::info("pacing by insert credit from col-replay: {} active actors share up to {} "
-                   "transitions", gate_.active_actors(), gate_.capacity_steps());
+      spdlog::info(
+          "pacing by insert credit from col-replay: {} active actors share up to {} "
+          "transitions",
+          gate_.active_actors(), gate_.capacity_steps());
       break;
   }
 }
@@ -268,7 +275,8 @@ Result<bool> ActorProcess::MayStep() {
   COL_ASSIGN_OR_RETURN(auto credits, credit_->Take());
   auto now = Clock::now();
   if (!credits.empty()) TakeCredit(credits.back(), now);
-  if (!last_credit_ && credit_->matched_writers() > 0 && now - pacing_since_ < c_.credit.stale_after) {
+  if (!last_credit_ && credit_->matched_writers() > 0 &&
+      now - pacing_since_ < c_.credit.stale_after) {
     // The replay publishes credit (a writer is matched) but none has arrived yet
     // (at most its 250 ms heartbeat after discovery): wait for it rather than
     // step unpaced into what the other actors were granted.

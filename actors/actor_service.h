@@ -19,15 +19,15 @@ namespace col::actors {
 
 struct ActorServiceConfig {
   std::string env = "lunar-lander-continuous";  // registry name or gym id
-  uint32_t actor_id = 0;        // unique per actor process (tags chunks and episodes)
-  uint64_t seed = 0;            // base of this actor's episode-seed and noise streams
-  int num_envs = 1;             // environments stepped together
-  NoiseConfig noise;            // exploration noise (evaluators use none)
-  AdderConfig adder;            // chunk size and flush period
+  uint32_t actor_id = 0;  // unique per actor process (tags chunks and episodes)
+  uint64_t seed = 0;      // base of this actor's episode-seed and noise streams
+  int num_envs = 1;       // environments stepped together
+  NoiseConfig noise;      // exploration noise (evaluators use none)
+  AdderConfig adder;      // chunk size and flush period
 
-  bool evaluator = false;       // run evaluations instead of training episodes
-  int eval_episodes = 10;       // episodes per evaluation
-  uint64_t eval_seed = 1000000; // first evaluation seed
+  bool evaluator = false;              // run evaluations instead of training episodes
+  int eval_episodes = 10;              // episodes per evaluation
+  uint64_t eval_seed = 1000000;        // first evaluation seed
   uint64_t eval_every_updates = 5000;  // learner steps between evaluations (0: only seconds)
   double eval_every_seconds = 0;       // also evaluate when this much time passed (0: off)
 
@@ -35,12 +35,12 @@ struct ActorServiceConfig {
   // polling weights and control, while the rate limiter has no room, instead of
   // blocking in a chunk write. Off: always step (the replay's back-pressure applies).
   bool pace_by_credit = true;
-  CreditGateConfig credit;      // staleness and resume threshold of the pacing
+  CreditGateConfig credit;  // staleness and resume threshold of the pacing
 
-  uint64_t max_env_steps = 0;   // stop after this many env steps (0: run until shutdown)
-  double stats_seconds = 2.0;   // period of ActorStats on col/stats
+  uint64_t max_env_steps = 0;     // stop after this many env steps (0: run until shutdown)
+  double stats_seconds = 2.0;     // period of ActorStats on col/stats
   double wait_log_seconds = 5.0;  // period of "waiting for ..." messages
-  dds::ParticipantConfig dds;   // profile, domain
+  dds::ParticipantConfig dds;     // profile, domain
 };
 
 // Runs until `stop`, a CONTROL_SHUTDOWN on col/control, or max_env_steps.

@@ -44,8 +44,8 @@ class ChunkAdder {
   using Sink = std::function<Status(TransitionChunk&&)>;
 
   // `slots` is the number of environments the actor steps (one open chunk each).
-  ChunkAdder(uint32_t actor_id, const envsim::EnvironmentSpec& spec, int slots,
-             AdderConfig config, Sink sink);
+  ChunkAdder(uint32_t actor_id, const envsim::EnvironmentSpec& spec, int slots, AdderConfig config,
+             Sink sink);
   ChunkAdder(const ChunkAdder&) = delete;
   ChunkAdder& operator=(const ChunkAdder&) = delete;
 

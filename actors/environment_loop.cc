@@ -1,10 +1,9 @@
 #include "actors/environment_loop.h"
 
-#include "idl/base/clock.h"
-
 #include <algorithm>
 #include <chrono>
 
+#include "idl/base/clock.h"
 
 namespace col::actors {
 namespace {
@@ -16,9 +15,9 @@ uint64_t SplitMix64(uint64_t x) {
   return x ^ (x >> 31);
 }
 
-
 void Clip(std::span<float> a, const envsim::EnvironmentSpec& spec) {
-  for (size_t i = 0; i < a.size(); ++i) a[i] = std::clamp(a[i], spec.action_low[i], spec.action_high[i]);
+  for (size_t i = 0; i < a.size(); ++i)
+    a[i] = std::clamp(a[i], spec.action_low[i], spec.action_high[i]);
 }
 
 }  // namespace
@@ -96,8 +95,8 @@ Status EnvironmentLoop::StepAll() {
     ++s.length;
     s.episode_return += r.reward;
     if (adder_ != nullptr) {
-      Step step{s.obs, s.action, r.reward, s.next_obs, r.terminated, r.truncated,
-                policy_->version()};
+      Step step{s.obs,        s.action,    r.reward,          s.next_obs,
+                r.terminated, r.truncated, policy_->version()};
       Status st = adder_->Add(static_cast<int>(i), s.episode_id, step);
       if (!st.ok() && first_error.ok()) first_error = st;
     }

@@ -87,7 +87,7 @@ class EnvironmentLoop {
   EpisodeObserver on_episode_;
   std::vector<Slot> slots_;
   uint64_t env_steps_ = 0;
-  uint64_t episodes_ = 0;     // started episodes (the next episode id)
+  uint64_t episodes_ = 0;  // started episodes (the next episode id)
   uint64_t learner_step_ = 0;
 };
 

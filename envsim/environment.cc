@@ -6,13 +6,20 @@ namespace col::envsim {
 
 const char* EndReasonName(EndReason end) {
   switch (end) {
-    case END_LANDED: return "landed";
-    case END_CRASHED: return "crashed";
-    case END_OUT_OF_BOUNDS: return "out_of_bounds";
-    case END_TIME_LIMIT: return "time_limit";
-    case END_UNSTABLE: return "unstable";
-    case END_ABORTED: return "aborted";
-    default: return "unspecified";
+    case END_LANDED:
+      return "landed";
+    case END_CRASHED:
+      return "crashed";
+    case END_OUT_OF_BOUNDS:
+      return "out_of_bounds";
+    case END_TIME_LIMIT:
+      return "time_limit";
+    case END_UNSTABLE:
+      return "unstable";
+    case END_ABORTED:
+      return "aborted";
+    default:
+      return "unspecified";
   }
 }
 
@@ -70,8 +77,8 @@ Status EnvironmentSpec::CheckCompatible(const EnvSpec& other) const {
                               " expects " + std::to_string(obs_dim));
   }
   if (static_cast<int>(other.action_dim()) != action_dim) {
-    return FailedPrecondition("action dim " + std::to_string(other.action_dim()) + ", env " +
-                              name + " expects " + std::to_string(action_dim));
+    return FailedPrecondition("action dim " + std::to_string(other.action_dim()) + ", env " + name +
+                              " expects " + std::to_string(action_dim));
   }
   return Status::Ok();
 }

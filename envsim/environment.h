@@ -16,12 +16,12 @@ namespace col::envsim {
 
 // What an environment looks like from outside (Acme's EnvironmentSpec).
 struct EnvironmentSpec {
-  std::string name;              // registry name, e.g. "lunar-lander-continuous"
-  int obs_dim = 0;               // length of one observation
-  int action_dim = 0;            // length of one action
+  std::string name;                // registry name, e.g. "lunar-lander-continuous"
+  int obs_dim = 0;                 // length of one observation
+  int action_dim = 0;              // length of one action
   std::vector<float> action_low;   // per-dimension lower bound (action_dim values)
   std::vector<float> action_high;  // per-dimension upper bound (action_dim values)
-  int max_episode_steps = 0;     // time limit: the step that reaches it is truncated
+  int max_episode_steps = 0;       // time limit: the step that reaches it is truncated
 
   EnvSpec ToProto() const;
   // Checks dims and bounds; InvalidArgument names the bad field.
@@ -34,8 +34,8 @@ struct EnvironmentSpec {
 // What one Step returned besides the observation.
 struct StepResult {
   float reward = 0.0f;
-  bool terminated = false;  // a terminal state: do not bootstrap
-  bool truncated = false;   // the time limit ended the episode: bootstrap through it
+  bool terminated = false;          // a terminal state: do not bootstrap
+  bool truncated = false;           // the time limit ended the episode: bootstrap through it
   EndReason end = END_UNSPECIFIED;  // set when terminated or truncated
 };
 

@@ -128,8 +128,8 @@ NumpyRandomState NumpyRandomState::FromKey(std::span<const uint32_t> key) {
   auto& mt = r.mt_;
   size_t i = 1, j = 0;
   for (size_t k = std::max<size_t>(kStateLen, key.size()); k > 0; --k) {
-    mt[i] = (mt[i] ^ ((mt[i - 1] ^ (mt[i - 1] >> 30)) * 1664525u)) + key[j] +
-            static_cast<uint32_t>(j);
+    mt[i] =
+        (mt[i] ^ ((mt[i - 1] ^ (mt[i - 1] >> 30)) * 1664525u)) + key[j] + static_cast<uint32_t>(j);
     ++i, ++j;
     if (i >= kStateLen) {
       mt[0] = mt[kStateLen - 1];

@@ -16,8 +16,8 @@ namespace {
 // operation order so every double rounds the same way.
 constexpr double kScale = 30.0;
 constexpr double kFps = 50.0;
-constexpr double kW = 600.0 / kScale;                // 20
-constexpr double kH = 400.0 / kScale;                // 13.333...
+constexpr double kW = 600.0 / kScale;  // 20
+constexpr double kH = 400.0 / kScale;  // 13.333...
 constexpr double kHelipadY = kH / 4;
 constexpr double kMainEnginePower = 13.0;
 constexpr double kSideEnginePower = 0.6;
@@ -27,7 +27,8 @@ constexpr double kLegSpringTorque = 40.0;
 constexpr double kSideEngineHeight = 14.0, kSideEngineAway = 12.0;
 constexpr int kChunks = 11;
 constexpr int kVelocityIterations = 6 * 30, kPositionIterations = 2 * 30;
-constexpr double kLanderPoly[6][2] = {{-14, 17}, {-17, 0}, {-17, -10}, {17, -10}, {17, 0}, {14, 17}};
+constexpr double kLanderPoly[6][2] = {{-14, 17}, {-17, 0}, {-17, -10},
+                                      {17, -10}, {17, 0},  {14, 17}};
 
 // Box2D 2.3's mass data (SPEC.md §3/§13): 2.4.1 integrates polygons about a
 // different reference point and differs in the last bits.
@@ -145,7 +146,8 @@ void LunarLander::Reset(uint64_t seed, std::span<float> obs) {
   p.lander = p.world->CreateBody(&lander_def);
   {
     b2Vec2 pts[6];
-    for (int i = 0; i < 6; ++i) pts[i] = F32(kLanderPoly[i][0] / kScale, kLanderPoly[i][1] / kScale);
+    for (int i = 0; i < 6; ++i)
+      pts[i] = F32(kLanderPoly[i][0] / kScale, kLanderPoly[i][1] / kScale);
     b2PolygonShape poly;
     poly.Set(pts, 6);
     b2FixtureDef fd;

@@ -31,19 +31,19 @@ struct LunarLanderResetInfo {
   std::array<double, 11> smooth_y{};    // terrain vertex heights
   double force_x = 0.0;                 // initial force, acting during the reset step
   double force_y = 0.0;
-  double shaping = 0.0;                 // shaping after the reset step (prev_shaping)
+  double shaping = 0.0;  // shaping after the reset step (prev_shaping)
 };
 
 // Raw Box2D state after the latest step (traj_seed0_raw_box2d.csv's columns).
 struct LunarLanderState {
   double lander_x = 0, lander_y = 0, lander_angle = 0;  // body origin (m) and angle (rad)
-  double lander_vx = 0, lander_vy = 0, lander_w = 0;     // centre-of-mass velocity, rad/s
+  double lander_vx = 0, lander_vy = 0, lander_w = 0;    // centre-of-mass velocity, rad/s
   double leg_x[2] = {0, 0}, leg_y[2] = {0, 0}, leg_angle[2] = {0, 0};  // legs[0] is the +x leg
-  bool awake = true;                        // the lander body is awake (asleep = landed)
-  bool game_over = false;                   // the lander body touched the ground
-  bool leg_contact[2] = {false, false};     // gym's ground_contact flags
-  double shaping = 0;                       // shaping of the latest step (prev_shaping)
-  int steps = 0;  // env steps since reset (the reset step is not counted)
+  bool awake = true;                     // the lander body is awake (asleep = landed)
+  bool game_over = false;                // the lander body touched the ground
+  bool leg_contact[2] = {false, false};  // gym's ground_contact flags
+  double shaping = 0;                    // shaping of the latest step (prev_shaping)
+  int steps = 0;                         // env steps since reset (the reset step is not counted)
 };
 
 class LunarLander final : public Environment {

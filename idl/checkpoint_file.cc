@@ -36,19 +36,20 @@ Status WriteCheckpointFile(const std::string& path, const std::string& format,
   }
   const std::string tmp = path + ".tmp";
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (f == nullptr) return Unavailable("checkpoint: cannot open " + tmp + ": " + std::strerror(errno));
+  if (f == nullptr)
+    return Unavailable("checkpoint: cannot open " + tmp + ": " + std::strerror(errno));
   // fsync before the rename, so the real name never points at unwritten data.
   const bool written = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size() &&
                        std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
   const int write_errno = errno;
   if (std::fclose(f) != 0 || !written) {
     std::remove(tmp.c_str());
-    return Unavailable("checkpoint: writing " + tmp + " failed: " +
-                       std::strerror(written ? errno : write_errno));
+    return Unavailable("checkpoint: writing " + tmp +
+                       " failed: " + std::strerror(written ? errno : write_errno));
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    return Unavailable("checkpoint: rename " + tmp + " -> " + path + " failed: " +
-                       std::strerror(errno));
+    return Unavailable("checkpoint: rename " + tmp + " -> " + path +
+                       " failed: " + std::strerror(errno));
   }
   return Status::Ok();
 }

@@ -96,8 +96,7 @@ Result<Batch> BatchFromProto(const SampleBatch& p) {
   if (p.policy_version_size() == 0) {
     b.policy_version.assign(n, 0);
   } else {
-    COL_RETURN_IF_ERROR(
-        CopyChecked(p.policy_version(), n, "policy_version", &b.policy_version));
+    COL_RETURN_IF_ERROR(CopyChecked(p.policy_version(), n, "policy_version", &b.policy_version));
   }
   return b;
 }

@@ -15,16 +15,16 @@ struct Batch {
   int size = 0;
   int obs_dim = 0;
   int action_dim = 0;
-  std::vector<float> obs;       // size * obs_dim, row-major
-  std::vector<float> action;    // size * action_dim
-  std::vector<float> reward;    // size
-  std::vector<float> next_obs;  // size * obs_dim
-  std::vector<uint8_t> terminal;   // size, 1 = terminal state (no bootstrap)
-  std::vector<uint8_t> truncated;  // size, 1 = ended by the time limit
-  std::vector<uint64_t> item_id;   // size, replay-wide ids (for priority updates)
-  std::vector<BufferKind> buffer;  // size, BUFFER_EXPERT or BUFFER_AGENT
-  std::vector<float> probability;  // size, probability each item was drawn with
-  std::vector<float> weight;       // size, importance weights (1 when not prioritized)
+  std::vector<float> obs;                // size * obs_dim, row-major
+  std::vector<float> action;             // size * action_dim
+  std::vector<float> reward;             // size
+  std::vector<float> next_obs;           // size * obs_dim
+  std::vector<uint8_t> terminal;         // size, 1 = terminal state (no bootstrap)
+  std::vector<uint8_t> truncated;        // size, 1 = ended by the time limit
+  std::vector<uint64_t> item_id;         // size, replay-wide ids (for priority updates)
+  std::vector<BufferKind> buffer;        // size, BUFFER_EXPERT or BUFFER_AGENT
+  std::vector<float> probability;        // size, probability each item was drawn with
+  std::vector<float> weight;             // size, importance weights (1 when not prioritized)
   std::vector<uint64_t> policy_version;  // size, policy that acted (0 for demonstrations)
 
   // Sizes every array for `n` rows of the given dims.

@@ -37,9 +37,9 @@ void DuplicateFilter::Accept(const TransitionChunk& c) {
   auto it = streams_.find(key);
   if (it == streams_.end()) {
     if (static_cast<int>(streams_.size()) >= config_.max_streams) {
-      auto lru = std::min_element(streams_.begin(), streams_.end(), [](const auto& a, const auto& b) {
-        return a.second.last_use < b.second.last_use;
-      });
+      auto lru = std::min_element(
+          streams_.begin(), streams_.end(),
+          [](const auto& a, const auto& b) { return a.second.last_use < b.second.last_use; });
       streams_.erase(lru);
     }
     it = streams_.emplace(key, Stream{}).first;
@@ -57,10 +57,9 @@ void DuplicateFilter::Accept(const TransitionChunk& c) {
     }
   }
   if (static_cast<int>(s.episodes.size()) >= config_.episodes_per_stream) {
-    auto lru = std::min_element(s.episodes.begin(), s.episodes.end(),
-                                [](const Episode& a, const Episode& b) {
-                                  return a.last_use < b.last_use;
-                                });
+    auto lru = std::min_element(
+        s.episodes.begin(), s.episodes.end(),
+        [](const Episode& a, const Episode& b) { return a.last_use < b.last_use; });
     *lru = {c.episode_id(), next, tick_};
   } else {
     s.episodes.push_back({c.episode_id(), next, tick_});

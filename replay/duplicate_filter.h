@@ -12,12 +12,12 @@
 // accepted again. Not thread-safe: one owner (a ReplayTable, under its lock).
 #pragma once
 
+#include <google/protobuf/repeated_ptr_field.h>
+
 #include <cstdint>
 #include <map>
 #include <utility>
 #include <vector>
-
-#include <google/protobuf/repeated_ptr_field.h>
 
 #include "idl/base/status.h"
 #include "idl/proto/checkpoint.pb.h"

@@ -33,8 +33,8 @@ InsertCredit CreditLedger::Grant(const ReplayTable::Credit& credit, Clock::time_
   m.set_capacity_steps(static_cast<uint64_t>(std::max<int64_t>(credit.steps, credit.capacity)));
   std::lock_guard<std::mutex> lock(mu_);
   auto active = [&](const Actor& a) { return now - a.last_seen <= config_.actor_timeout; };
-  const uint64_t n = static_cast<uint64_t>(
-      std::count_if(actors_.begin(), actors_.end(), [&](const auto& a) { return active(a.second); }));
+  const uint64_t n = static_cast<uint64_t>(std::count_if(
+      actors_.begin(), actors_.end(), [&](const auto& a) { return active(a.second); }));
   // Connected actors that have not sent yet are counted as sharing (an actor
   // that is active but not connected any more still counts until it times out).
   const uint64_t sharing = std::max<uint64_t>(n, static_cast<uint64_t>(std::max(0, connected)));

@@ -53,8 +53,7 @@ RateLimiter::RateLimiter(const RateLimiterConfig& config)
 }
 
 double RateLimiter::Diff() const {
-  return static_cast<double>(inserts_) * config_.samples_per_insert -
-         static_cast<double>(samples_);
+  return static_cast<double>(inserts_) * config_.samples_per_insert - static_cast<double>(samples_);
 }
 
 Status RateLimiter::CheckSample(int64_t n) const {
@@ -84,11 +83,10 @@ Status RateLimiter::CheckInsert(int64_t n) const {
   const double diff = Diff();
   if (diff + config_.samples_per_insert > config_.max_diff) {
     const double behind = diff + config_.samples_per_insert - config_.max_diff;
-    return FailedPrecondition("rate limiter: actors are ahead of samples_per_insert " +
-                              std::to_string(config_.samples_per_insert) +
-                              ", waiting for the learner to sample " +
-                              std::to_string(static_cast<int64_t>(std::ceil(behind))) +
-                              " more transitions");
+    return FailedPrecondition(
+        "rate limiter: actors are ahead of samples_per_insert " +
+        std::to_string(config_.samples_per_insert) + ", waiting for the learner to sample " +
+        std::to_string(static_cast<int64_t>(std::ceil(behind))) + " more transitions");
   }
   return Status::Ok();
 }
@@ -111,8 +109,8 @@ std::optional<int64_t> RateLimiter::CreditCapacity() const {
 }
 
 Status RateLimiter::CheckBatchFits(int64_t n) const {
-  if (max_diff_finite_ && config_.max_diff - config_.min_diff < config_.samples_per_insert +
-                                                                     static_cast<double>(n)) {
+  if (max_diff_finite_ &&
+      config_.max_diff - config_.min_diff < config_.samples_per_insert + static_cast<double>(n)) {
     return InvalidArgument("rate limiter: a batch of " + std::to_string(n) +
                            " can never be served: max_diff - min_diff (" +
                            std::to_string(config_.max_diff - config_.min_diff) +

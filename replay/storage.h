@@ -22,12 +22,12 @@ namespace col::replay {
 // TransitionBlock. Per-row arrays that are null take the scalar beside them.
 struct RowSource {
   int64_t num_rows = 0;
-  const float* obs = nullptr;       // num_rows * obs_dim
-  const float* action = nullptr;    // num_rows * action_dim
-  const float* reward = nullptr;    // num_rows
-  const float* next_obs = nullptr;  // num_rows * obs_dim
-  const bool* terminal = nullptr;   // num_rows
-  const bool* truncated = nullptr;  // num_rows
+  const float* obs = nullptr;                 // num_rows * obs_dim
+  const float* action = nullptr;              // num_rows * action_dim
+  const float* reward = nullptr;              // num_rows
+  const float* next_obs = nullptr;            // num_rows * obs_dim
+  const bool* terminal = nullptr;             // num_rows
+  const bool* truncated = nullptr;            // num_rows
   const uint64_t* policy_versions = nullptr;  // num_rows, or null: policy_version
   uint64_t policy_version = 0;
   const uint32_t* actor_ids = nullptr;  // num_rows, or null: actor_id
@@ -112,11 +112,11 @@ class TransitionStorage {
 
   const int obs_dim_;
   const int action_dim_;
-  const size_t obs_offset_;       // bytes into a record
+  const size_t obs_offset_;  // bytes into a record
   const size_t next_obs_offset_;
   const size_t action_offset_;
-  const size_t stride_;           // bytes per record, a multiple of kLine
-  std::vector<Line> lines_;       // rows * stride_ / kLine
+  const size_t stride_;      // bytes per record, a multiple of kLine
+  std::vector<Line> lines_;  // rows * stride_ / kLine
   int64_t rows_ = 0;
   std::vector<uint32_t> actor_id_;    // rows (checkpoints only)
   std::vector<uint64_t> episode_id_;  // rows (checkpoints only)

@@ -37,8 +37,8 @@ void Fill(const EnvSpec& env, uint32_t steps, uint64_t seed, bool terminal_last,
 
 }  // namespace
 
-TransitionChunk SyntheticChunk(const EnvSpec& env, uint32_t steps, uint64_t seed,
-                               uint32_t actor_id, uint64_t sequence, bool terminal_last) {
+TransitionChunk SyntheticChunk(const EnvSpec& env, uint32_t steps, uint64_t seed, uint32_t actor_id,
+                               uint64_t sequence, bool terminal_last) {
   TransitionChunk c;
   c.set_actor_id(actor_id);
   *c.mutable_env() = env;

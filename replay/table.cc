@@ -1,11 +1,11 @@
 #include "replay/table.h"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <climits>
 #include <cmath>
 #include <sstream>
-
-#include <spdlog/spdlog.h>
 
 #include "replay/validation.h"
 
@@ -19,8 +19,8 @@ using Clock = std::chrono::steady_clock;
 // last readiness status (not ok on timeout) and adds the time waited to *waited_s.
 template <typename Ready>
 Status WaitUntil(std::condition_variable& cv, std::unique_lock<std::mutex>& lock,
-                 std::chrono::milliseconds timeout, const bool& closed, Ready ready,
-                 int* waiters, double* waited_s) {
+                 std::chrono::milliseconds timeout, const bool& closed, Ready ready, int* waiters,
+                 double* waited_s) {
   Status st = ready();
   if (st.ok() || closed || timeout.count() <= 0) return st;
   const auto start = Clock::now();
@@ -78,7 +78,8 @@ Result<std::unique_ptr<ReplayTable>> ReplayTable::Create(const EnvSpec& env,
                            " must be positive");
   }
   if (config.max_chunk_steps == 0 || config.max_demo_steps == 0 || config.max_batch_size <= 0) {
-    return InvalidArgument("replay: max_chunk_steps, max_demo_steps, max_batch_size must be positive");
+    return InvalidArgument(
+        "replay: max_chunk_steps, max_demo_steps, max_batch_size must be positive");
   }
   COL_RETURN_IF_ERROR(ValidateRateLimiterConfig(config.rate_limiter));
   COL_ASSIGN_OR_RETURN(auto selector, MakeSelector(config.selector));
@@ -270,8 +271,8 @@ Result<Batch> ReplayTable::Sample(int batch_size, bool expert_only,
 Status ReplayTable::Sample(int batch_size, bool expert_only, std::chrono::milliseconds timeout,
                            Batch* out) {
   if (batch_size <= 0 || batch_size > config_.max_batch_size) {
-    return InvalidArgument("replay: batch_size " + std::to_string(batch_size) +
-                           " is outside 1.." + std::to_string(config_.max_batch_size));
+    return InvalidArgument("replay: batch_size " + std::to_string(batch_size) + " is outside 1.." +
+                           std::to_string(config_.max_batch_size));
   }
   if (!expert_only) COL_RETURN_IF_ERROR(limiter_.CheckBatchFits(batch_size));
   {
@@ -292,7 +293,8 @@ Status ReplayTable::Sample(int batch_size, bool expert_only, std::chrono::millis
       return s.buffer == BUFFER_EXPERT ? expert_->storage() : agent_->storage();
     };
     for (int i = 0; i < std::min(kAhead, batch_size); ++i) {
-      storage_of(selection_[static_cast<size_t>(i)]).Prefetch(selection_[static_cast<size_t>(i)].slot);
+      storage_of(selection_[static_cast<size_t>(i)])
+          .Prefetch(selection_[static_cast<size_t>(i)].slot);
     }
     for (int i = 0; i < batch_size; ++i) {
       if (i + kAhead < batch_size) {
@@ -320,10 +322,9 @@ void ReplayTable::Answer(const SampleRequest& request, SampleBatch* out) {
   out->set_learner_id(request.learner_id());
   out->set_request_id(request.request_id());
   Batch batch;
-  const Status st = Sample(static_cast<int>(std::min<uint32_t>(request.batch_size(),
-                                                                static_cast<uint32_t>(INT32_MAX))),
-                           request.expert_only(), std::chrono::milliseconds(request.timeout_ms()),
-                           &batch);
+  const Status st = Sample(
+      static_cast<int>(std::min<uint32_t>(request.batch_size(), static_cast<uint32_t>(INT32_MAX))),
+      request.expert_only(), std::chrono::milliseconds(request.timeout_ms()), &batch);
   if (!st.ok()) {
     out->set_error(st.ToString());
   } else {
@@ -346,8 +347,8 @@ Status ReplayTable::UpdatePriorities(std::span<const uint64_t> ids,
   for (size_t i = 0; i < priorities.size(); ++i) {
     if (!std::isfinite(priorities[i]) || priorities[i] < 0.0f) {
       Status st = InvalidArgument("priority update: priority " + std::to_string(i) + " of item " +
-                                  std::to_string(ids[i]) + " is " +
-                                  std::to_string(priorities[i]) + ", must be finite and >= 0");
+                                  std::to_string(ids[i]) + " is " + std::to_string(priorities[i]) +
+                                  ", must be finite and >= 0");
       CountRejection("priority_value", st);
       return st;
     }
@@ -429,7 +430,8 @@ ReplayCheckpoint ReplayTable::ToCheckpoint() const {
   c.set_samples_total(samples_total_);
   c.set_limiter_inserts(limiter_.inserts());
   c.set_limiter_samples(limiter_.samples());
-  for (const auto& [actor, seq] : actor_next_sequence_) (*c.mutable_actor_next_sequence())[actor] = seq;
+  for (const auto& [actor, seq] : actor_next_sequence_)
+    (*c.mutable_actor_next_sequence())[actor] = seq;
   duplicates_.Save(c.mutable_chunk_streams());
   std::ostringstream rng;
   rng << rng_;
@@ -503,8 +505,8 @@ Status ReplayTable::Restore(const ReplayCheckpoint& c) {
   }
   COL_ASSIGN_OR_RETURN(auto selector, MakeSelector(config_.selector));
   auto expert = std::make_unique<ExpertBuffer>(env_.obs_dim(), env_.action_dim());
-  auto agent = std::make_unique<AgentBuffer>(env_.obs_dim(), env_.action_dim(),
-                                             config_.agent_capacity);
+  auto agent =
+      std::make_unique<AgentBuffer>(env_.obs_dim(), env_.action_dim(), config_.agent_capacity);
   if (c.expert().size() > 0) expert->Append(RowSourceFromBlock(c.expert()), 0);
   if (c.agent_capacity() == config_.agent_capacity && c.agent_head() < c.agent_capacity()) {
     agent->StartAt(c.agent_head());
@@ -524,8 +526,10 @@ Status ReplayTable::Restore(const ReplayCheckpoint& c) {
   if (c.selector() == selector_->name()) {
     selector_->RestoreState(items, c.priorities());
   } else {
-    spdlog::warn("replay restore: checkpoint used selector '{}', this replay uses '{}'; "
-                 "selector state starts fresh", c.selector(), selector_->name());
+    spdlog::warn(
+        "replay restore: checkpoint used selector '{}', this replay uses '{}'; "
+        "selector state starts fresh",
+        c.selector(), selector_->name());
     selector_->RestoreState(items, PrioritySelectorState());
   }
   next_item_id_ = c.next_item_id();

@@ -75,7 +75,8 @@ class ReplayTable {
   // accepted (reason `duplicate`, see duplicate_filter.h); DeadlineExceeded when
   // the rate limiter held it longer than `timeout` (never, by default config);
   // Cancelled after Close.
-  Status InsertChunk(const TransitionChunk& chunk, std::chrono::milliseconds timeout = kWaitForever);
+  Status InsertChunk(const TransitionChunk& chunk,
+                     std::chrono::milliseconds timeout = kWaitForever);
 
   // Adds demonstrations to the expert buffer (never evicted, not rate limited).
   // All episodes are validated first; if any fails nothing is added and the
@@ -162,21 +163,21 @@ class ReplayTable {
   EveryPeriod log_every_;
 
   mutable std::mutex mu_;
-  std::condition_variable can_sample_;  // signalled on inserts and Close
-  std::condition_variable can_insert_;  // signalled on samples and Close
-  bool closed_ = false;                          // GUARDED_BY(mu_)
-  int sample_waiters_ = 0;                       // GUARDED_BY(mu_)
-  int insert_waiters_ = 0;                       // GUARDED_BY(mu_)
-  std::unique_ptr<ExpertBuffer> expert_;         // GUARDED_BY(mu_)
-  std::unique_ptr<AgentBuffer> agent_;           // GUARDED_BY(mu_)
-  std::unique_ptr<Selector> selector_;           // GUARDED_BY(mu_)
-  RateLimiter limiter_;                          // GUARDED_BY(mu_)
-  Rng rng_;                                      // GUARDED_BY(mu_)
-  std::vector<Selection> selection_;             // GUARDED_BY(mu_), reused per batch
-  uint64_t next_item_id_ = 1;                    // GUARDED_BY(mu_)
-  uint64_t next_demo_episode_ = 0;               // GUARDED_BY(mu_)
+  std::condition_variable can_sample_;                // signalled on inserts and Close
+  std::condition_variable can_insert_;                // signalled on samples and Close
+  bool closed_ = false;                               // GUARDED_BY(mu_)
+  int sample_waiters_ = 0;                            // GUARDED_BY(mu_)
+  int insert_waiters_ = 0;                            // GUARDED_BY(mu_)
+  std::unique_ptr<ExpertBuffer> expert_;              // GUARDED_BY(mu_)
+  std::unique_ptr<AgentBuffer> agent_;                // GUARDED_BY(mu_)
+  std::unique_ptr<Selector> selector_;                // GUARDED_BY(mu_)
+  RateLimiter limiter_;                               // GUARDED_BY(mu_)
+  Rng rng_;                                           // GUARDED_BY(mu_)
+  std::vector<Selection> selection_;                  // GUARDED_BY(mu_), reused per batch
+  uint64_t next_item_id_ = 1;                         // GUARDED_BY(mu_)
+  uint64_t next_demo_episode_ = 0;                    // GUARDED_BY(mu_)
   std::map<uint32_t, uint64_t> actor_next_sequence_;  // GUARDED_BY(mu_)
-  DuplicateFilter duplicates_;                   // GUARDED_BY(mu_)
+  DuplicateFilter duplicates_;                        // GUARDED_BY(mu_)
 
   // Counters. GUARDED_BY(mu_)
   uint64_t inserts_total_ = 0;  // agent transitions accepted
@@ -186,8 +187,8 @@ class ReplayTable {
   uint64_t stale_priority_updates_ = 0;
   uint64_t sequence_gaps_ = 0;
   uint64_t evicted_before_restore_ = 0;  // evictions counted by a restored checkpoint
-  double wait_s_ = 0.0;         // samplers' waits (ReplayStats.rate_limiter_wait_s)
-  double insert_wait_s_ = 0.0;  // inserters' waits (InsertWaitSeconds)
+  double wait_s_ = 0.0;                  // samplers' waits (ReplayStats.rate_limiter_wait_s)
+  double insert_wait_s_ = 0.0;           // inserters' waits (InsertWaitSeconds)
   std::map<std::string, uint64_t> rejected_;
   // Stats() rate window.
   std::chrono::steady_clock::time_point last_stats_time_;

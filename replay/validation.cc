@@ -67,9 +67,9 @@ Status CheckSteps(const EnvSpec& env, const Msg& m, uint32_t max_steps, const st
                   std::string* reason) {
   const uint64_t n = m.num_steps();
   if (n == 0 || n > max_steps) {
-    return Reject(reason, "num_steps",
-                  what + ": num_steps " + std::to_string(n) + " is outside 1.." +
-                      std::to_string(max_steps));
+    return Reject(
+        reason, "num_steps",
+        what + ": num_steps " + std::to_string(n) + " is outside 1.." + std::to_string(max_steps));
   }
   const uint64_t od = env.obs_dim(), ad = env.action_dim();
   COL_RETURN_IF_ERROR(CheckLength(m.obs(), n * od, "obs_length", "obs", what, reason));
@@ -77,10 +77,8 @@ Status CheckSteps(const EnvSpec& env, const Msg& m, uint32_t max_steps, const st
   COL_RETURN_IF_ERROR(CheckLength(m.reward(), n, "reward_length", "reward", what, reason));
   COL_RETURN_IF_ERROR(
       CheckLength(m.next_obs(), n * od, "next_obs_length", "next_obs", what, reason));
-  COL_RETURN_IF_ERROR(
-      CheckLength(m.terminal(), n, "terminal_length", "terminal", what, reason));
-  COL_RETURN_IF_ERROR(
-      CheckLength(m.truncated(), n, "truncated_length", "truncated", what, reason));
+  COL_RETURN_IF_ERROR(CheckLength(m.terminal(), n, "terminal_length", "terminal", what, reason));
+  COL_RETURN_IF_ERROR(CheckLength(m.truncated(), n, "truncated_length", "truncated", what, reason));
   COL_RETURN_IF_ERROR(CheckFinite(m.obs(), static_cast<int>(od), "obs", what, reason));
   COL_RETURN_IF_ERROR(CheckFinite(m.action(), static_cast<int>(ad), "action", what, reason));
   COL_RETURN_IF_ERROR(CheckFinite(m.reward(), 1, "reward", what, reason));

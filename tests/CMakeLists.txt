@@ -30,7 +30,7 @@ col_test(base_test
           proto/roundtrip_test.cc
   LIBS col_base col_proto col_files)
 
-foreach(sub dds envsim replay learner actors integration deploy bench golden)
+foreach(sub dds envsim replay learner actors integration deploy bench golden style)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()

@@ -13,12 +13,12 @@
 namespace col::actors {
 
 struct OrnsteinUhlenbeckConfig {
-  float theta = 0.15f;  // mean-reversion rate
-  float sigma = 0.2f;   // diffusion scale
-  float mu = 0.0f;      // long-run mean
-  float dt = 1e-2f;     // time step (baselines' default)
-  float initial = 0.0f; // state at construction and after Reset
-  uint64_t seed = 0;    // RNG seed
+  float theta = 0.15f;   // mean-reversion rate
+  float sigma = 0.2f;    // diffusion scale
+  float mu = 0.0f;       // long-run mean
+  float dt = 1e-2f;      // time step (baselines' default)
+  float initial = 0.0f;  // state at construction and after Reset
+  uint64_t seed = 0;     // RNG seed
 };
 
 class OrnsteinUhlenbeckNoise final : public ActionNoise {

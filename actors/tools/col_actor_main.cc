@@ -1,7 +1,8 @@
 // col-actor: a rollout actor (or, with --eval, an evaluator) of a distributed
 // col run. See docs/operations.md.
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
 
 #include "actors/actor_service.h"
 #include "idl/base/log.h"
@@ -9,8 +10,9 @@
 #include "idl/dds/flags.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"col-actor: steps environments with the newest policy and streams transitions "
-               "to col-replay over DDS"};
+  CLI::App app{
+      "col-actor: steps environments with the newest policy and streams transitions "
+      "to col-replay over DDS"};
   col::actors::ActorServiceConfig c;
   std::string log_level = "info";
   int chunk_steps = c.adder.chunk_steps;
@@ -51,8 +53,7 @@ int main(int argc, char** argv) {
   app.add_option("--eval-episodes", c.eval_episodes, "Episodes per evaluation")
       ->capture_default_str();
   app.add_option("--eval-seed", c.eval_seed, "First evaluation seed")->capture_default_str();
-  app.add_option("--eval-every-updates", c.eval_every_updates,
-                 "Learner steps between evaluations")
+  app.add_option("--eval-every-updates", c.eval_every_updates, "Learner steps between evaluations")
       ->capture_default_str();
   app.add_option("--eval-every-seconds", c.eval_every_seconds,
                  "Also evaluate after this many seconds (0: off)")

@@ -5,8 +5,11 @@
 // --discovery-server it also runs a Discovery Server and makes every process
 // its client (hosts without multicast, docs/deploy.md).
 // See docs/operations.md.
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -14,10 +17,6 @@
 #include <map>
 #include <optional>
 #include <thread>
-
-#include <CLI/CLI.hpp>
-#include <fmt/format.h>
-#include <spdlog/spdlog.h>
 
 #include "deploy/launch/discovery_server.h"
 #include "deploy/launch/supervisor.h"
@@ -38,14 +37,14 @@ using Clock = std::chrono::steady_clock;
 using col::launch::ChildSpec;
 
 struct LaunchOptions {
-  int actors = 2;                 // rollout actor processes
-  int evaluators = 1;             // evaluator processes
-  double max_seconds = 0;         // orderly shutdown after this long (0: run to the budget)
-  std::string bin_dir;            // where col-replay, col-learner, col-actor are ("" = next to col-launch)
-  bool plot = true;               // draw OUT/figure.png with deploy/plot.py at the end
+  int actors = 2;          // rollout actor processes
+  int evaluators = 1;      // evaluator processes
+  double max_seconds = 0;  // orderly shutdown after this long (0: run to the budget)
+  std::string bin_dir;     // where col-replay, col-learner, col-actor are ("" = next to col-launch)
+  bool plot = true;        // draw OUT/figure.png with deploy/plot.py at the end
   double replay_checkpoint_seconds = 60;  // replay checkpoint period
-  int publish_every = 50;         // learner updates between weight snapshots
-  double stats_seconds = 0;       // every child's col/stats period (0: each one's default)
+  int publish_every = 50;                 // learner updates between weight snapshots
+  double stats_seconds = 0;               // every child's col/stats period (0: each one's default)
   // ADDR[:PORT]: run fast-discovery-server there (one of this host's IPv4
   // addresses) and give every process the discovery-server profile ("": none).
   std::string discovery_server;
@@ -65,7 +64,7 @@ struct View {
   double transitions_per_s = 0;
   std::string phase = "starting";
   uint64_t updates = 0;
-  std::map<uint32_t, uint64_t> lag;  // actor id -> policy lag
+  std::map<uint32_t, uint64_t> lag;            // actor id -> policy lag
   std::map<uint32_t, col::ActorStats> actors;  // training actor id -> its newest stats
   std::optional<double> last_eval;
   std::map<uint64_t, std::vector<double>> evals;  // learner step -> returns
@@ -154,7 +153,8 @@ int main(int argc, char** argv) {
     }
     std::filesystem::create_directories(out + "/dds");
     const std::string profile_path = out + "/dds/discovery-server.xml";
-    if (auto st = col::launch::RenderDiscoveryServerProfile(*files, *addr, profile_path); !st.ok()) {
+    if (auto st = col::launch::RenderDiscoveryServerProfile(*files, *addr, profile_path);
+        !st.ok()) {
       std::fprintf(stderr, "col-launch: %s\n", st.ToString().c_str());
       return 2;
     }
@@ -186,27 +186,45 @@ int main(int argc, char** argv) {
   col::launch::Supervisor sup({"COL_DDS_DOMAIN=" + std::to_string(dds.domain_id)});
   // col-replay takes --log-level before its subcommand.
   std::vector<std::string> replay_args = {
-      "--log-level", flags.log_level(), "serve", "--env", train.env, "--seed", std::to_string(train.seed),
-      "--agent-capacity", std::to_string(train.agent_capacity),
-      "--selector", col::learner::ReplaySelectorFor(train),
-      "--expert-fraction", Fmt(L.expert_fraction),
-      "--per-alpha", Fmt(train.per_alpha), "--per-beta", Fmt(train.per_beta),
-      "--per-epsilon", Fmt(train.per_epsilon),
-      "--samples-per-insert", Fmt(samples_per_insert),
-      "--min-size", std::to_string(train.min_replay_size),
+      "--log-level",
+      flags.log_level(),
+      "serve",
+      "--env",
+      train.env,
+      "--seed",
+      std::to_string(train.seed),
+      "--agent-capacity",
+      std::to_string(train.agent_capacity),
+      "--selector",
+      col::learner::ReplaySelectorFor(train),
+      "--expert-fraction",
+      Fmt(L.expert_fraction),
+      "--per-alpha",
+      Fmt(train.per_alpha),
+      "--per-beta",
+      Fmt(train.per_beta),
+      "--per-epsilon",
+      Fmt(train.per_epsilon),
+      "--samples-per-insert",
+      Fmt(samples_per_insert),
+      "--min-size",
+      std::to_string(train.min_replay_size),
       "--block-inserts",  // actors wait for the learner: holds the update-to-data ratio
-      "--checkpoint", out + "/checkpoints/replay.ckpt",
-      "--checkpoint-seconds", Fmt(o.replay_checkpoint_seconds)};
+      "--checkpoint",
+      out + "/checkpoints/replay.ckpt",
+      "--checkpoint-seconds",
+      Fmt(o.replay_checkpoint_seconds)};
   if (!train.demos.empty()) replay_args.insert(replay_args.end(), {"--demos", train.demos});
-  if (o.stats_seconds > 0) replay_args.insert(replay_args.end(), {"--stats-seconds", Fmt(o.stats_seconds)});
+  if (o.stats_seconds > 0)
+    replay_args.insert(replay_args.end(), {"--stats-seconds", Fmt(o.stats_seconds)});
   if (train.resume) replay_args.push_back("--restore");
   std::vector<ChildSpec> specs;
   // The server first: clients ping it every 250 ms until they are matched.
   if (discovery_server) specs.push_back(*discovery_server);
   specs.push_back({"col-replay", o.bin_dir + "/col-replay", with_dds(replay_args),
                    out + "/logs/col-replay.log", false, 0});
-  std::vector<std::string> learner_args = {"--config", config_path, "--out", out,
-                                           "--publish-every", std::to_string(o.publish_every)};
+  std::vector<std::string> learner_args = {
+      "--config", config_path, "--out", out, "--publish-every", std::to_string(o.publish_every)};
   if (train.resume) learner_args.push_back("--resume");
   specs.push_back({"col-learner", o.bin_dir + "/col-learner", with_log(with_dds(learner_args)),
                    out + "/logs/col-learner.log", false, 0});
@@ -214,26 +232,27 @@ int main(int argc, char** argv) {
   for (int i = 0; i < o.actors; ++i) {
     const std::string name = fmt::format("col-actor-{}", i);
     actor_names.push_back(name);
-    specs.push_back({name, o.bin_dir + "/col-actor",
-                     with_log(with_dds({"--env", train.env, "--actor-id", std::to_string(i), "--seed",
-                               std::to_string(train.seed * 1000 + static_cast<uint64_t>(i)),
-                               "--num-envs", std::to_string(train.num_envs), "--noise",
-                               train.noise, "--noise-sigma", Fmt(train.noise_sigma), "--ou-theta",
-                               Fmt(train.ou_theta)})),
-                     out + "/logs/" + name + ".log", true, 10});
+    specs.push_back(
+        {name, o.bin_dir + "/col-actor",
+         with_log(
+             with_dds({"--env", train.env, "--actor-id", std::to_string(i), "--seed",
+                       std::to_string(train.seed * 1000 + static_cast<uint64_t>(i)), "--num-envs",
+                       std::to_string(train.num_envs), "--noise", train.noise, "--noise-sigma",
+                       Fmt(train.noise_sigma), "--ou-theta", Fmt(train.ou_theta)})),
+         out + "/logs/" + name + ".log", true, 10});
   }
   const uint64_t eval_every_updates = static_cast<uint64_t>(
       std::max(1.0, static_cast<double>(train.eval_every) * L.updates_per_env_step));
   for (int j = 0; j < o.evaluators; ++j) {
     const std::string name = fmt::format("col-evaluator-{}", j);
     actor_names.push_back(name);
-    specs.push_back({name, o.bin_dir + "/col-actor",
-                     with_log(with_dds({"--env", train.env, "--eval", "--actor-id",
-                               std::to_string(1000 + j), "--eval-episodes",
-                               std::to_string(train.eval_episodes), "--eval-seed",
-                               std::to_string(train.eval_seed), "--eval-every-updates",
-                               std::to_string(eval_every_updates)})),
-                     out + "/logs/" + name + ".log", true, 10});
+    specs.push_back(
+        {name, o.bin_dir + "/col-actor",
+         with_log(with_dds({"--env", train.env, "--eval", "--actor-id", std::to_string(1000 + j),
+                            "--eval-episodes", std::to_string(train.eval_episodes), "--eval-seed",
+                            std::to_string(train.eval_seed), "--eval-every-updates",
+                            std::to_string(eval_every_updates)})),
+         out + "/logs/" + name + ".log", true, 10});
   }
 
   const std::atomic<bool>& stop = col::InstallStopSignals();
@@ -337,9 +356,10 @@ int main(int argc, char** argv) {
   spdlog::info("stopping: {}", reason);
   for (const auto& [id, a] : view.actors) {
     if (a.weights_received() > 0) {
-      spdlog::info("actor {}: weights publish-to-use latency p50 {:.2f} ms, p90 {:.2f} ms over {} "
-                   "snapshots", id, a.weights_latency_p50_ms(), a.weights_latency_p90_ms(),
-                   a.weights_received());
+      spdlog::info(
+          "actor {}: weights publish-to-use latency p50 {:.2f} ms, p90 {:.2f} ms over {} "
+          "snapshots",
+          id, a.weights_latency_p50_ms(), a.weights_latency_p90_ms(), a.weights_received());
     }
     spdlog::info("actor {}: pacing {}, {} credit pauses ({:.1f} s paused), {} write retries", id,
                  a.pacing().empty() ? "-" : a.pacing(), a.credit_pauses(), a.credit_wait_s(),
@@ -372,8 +392,9 @@ int main(int argc, char** argv) {
                                         COL_SOURCE_DIR, out, out);
     if (std::system(cmd.c_str()) != 0) spdlog::warn("plot failed: {}", cmd);
   }
-  std::printf("col-launch: %s\n  metrics:     %s/metrics.csv\n  episodes:    %s/episodes.csv\n"
-              "  checkpoints: %s/checkpoints/\n  logs:        %s/logs/\n  figure:      %s/figure.png\n",
-              reason.c_str(), out.c_str(), out.c_str(), out.c_str(), out.c_str(), out.c_str());
+  std::printf(
+      "col-launch: %s\n  metrics:     %s/metrics.csv\n  episodes:    %s/episodes.csv\n"
+      "  checkpoints: %s/checkpoints/\n  logs:        %s/logs/\n  figure:      %s/figure.png\n",
+      reason.c_str(), out.c_str(), out.c_str(), out.c_str(), out.c_str(), out.c_str());
   return rc;
 }

@@ -82,7 +82,8 @@ Result<DiscoveryServerFiles> FindDiscoveryServerFiles(const std::string& bin_dir
     candidates.push_back(fs::path(src) / "deploy/netns/dds-profile.sh");
   }
   candidates.push_back(fs::path(bin_dir) / "../share/col/netns/dds-profile.sh");
-  if (!source_dir.empty()) candidates.push_back(fs::path(source_dir) / "deploy/netns/dds-profile.sh");
+  if (!source_dir.empty())
+    candidates.push_back(fs::path(source_dir) / "deploy/netns/dds-profile.sh");
   std::string searched;
   for (const fs::path& p : candidates) {
     std::error_code ec;
@@ -130,7 +131,9 @@ ChildSpec DiscoveryServerChild(const DiscoveryServerFiles& files,
   ChildSpec s;
   s.name = "discovery-server";
   s.binary = files.server_binary;
-  s.args = {"-i", kServerId, "-l", server.address, "-p", std::to_string(server.port),
+  s.args = {"-i", kServerId,
+            "-l", server.address,
+            "-p", std::to_string(server.port),
             "-x", "discovery-server-process@" + profile_path};
   s.log_path = log_path;
   s.restart_on_crash = true;

@@ -24,8 +24,8 @@ Result<DiscoveryServerAddress> ParseDiscoveryServerAddress(const std::string& te
 
 // Where col-launch finds the server and the renderer.
 struct DiscoveryServerFiles {
-  std::string server_binary;   // fast-discovery-server, from $PATH
-  std::string render_script;   // deploy/netns/dds-profile.sh (or share/col/netns/ installed)
+  std::string server_binary;  // fast-discovery-server, from $PATH
+  std::string render_script;  // deploy/netns/dds-profile.sh (or share/col/netns/ installed)
 };
 
 // Looks up fast-discovery-server on $PATH (not the `fastdds discovery` Python

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <spdlog/spdlog.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -9,8 +10,6 @@
 #include <cerrno>
 #include <cstring>
 #include <thread>
-
-#include <spdlog/spdlog.h>
 
 extern char** environ;
 
@@ -58,8 +57,8 @@ Status Supervisor::Spawn(Child& c) {
     return Unavailable(std::string("fork failed: ") + std::strerror(errno));
   }
   if (pid == 0) {
-    ::setpgid(0, 0);                      // Ctrl-C reaches col-launch only; it forwards in order
-    ::prctl(PR_SET_PDEATHSIG, SIGTERM);   // no orphans if col-launch itself is killed
+    ::setpgid(0, 0);                     // Ctrl-C reaches col-launch only; it forwards in order
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);  // no orphans if col-launch itself is killed
     if (::getppid() != parent) ::_exit(127);
     ::dup2(log, STDOUT_FILENO);
     ::dup2(log, STDERR_FILENO);

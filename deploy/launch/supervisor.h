@@ -40,8 +40,8 @@ class Supervisor {
   // names that exited for good since the last call, with their status.
   struct Exit {
     std::string name;
-    int exit_code = 0;   // valid when signal == 0
-    int signal = 0;      // killing signal, or 0
+    int exit_code = 0;  // valid when signal == 0
+    int signal = 0;     // killing signal, or 0
   };
   std::vector<Exit> Poll();
 

@@ -3,9 +3,9 @@
 // gym's reference), `bench` measures steps per second, `record` writes expert
 // demonstrations and `inspect` summarises a demonstration file.
 // Exit codes: 0 ok, 1 a runtime failure (a file that cannot be written), 2 bad flags.
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -172,7 +172,9 @@ Status CreateParentDirs(const std::string& path) {
   if (parent.empty()) return Status::Ok();
   std::error_code ec;
   std::filesystem::create_directories(parent, ec);
-  if (ec) return Unavailable("--out " + path + ": cannot create " + parent.string() + ": " + ec.message());
+  if (ec)
+    return Unavailable("--out " + path + ": cannot create " + parent.string() + ": " +
+                       ec.message());
   return Status::Ok();
 }
 
@@ -225,8 +227,9 @@ Status RunRollout(const RolloutOptions& o) {
     returns.push_back(ret);
     landed += r.end == END_LANDED;
     total_steps += length;
-    if (out) std::fprintf(out, "%llu,%.10g,%d,%s\n", static_cast<unsigned long long>(seed), ret,
-                          length, EndReasonName(r.end));
+    if (out)
+      std::fprintf(out, "%llu,%.10g,%d,%s\n", static_cast<unsigned long long>(seed), ret, length,
+                   EndReasonName(r.end));
     spdlog::debug("seed {}: return {:.2f} length {} {}", seed, ret, length, EndReasonName(r.end));
   }
   const double secs = Seconds(std::chrono::steady_clock::now() - t0);
@@ -243,8 +246,8 @@ Status RunRollout(const RolloutOptions& o) {
   const double median = sorted.size() % 2 ? sorted[m] : 0.5 * (sorted[m - 1] + sorted[m]);
   std::printf("env=%s policy=%s episodes=%zu noise=%g sluggish=%g\n", spec.name.c_str(),
               o.policy.c_str(), returns.size(), o.quality.noise, o.quality.sluggish);
-  std::printf("mean=%.3f std=%.3f median=%.3f landed=%.3f steps=%lld steps_per_s=%.0f\n", mean,
-              std, median, landed / n, static_cast<long long>(total_steps),
+  std::printf("mean=%.3f std=%.3f median=%.3f landed=%.3f steps=%lld steps_per_s=%.0f\n", mean, std,
+              median, landed / n, static_cast<long long>(total_steps),
               total_steps / std::max(secs, 1e-9));
   return Status::Ok();
 }
@@ -307,10 +310,11 @@ Status RunBench(const BenchOptions& o) {
   }
   const double secs = Seconds(std::chrono::steady_clock::now() - t0);
   const double cpu_secs = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
-  std::printf("env=%s batch=%d wall_s=%.2f cpu_s=%.2f steps=%lld episodes=%lld "
-              "wall_steps_per_s=%.0f\n",
-              spec.name.c_str(), o.batch, secs, cpu_secs, static_cast<long long>(steps),
-              static_cast<long long>(episodes), steps / secs);
+  std::printf(
+      "env=%s batch=%d wall_s=%.2f cpu_s=%.2f steps=%lld episodes=%lld "
+      "wall_steps_per_s=%.0f\n",
+      spec.name.c_str(), o.batch, secs, cpu_secs, static_cast<long long>(steps),
+      static_cast<long long>(episodes), steps / secs);
   std::printf("steps_per_s=%.0f\n", steps / std::max(cpu_secs, 1e-9));
   return Status::Ok();
 }
@@ -390,8 +394,8 @@ int Main(int argc, char** argv) {
   CLI::App app{"col-env: environments, experts and demonstrations of col"};
   app.require_subcommand(1);
   std::string log_level = "info";
-  app.add_option("--log-level", log_level, "log level")->check(CLI::IsMember(
-      {"trace", "debug", "info", "warn", "error", "off"}));
+  app.add_option("--log-level", log_level, "log level")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
 
   app.add_subcommand("list", "list the registered environments");
 

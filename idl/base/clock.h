@@ -8,8 +8,7 @@ namespace col {
 
 // Seconds since the Unix epoch (system clock), as stamped into messages and CSV rows.
 inline double UnixSeconds() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
 // A duration in seconds.

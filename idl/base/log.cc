@@ -10,8 +10,8 @@ Status SetupLogging(const std::string& process_name, const std::string& level) {
   auto lvl = spdlog::level::from_str(level);
   // from_str maps unknown names to "off"; only accept "off" when asked for.
   if (lvl == spdlog::level::off && level != "off") {
-    return InvalidArgument("unknown log level '" + level + "' (expected one of " +
-                           LogLevelNames() + ")");
+    return InvalidArgument("unknown log level '" + level + "' (expected one of " + LogLevelNames() +
+                           ")");
   }
   spdlog::set_level(lvl);
   spdlog::set_pattern("[%Y-%m-%d %H:%M:%S.%e] [" + process_name + "] [%l] %v");

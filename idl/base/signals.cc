@@ -1,7 +1,8 @@
 #include "idl/base/signals.h"
 
-#include <csignal>
 #include <unistd.h>
+
+#include <csignal>
 
 namespace col {
 namespace {

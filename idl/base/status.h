@@ -21,17 +21,17 @@ namespace col {
 // the message.
 enum class StatusCode {
   kOk = 0,
-  kInvalidArgument,    // bad flag, config field, or input value
-  kNotFound,           // a file, name or id that does not exist
-  kAlreadyExists,      // creating something that is already there
-  kFailedPrecondition, // the system is not in a state to do this (e.g. spec mismatch)
-  kOutOfRange,         // an index or size beyond its bound
-  kDataLoss,           // a truncated or corrupt file or message
-  kResourceExhausted,  // a buffer, queue or history is full
-  kDeadlineExceeded,   // a wait timed out
-  kUnavailable,        // a peer or transport is not reachable (retry may help)
-  kCancelled,          // stopped by shutdown
-  kInternal,           // a library we call failed in a way we did not expect
+  kInvalidArgument,     // bad flag, config field, or input value
+  kNotFound,            // a file, name or id that does not exist
+  kAlreadyExists,       // creating something that is already there
+  kFailedPrecondition,  // the system is not in a state to do this (e.g. spec mismatch)
+  kOutOfRange,          // an index or size beyond its bound
+  kDataLoss,            // a truncated or corrupt file or message
+  kResourceExhausted,   // a buffer, queue or history is full
+  kDeadlineExceeded,    // a wait timed out
+  kUnavailable,         // a peer or transport is not reachable (retry may help)
+  kCancelled,           // stopped by shutdown
+  kInternal,            // a library we call failed in a way we did not expect
 };
 
 // Name of a code, e.g. "INVALID_ARGUMENT".
@@ -64,7 +64,9 @@ class [[nodiscard]] Status {
   std::string message_;
 };
 
-inline Status InvalidArgument(std::string m) { return {StatusCode::kInvalidArgument, std::move(m)}; }
+inline Status InvalidArgument(std::string m) {
+  return {StatusCode::kInvalidArgument, std::move(m)};
+}
 inline Status NotFound(std::string m) { return {StatusCode::kNotFound, std::move(m)}; }
 inline Status FailedPrecondition(std::string m) {
   return {StatusCode::kFailedPrecondition, std::move(m)};
@@ -86,7 +88,7 @@ inline Status Internal(std::string m) { return {StatusCode::kInternal, std::move
 template <typename T>
 class [[nodiscard]] Result {
  public:
-  Result(T value) : v_(std::move(value)) {}  // NOLINT(google-explicit-constructor)
+  Result(T value) : v_(std::move(value)) {}        // NOLINT(google-explicit-constructor)
   Result(Status status) : v_(std::move(status)) {  // NOLINT(google-explicit-constructor)
     assert(!std::get<Status>(v_).ok() && "Result constructed from an ok Status");
   }
@@ -95,9 +97,18 @@ class [[nodiscard]] Result {
   // Ok status when a value is held.
   Status status() const { return ok() ? Status::Ok() : std::get<Status>(v_); }
 
-  T& value() & { assert(ok()); return std::get<T>(v_); }
-  const T& value() const& { assert(ok()); return std::get<T>(v_); }
-  T&& value() && { assert(ok()); return std::get<T>(std::move(v_)); }
+  T& value() & {
+    assert(ok());
+    return std::get<T>(v_);
+  }
+  const T& value() const& {
+    assert(ok());
+    return std::get<T>(v_);
+  }
+  T&& value() && {
+    assert(ok());
+    return std::get<T>(std::move(v_));
+  }
 
   T& operator*() & { return value(); }
   const T& operator*() const& { return value(); }
@@ -127,10 +138,10 @@ class [[nodiscard]] Result {
 #define COL_STATUS_CONCAT(a, b) COL_STATUS_CONCAT_INNER(a, b)
 
 // Returns from the enclosing function when `expr` (a Status) is not ok.
-#define COL_RETURN_IF_ERROR(expr)                 \
-  do {                                            \
-    ::col::Status col_status_ = (expr);           \
-    if (!col_status_.ok()) return col_status_;    \
+#define COL_RETURN_IF_ERROR(expr)              \
+  do {                                         \
+    ::col::Status col_status_ = (expr);        \
+    if (!col_status_.ok()) return col_status_; \
   } while (0)
 
 // `COL_ASSIGN_OR_RETURN(auto x, MakeX());` binds the value or returns the error.

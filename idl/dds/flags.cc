@@ -9,8 +9,7 @@ void AddDdsFlags(CLI::App& app, ParticipantConfig* c) {
                  "Participant profile in the DDS profile file (local: loopback + shared memory; "
                  "local-udp: loopback UDP only; see docs/transport.md)")
       ->capture_default_str();
-  app.add_option("--dds-domain", c->domain_id,
-                 "DDS domain 0..232 (-1: $COL_DDS_DOMAIN, else 0)")
+  app.add_option("--dds-domain", c->domain_id, "DDS domain 0..232 (-1: $COL_DDS_DOMAIN, else 0)")
       ->check(CLI::Range(-1, 232))
       ->capture_default_str();
   app.add_option("--dds-profile-file", c->profile_file,

@@ -1,15 +1,15 @@
 #include "idl/dds/participant.h"
 
-#include <fastdds/dds/domain/DomainParticipant.hpp>
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
-#include <fastdds/dds/topic/Topic.hpp>
-#include <fastdds/dds/topic/TypeSupport.hpp>
 #include <google/protobuf/message.h>
 #include <spdlog/spdlog.h>
 
 #include <charconv>
 #include <cstdlib>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
 #include <filesystem>
 #include <mutex>
 #include <set>
@@ -41,8 +41,8 @@ Status LoadProfilesOnce(const std::string& path) {
   std::lock_guard<std::mutex> lock(mu);
   if (loaded.count(path) != 0) return Status::Ok();
   auto rc = fdds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(path);
-  COL_RETURN_IF_ERROR(FromReturnCode(rc, "loading DDS profiles file " + path +
-                                              " (is it valid Fast DDS XML?)"));
+  COL_RETURN_IF_ERROR(
+      FromReturnCode(rc, "loading DDS profiles file " + path + " (is it valid Fast DDS XML?)"));
   loaded.insert(path);
   return Status::Ok();
 }
@@ -170,8 +170,8 @@ Result<fdds::Topic*> ParticipantImpl::AcquireTopic(const TopicSpec& spec,
   const std::string type_name = ProtoType::DdsTypeName(prototype);
   if (participant_->find_type(type_name).empty()) {
     fdds::TypeSupport type(new ProtoType(prototype, spec.qos.initial_payload_bytes));
-    COL_RETURN_IF_ERROR(FromReturnCode(type.register_type(participant_),
-                                       "registering DDS type " + type_name));
+    COL_RETURN_IF_ERROR(
+        FromReturnCode(type.register_type(participant_), "registering DDS type " + type_name));
   }
   fdds::Topic* topic = participant_->create_topic(name, type_name, fdds::TOPIC_QOS_DEFAULT);
   if (topic == nullptr) {

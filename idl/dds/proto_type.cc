@@ -1,9 +1,8 @@
 #include "idl/dds/proto_type.h"
 
+#include <fastdds/rtps/common/SerializedPayload.h>
 #include <google/protobuf/descriptor.h>
 #include <google/protobuf/message.h>
-
-#include <fastdds/rtps/common/SerializedPayload.h>
 
 #include "idl/base/status.h"
 

@@ -9,9 +9,8 @@
 // owned by one thread at a time.
 #pragma once
 
-#include <fastdds/dds/topic/TopicDataType.hpp>
-
 #include <cstdint>
+#include <fastdds/dds/topic/TopicDataType.hpp>
 #include <memory>
 #include <string>
 

@@ -1,11 +1,5 @@
 #include "idl/dds/reader.h"
 
-#include <fastdds/dds/domain/DomainParticipant.hpp>
-#include <fastdds/dds/subscriber/DataReader.hpp>
-#include <fastdds/dds/subscriber/DataReaderListener.hpp>
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <fastdds/dds/subscriber/Subscriber.hpp>
-#include <fastdds/dds/topic/Topic.hpp>
 #include <google/protobuf/descriptor.h>
 #include <google/protobuf/message.h>
 #include <spdlog/spdlog.h>
@@ -13,6 +7,12 @@
 #include <array>
 #include <atomic>
 #include <condition_variable>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
 #include <mutex>
 
 #include "idl/base/log.h"
@@ -29,9 +29,9 @@ using RC = eprosima::fastrtps::types::ReturnCode_t;
 // The listener only flags new data / records the matched count and wakes the
 // owner: parsing happens in TakeNext on the owner's thread.
 struct ReaderCore::Impl : public fdds::DataReaderListener {
-  Impl(ParticipantImpl* p, const TopicSpec& s, const ReaderOptions& o)
-      : participant(p), spec(s) {
-    decode.max_body_bytes = o.max_payload_bytes != 0 ? o.max_payload_bytes : s.qos.max_payload_bytes;
+  Impl(ParticipantImpl* p, const TopicSpec& s, const ReaderOptions& o) : participant(p), spec(s) {
+    decode.max_body_bytes =
+        o.max_payload_bytes != 0 ? o.max_payload_bytes : s.qos.max_payload_bytes;
     decode.reject_unknown_fields = o.reject_unknown_fields;
     participant->endpoints.fetch_add(1);
   }
@@ -40,7 +40,8 @@ struct ReaderCore::Impl : public fdds::DataReaderListener {
   ~Impl() override {
     if (reader != nullptr) {
       auto rc = subscriber->delete_datareader(reader);
-      if (rc != RC::RETCODE_OK) spdlog::warn("{}", FromReturnCode(rc, Name("deleting reader")).ToString());
+      if (rc != RC::RETCODE_OK)
+        spdlog::warn("{}", FromReturnCode(rc, Name("deleting reader")).ToString());
     }
     if (subscriber != nullptr) participant->native()->delete_subscriber(subscriber);
     if (topic != nullptr) participant->ReleaseTopic(topic);
@@ -64,18 +65,17 @@ struct ReaderCore::Impl : public fdds::DataReaderListener {
     cv.notify_all();
   }
 
-  std::string Name(const std::string& what) const {
-    return what + " on " + std::string(spec.name);
-  }
+  std::string Name(const std::string& what) const { return what + " on " + std::string(spec.name); }
 
   void CountReject(RejectReason reason, uint32_t payload_bytes) {
     rejected[static_cast<size_t>(reason)].fetch_add(1, std::memory_order_relaxed);
     uint64_t suppressed = 0;
     if (log_every.ShouldLog(RejectReasonName(reason), &suppressed)) {
-      spdlog::warn("{}: rejected payload ({}) of {} bytes (expected {}, body limit {}); {} more "
-                   "since the last report; still delivering good samples",
-                   spec.name, RejectReasonName(reason), payload_bytes, spec.message_type,
-                   decode.max_body_bytes, suppressed);
+      spdlog::warn(
+          "{}: rejected payload ({}) of {} bytes (expected {}, body limit {}); {} more "
+          "since the last report; still delivering good samples",
+          spec.name, RejectReasonName(reason), payload_bytes, spec.message_type,
+          decode.max_body_bytes, suppressed);
     }
   }
 
@@ -145,7 +145,8 @@ Result<bool> ReaderCore::TakeNext(google::protobuf::Message* out) {
 
 bool ReaderCore::WaitForData(std::chrono::steady_clock::time_point deadline) {
   std::unique_lock<std::mutex> lock(impl_->mu);
-  const bool signalled = impl_->cv.wait_until(lock, deadline, [&] { return impl_->data_signalled; });
+  const bool signalled =
+      impl_->cv.wait_until(lock, deadline, [&] { return impl_->data_signalled; });
   impl_->data_signalled = false;
   return signalled;
 }

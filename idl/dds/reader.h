@@ -43,8 +43,7 @@ struct ReaderOptions {
 class ReaderCore {
  public:
   // `prototype` must be of the topic's message type (checked).
-  static Result<std::unique_ptr<ReaderCore>> Create(Participant& participant,
-                                                    const TopicSpec& spec,
+  static Result<std::unique_ptr<ReaderCore>> Create(Participant& participant, const TopicSpec& spec,
                                                     const google::protobuf::Message& prototype,
                                                     const ReaderOptions& options);
   ~ReaderCore();
@@ -81,8 +80,8 @@ class Reader {
 
   static Result<Reader> Create(Participant& participant, const Topic<T>& topic,
                                const ReaderOptions& options = {}) {
-    COL_ASSIGN_OR_RETURN(auto core,
-                         ReaderCore::Create(participant, topic.spec, T::default_instance(), options));
+    COL_ASSIGN_OR_RETURN(
+        auto core, ReaderCore::Create(participant, topic.spec, T::default_instance(), options));
     return Reader(std::move(core));
   }
 
@@ -99,8 +98,7 @@ class Reader {
   }
 
   // Like Take, but waits up to `timeout` for the first sample; empty on timeout.
-  Result<std::vector<T>> WaitTake(std::chrono::milliseconds timeout,
-                                  size_t max = kDefaultMaxTake) {
+  Result<std::vector<T>> WaitTake(std::chrono::milliseconds timeout, size_t max = kDefaultMaxTake) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     for (;;) {
       COL_ASSIGN_OR_RETURN(std::vector<T> out, Take(max));

@@ -6,8 +6,8 @@ namespace col::dds {
 
 std::span<const TopicSpec> AllTopics() {
   static constexpr std::array<TopicSpec, 10> kAll = {
-      kTransitions.spec,   kEpisodes.spec, kWeights.spec,        kSampleRequests.spec,
-      kSampleBatches.spec, kPriorities.spec, kDemonstrations.spec, kStats.spec,
+      kTransitions.spec,   kEpisodes.spec,     kWeights.spec,        kSampleRequests.spec,
+      kSampleBatches.spec, kPriorities.spec,   kDemonstrations.spec, kStats.spec,
       kControl.spec,       kInsertCredit.spec,
   };
   return kAll;

@@ -58,8 +58,8 @@ struct TopicSpec {
   std::string_view name;          // DDS topic name, e.g. "col/transitions"
   std::string_view message_type;  // protobuf full name, e.g. "col.TransitionChunk"
   TopicQos qos;
-  std::string_view producers;     // processes that write it
-  std::string_view consumers;     // processes that read it
+  std::string_view producers;  // processes that write it
+  std::string_view consumers;  // processes that read it
 };
 
 // A TopicSpec tagged with its message type, so Writer<T>/Reader<T> can only be

@@ -27,11 +27,16 @@ void WriteHeader(uint32_t body_length, uint8_t* buf) {
 
 const char* RejectReasonName(RejectReason reason) {
   switch (reason) {
-    case RejectReason::kNone: return "none";
-    case RejectReason::kMalformed: return "malformed";
-    case RejectReason::kTruncated: return "truncated";
-    case RejectReason::kOversized: return "oversized";
-    case RejectReason::kWrongType: return "wrong_type";
+    case RejectReason::kNone:
+      return "none";
+    case RejectReason::kMalformed:
+      return "malformed";
+    case RejectReason::kTruncated:
+      return "truncated";
+    case RejectReason::kOversized:
+      return "oversized";
+    case RejectReason::kWrongType:
+      return "wrong_type";
   }
   return "unknown";
 }
@@ -92,8 +97,7 @@ RejectReason DecodePayload(const uint8_t* data, size_t length, const DecodeOptio
   if (!out->ParseFromArray(data + kWireHeaderBytes, static_cast<int>(body_length))) {
     return RejectReason::kMalformed;
   }
-  if (options.reject_unknown_fields &&
-      !out->GetReflection()->GetUnknownFields(*out).empty()) {
+  if (options.reject_unknown_fields && !out->GetReflection()->GetUnknownFields(*out).empty()) {
     return RejectReason::kWrongType;
   }
   return RejectReason::kNone;

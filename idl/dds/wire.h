@@ -28,11 +28,11 @@ inline constexpr uint32_t kWireHeaderBytes = 8;
 
 // Why a received payload was not delivered.
 enum class RejectReason : uint8_t {
-  kNone = 0,    // delivered
-  kMalformed,   // bad encapsulation header, or the body is not valid protobuf
-  kTruncated,   // fewer body bytes than the length field announces
-  kOversized,   // body longer than the reader's size limit (not parsed)
-  kWrongType,   // parsed, but fields the expected message does not have were left over
+  kNone = 0,   // delivered
+  kMalformed,  // bad encapsulation header, or the body is not valid protobuf
+  kTruncated,  // fewer body bytes than the length field announces
+  kOversized,  // body longer than the reader's size limit (not parsed)
+  kWrongType,  // parsed, but fields the expected message does not have were left over
 };
 inline constexpr size_t kNumRejectReasons = 5;
 

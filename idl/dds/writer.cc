@@ -1,17 +1,17 @@
 #include "idl/dds/writer.h"
 
-#include <fastdds/dds/common/InstanceHandle.hpp>
-#include <fastdds/dds/domain/DomainParticipant.hpp>
-#include <fastdds/dds/publisher/DataWriter.hpp>
-#include <fastdds/dds/publisher/DataWriterListener.hpp>
-#include <fastdds/dds/publisher/Publisher.hpp>
-#include <fastdds/dds/topic/Topic.hpp>
 #include <google/protobuf/descriptor.h>
 #include <google/protobuf/message.h>
 #include <spdlog/spdlog.h>
 
 #include <atomic>
 #include <condition_variable>
+#include <fastdds/dds/common/InstanceHandle.hpp>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
 #include <mutex>
 #include <thread>
 
@@ -37,7 +37,8 @@ struct WriterCore::Impl : public fdds::DataWriterListener {
   ~Impl() override {
     if (writer != nullptr) {
       auto rc = publisher->delete_datawriter(writer);
-      if (rc != RC::RETCODE_OK) spdlog::warn("{}", FromReturnCode(rc, Name("deleting writer")).ToString());
+      if (rc != RC::RETCODE_OK)
+        spdlog::warn("{}", FromReturnCode(rc, Name("deleting writer")).ToString());
     }
     if (publisher != nullptr) participant->native()->delete_publisher(publisher);
     if (topic != nullptr) participant->ReleaseTopic(topic);
@@ -53,9 +54,7 @@ struct WriterCore::Impl : public fdds::DataWriterListener {
     cv.notify_all();
   }
 
-  std::string Name(const std::string& what) const {
-    return what + " on " + std::string(spec.name);
-  }
+  std::string Name(const std::string& what) const { return what + " on " + std::string(spec.name); }
 
   Status WriteSample(ProtoSample* sample) {
     const auto deadline = std::chrono::steady_clock::now() + options.max_retry_time;

@@ -39,8 +39,7 @@ struct WriterOptions {
 class WriterCore {
  public:
   // `prototype` must be of the topic's message type (checked).
-  static Result<std::unique_ptr<WriterCore>> Create(Participant& participant,
-                                                    const TopicSpec& spec,
+  static Result<std::unique_ptr<WriterCore>> Create(Participant& participant, const TopicSpec& spec,
                                                     const google::protobuf::Message& prototype,
                                                     const WriterOptions& options);
   ~WriterCore();
@@ -79,8 +78,8 @@ class Writer {
  public:
   static Result<Writer> Create(Participant& participant, const Topic<T>& topic,
                                const WriterOptions& options = {}) {
-    COL_ASSIGN_OR_RETURN(auto core,
-                         WriterCore::Create(participant, topic.spec, T::default_instance(), options));
+    COL_ASSIGN_OR_RETURN(
+        auto core, WriterCore::Create(participant, topic.spec, T::default_instance(), options));
     return Writer(std::move(core));
   }
 

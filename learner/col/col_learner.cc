@@ -142,7 +142,8 @@ Status CoLLearner::State::Fill(const replay::Batch& b) {
   const bool weighted = config.use_importance_weights && !b.weight.empty();
   for (int i = 0; i < b.size; ++i) {
     const auto ui = static_cast<size_t>(i);
-    const bool stop = b.terminal[ui] != 0 || (config.truncation_as_terminal && b.truncated[ui] != 0);
+    const bool stop =
+        b.terminal[ui] != 0 || (config.truncation_as_terminal && b.truncated[ui] != 0);
     batch.not_done[i] = stop ? 0.0f : 1.0f;
     batch.weight[i] = weighted ? b.weight[ui] : 1.0f;
     batch.bc_mask[i] = config.bc_on_whole_batch || b.buffer[ui] == BUFFER_EXPERT ? 1.0f : 0.0f;
@@ -221,7 +222,7 @@ WeightSnapshot CoLLearner::ActorSnapshot() const { return state_->Snapshot(state
 void CoLLearner::SaveCheckpoint(LearnerCheckpoint* ckpt) const {
   const State& s = *state_;
   ckpt->set_phase(s.pretrain_steps < static_cast<uint64_t>(s.config.pretrain_steps) ? "pretrain"
-                                                                                     : "train");
+                                                                                    : "train");
   ckpt->set_learner_step(s.learner_step);
   *ckpt->mutable_actor() = s.Snapshot(s.actor, kActor);
   *ckpt->mutable_critic() = s.Snapshot(s.critic, kCritic);
@@ -239,7 +240,8 @@ Status CoLLearner::LoadCheckpoint(const LearnerCheckpoint& ckpt) {
   const State& cur = *state_;
   auto next = std::make_unique<State>(cur.config, cur.obs_dim, cur.action_dim);
   const auto ctx = [](const char* what) { return std::string("learner checkpoint: ") + what; };
-  COL_RETURN_IF_ERROR(nn::FromSnapshot(ckpt.actor(), kActor, &next->actor).WithContext(ctx("actor")));
+  COL_RETURN_IF_ERROR(
+      nn::FromSnapshot(ckpt.actor(), kActor, &next->actor).WithContext(ctx("actor")));
   COL_RETURN_IF_ERROR(
       nn::FromSnapshot(ckpt.critic(), kCritic, &next->critic).WithContext(ctx("critic")));
   COL_RETURN_IF_ERROR(nn::FromSnapshot(ckpt.actor_target(), kActorTarget, &next->actor_target)
@@ -252,7 +254,8 @@ Status CoLLearner::LoadCheckpoint(const LearnerCheckpoint& ckpt) {
                           .WithContext(ctx("critic_adam")));
   next->learner_step = ckpt.learner_step();
   const auto counter = ckpt.counters().find(kPretrainCounter);
-  next->pretrain_steps = counter == ckpt.counters().end() ? 0 : static_cast<uint64_t>(counter->second);
+  next->pretrain_steps =
+      counter == ckpt.counters().end() ? 0 : static_cast<uint64_t>(counter->second);
   const auto rng = ckpt.rng_state().find(kInitRng);
   if (rng != ckpt.rng_state().end()) {
     std::istringstream in(rng->second);

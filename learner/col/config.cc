@@ -53,13 +53,17 @@ Status ValidateConfig(const CoLConfig& c) {
   const auto bad = [](const std::string& field, const std::string& why) {
     return InvalidArgument("learner config: " + field + " " + why);
   };
-  for (auto [name, v] : {std::pair{"lambda_q1", c.lambda_q1}, {"lambda_bc", c.lambda_bc},
-                         {"lambda_a", c.lambda_a}, {"lambda_l2q", c.lambda_l2q},
-                         {"lambda_l2pi", c.lambda_l2pi}, {"reward_scale", c.reward_scale},
+  for (auto [name, v] : {std::pair{"lambda_q1", c.lambda_q1},
+                         {"lambda_bc", c.lambda_bc},
+                         {"lambda_a", c.lambda_a},
+                         {"lambda_l2q", c.lambda_l2q},
+                         {"lambda_l2pi", c.lambda_l2pi},
+                         {"reward_scale", c.reward_scale},
                          {"obs_clip", c.obs_clip}}) {
     if (!std::isfinite(v) || v < 0) return bad(name, "must be finite and >= 0");
   }
-  for (auto [name, v] : {std::pair{"actor_lr", c.actor_lr}, {"critic_lr", c.critic_lr},
+  for (auto [name, v] : {std::pair{"actor_lr", c.actor_lr},
+                         {"critic_lr", c.critic_lr},
                          {"adam_epsilon", c.adam_epsilon}}) {
     if (!std::isfinite(v) || v <= 0) return bad(name, "must be > 0");
   }
@@ -75,8 +79,8 @@ Status ValidateConfig(const CoLConfig& c) {
     return bad("expert_fraction", "must be in [0, 1]");
   }
   if (c.threads <= 0) return bad("threads", "must be > 0");
-  for (auto [name, widths] : {std::pair{"actor_hidden", &c.actor_hidden},
-                              {"critic_hidden", &c.critic_hidden}}) {
+  for (auto [name, widths] :
+       {std::pair{"actor_hidden", &c.actor_hidden}, {"critic_hidden", &c.critic_hidden}}) {
     for (int w : *widths) {
       if (w <= 0) return bad(name, "widths must be > 0");
     }

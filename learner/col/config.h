@@ -33,25 +33,25 @@ struct CoLConfig {
   std::string variant = "col";
 
   // Loss weights (appendix Table 2).
-  float lambda_q1 = 1.0f;    // 1-step TD loss of the critic
-  float lambda_bc = 1.0f;    // behaviour cloning on expert samples
-  float lambda_a = 1.0f;     // actor loss -Q(s, pi(s))
-  float lambda_l2q = 1e-5f;  // L2 on critic weight matrices: lambda * sum W^2 / 2
-  float lambda_l2pi = 1e-5f; // L2 on actor weight matrices: lambda * sum W^2 / 2
+  float lambda_q1 = 1.0f;     // 1-step TD loss of the critic
+  float lambda_bc = 1.0f;     // behaviour cloning on expert samples
+  float lambda_a = 1.0f;      // actor loss -Q(s, pi(s))
+  float lambda_l2q = 1e-5f;   // L2 on critic weight matrices: lambda * sum W^2 / 2
+  float lambda_l2pi = 1e-5f;  // L2 on actor weight matrices: lambda * sum W^2 / 2
 
   // Optimisation.
-  int batch_size = 512;          // transitions per gradient step
-  float actor_lr = 1e-3f;        // Adam learning rate of the actor
-  float critic_lr = 1e-4f;       // Adam learning rate of the critic
-  float adam_beta1 = 0.9f;       // Adam first-moment decay (both networks)
-  float adam_beta2 = 0.999f;     // Adam second-moment decay
-  float adam_epsilon = 1e-8f;    // Adam epsilon
-  float gamma = 0.99f;           // discount
-  float tau = 0.001f;            // Polyak rate of both targets, after every gradient step
+  int batch_size = 512;        // transitions per gradient step
+  float actor_lr = 1e-3f;      // Adam learning rate of the actor
+  float critic_lr = 1e-4f;     // Adam learning rate of the critic
+  float adam_beta1 = 0.9f;     // Adam first-moment decay (both networks)
+  float adam_beta2 = 0.999f;   // Adam second-moment decay
+  float adam_epsilon = 1e-8f;  // Adam epsilon
+  float gamma = 0.99f;         // discount
+  float tau = 0.001f;          // Polyak rate of both targets, after every gradient step
 
   // Networks.
-  std::vector<int> actor_hidden{128, 128, 128};   // actor hidden widths (tanh output)
-  std::vector<int> critic_hidden{128, 128, 128};  // critic hidden widths (linear output)
+  std::vector<int> actor_hidden{128, 128, 128};             // actor hidden widths (tanh output)
+  std::vector<int> critic_hidden{128, 128, 128};            // critic hidden widths (linear output)
   nn::Activation hidden_activation = nn::Activation::kElu;  // of every hidden layer
   CriticActionJoin critic_action_join = CriticActionJoin::kAfterFirstHidden;  // authors' code
 

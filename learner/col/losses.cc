@@ -13,7 +13,8 @@ void AddL2Gradient(const nn::MlpParams& params, float lambda, nn::MlpParams* gra
 
 void ComputeTdTargets(const nn::Mlp& actor_target, const nn::Mlp& critic_target,
                       const TrainingBatch& batch, float gamma, LossWorkspace* ws) {
-  const nn::Matrix& next_action = actor_target.Forward(batch.next_obs, nn::Matrix(), &ws->actor_target);
+  const nn::Matrix& next_action =
+      actor_target.Forward(batch.next_obs, nn::Matrix(), &ws->actor_target);
   const nn::Matrix& q_next = critic_target.Forward(batch.next_obs, next_action, &ws->critic_target);
   ws->target = batch.reward.array() + gamma * batch.not_done.array() * q_next.row(0).array();
 }
@@ -60,7 +61,8 @@ ActorLossValue ActorLoss(const nn::Mlp& actor, const nn::Mlp& critic, const Trai
     const float norm = 1.0f / (bc_count * static_cast<float>(action_dim));
     ws->bc_diff.noalias() = (pi - batch.action) * batch.bc_mask.asDiagonal();
     v.bc = static_cast<double>(ws->bc_diff.squaredNorm()) * norm;
-    if (grad != nullptr && weights.bc != 0.0f) ws->d_action += (2.0f * weights.bc * norm) * ws->bc_diff;
+    if (grad != nullptr && weights.bc != 0.0f)
+      ws->d_action += (2.0f * weights.bc * norm) * ws->bc_diff;
   }
   v.l2 = nn::HalfSquaredWeightNorm(actor.params());
   v.total = weights.a * v.a + weights.bc * v.bc + weights.l2pi * v.l2;

@@ -19,7 +19,8 @@ const char* ActivationName(Activation activation) {
 }
 
 Result<Activation> ParseActivation(std::string_view name) {
-  for (Activation a : {Activation::kIdentity, Activation::kRelu, Activation::kElu, Activation::kTanh}) {
+  for (Activation a :
+       {Activation::kIdentity, Activation::kRelu, Activation::kElu, Activation::kTanh}) {
     if (name == ActivationName(a)) return a;
   }
   return InvalidArgument("unknown activation '" + std::string(name) +

@@ -203,8 +203,8 @@ void Mlp::ForwardOne(const float* x, const float* side, float* y, float* scratch
     z.noalias() = w.leftCols(main) * Eigen::Map<const Vector>(in, main);
     if (spec_.side_input_dim > 0 && k == spec_.side_input_layer) {
       COL_CHECK(side != nullptr);
-      z.noalias() += w.rightCols(spec_.side_input_dim) *
-                     Eigen::Map<const Vector>(side, spec_.side_input_dim);
+      z.noalias() +=
+          w.rightCols(spec_.side_input_dim) * Eigen::Map<const Vector>(side, spec_.side_input_dim);
     }
     z += params_.b[uk];
     Activate(spec_.LayerActivation(k), z);

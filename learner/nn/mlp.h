@@ -63,8 +63,8 @@ struct MlpParams {
 // Activations cached by a batched forward pass for the backward pass. Reusing a
 // tape across calls with the same batch size allocates nothing.
 struct MlpTape {
-  Matrix input;             // input_dim x n
-  Matrix side;              // side_input_dim x n
+  Matrix input;               // input_dim x n
+  Matrix side;                // side_input_dim x n
   std::vector<Matrix> out;    // out[k]: post-activation output of layer k
   std::vector<Matrix> delta;  // backward: dL/d(pre-activation) of layer k
 };

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cstdlib>
-
 #include <sstream>
 #include <vector>
 
@@ -63,8 +62,9 @@ PolicyNetwork::PolicyNetwork(std::unique_ptr<Mlp> mlp, std::string net)
       net_(std::move(net)),
       architecture_(mlp_->spec().Architecture()),
       scratch_(static_cast<float*>(std::aligned_alloc(
-          64, (static_cast<size_t>(mlp_->ScratchSize() + mlp_->spec().input_dim) * sizeof(float) +
-               63) / 64 * 64))) {
+          64,
+          (static_cast<size_t>(mlp_->ScratchSize() + mlp_->spec().input_dim) * sizeof(float) + 63) /
+              64 * 64))) {
   COL_CHECK(scratch_ != nullptr);
 }
 

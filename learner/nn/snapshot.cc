@@ -61,11 +61,11 @@ Status ReadTensors(const google::protobuf::RepeatedPtrField<Tensor>& tensors, st
                : (t->shape_size() == 1 && t->shape(0) == b.size());
       const auto expected = static_cast<int>(is_w ? w.size() : b.size());
       if (!shape_ok || t->data_size() != expected) {
-        return InvalidArgument("weights: tensor '" + name + "' has shape " + ShapeString(*t) +
-                               " and " + std::to_string(t->data_size()) + " values, expected " +
-                               (is_w ? "[" + std::to_string(w.rows()) + "," +
-                                           std::to_string(w.cols()) + "]"
-                                     : "[" + std::to_string(b.size()) + "]"));
+        return InvalidArgument(
+            "weights: tensor '" + name + "' has shape " + ShapeString(*t) + " and " +
+            std::to_string(t->data_size()) + " values, expected " +
+            (is_w ? "[" + std::to_string(w.rows()) + "," + std::to_string(w.cols()) + "]"
+                  : "[" + std::to_string(b.size()) + "]"));
       }
       found.push_back(t);
     }

@@ -1,14 +1,14 @@
 #include "learner/service/learner_service.h"
 
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <thread>
-
-#include <fmt/format.h>
-#include <spdlog/spdlog.h>
 
 #include "envsim/environment.h"
 #include "idl/base/clock.h"
@@ -26,7 +26,6 @@ namespace col::learner {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
 
 class LearnerProcess {
  public:
@@ -72,7 +71,7 @@ class LearnerProcess {
   std::map<uint64_t, Clock::time_point> in_flight_;  // request id -> sent
   uint64_t next_request_ = 1;
   uint64_t version_ = 0;
-  uint64_t env_steps_ = 0;         // replay's agent inserts, from the newest batch
+  uint64_t env_steps_ = 0;  // replay's agent inserts, from the newest batch
   uint64_t batches_received_ = 0;
   uint64_t since_publish_ = 0;
   uint64_t last_log_steps_ = 0, last_ckpt_steps_ = 0;
@@ -108,17 +107,20 @@ Status LearnerProcess::Open(const std::string& config_text) {
   dds::ParticipantConfig pc = c_.dds;
   pc.name = "col-learner";
   COL_ASSIGN_OR_RETURN(participant_, dds::Participant::Create(pc));
-  COL_ASSIGN_OR_RETURN(auto rq, dds::Writer<SampleRequest>::Create(*participant_, dds::kSampleRequests));
+  COL_ASSIGN_OR_RETURN(auto rq,
+                       dds::Writer<SampleRequest>::Create(*participant_, dds::kSampleRequests));
   requests_.emplace(std::move(rq));
   COL_ASSIGN_OR_RETURN(auto w, dds::Writer<WeightSnapshot>::Create(*participant_, dds::kWeights));
   weights_.emplace(std::move(w));
-  COL_ASSIGN_OR_RETURN(auto p, dds::Writer<PriorityUpdate>::Create(*participant_, dds::kPriorities));
+  COL_ASSIGN_OR_RETURN(auto p,
+                       dds::Writer<PriorityUpdate>::Create(*participant_, dds::kPriorities));
   priorities_.emplace(std::move(p));
   COL_ASSIGN_OR_RETURN(auto s, dds::Writer<Stats>::Create(*participant_, dds::kStats));
   stats_.emplace(std::move(s));
   COL_ASSIGN_OR_RETURN(auto ko, dds::Writer<Control>::Create(*participant_, dds::kControl));
   control_out_.emplace(std::move(ko));
-  COL_ASSIGN_OR_RETURN(auto b, dds::Reader<SampleBatch>::Create(*participant_, dds::kSampleBatches));
+  COL_ASSIGN_OR_RETURN(auto b,
+                       dds::Reader<SampleBatch>::Create(*participant_, dds::kSampleBatches));
   batches_.emplace(std::move(b));
   COL_ASSIGN_OR_RETURN(auto e, dds::Reader<EpisodeSummary>::Create(*participant_, dds::kEpisodes));
   episodes_.emplace(std::move(e));
@@ -308,8 +310,8 @@ Status LearnerProcess::Restore() {
 
 Status LearnerProcess::Run(const std::string& config_text) {
   COL_RETURN_IF_ERROR(Open(config_text));
-  spdlog::info("col-learner: variant {} on {}, domain {}, {} requests in flight", t_.learner.variant,
-               t_.env, participant_->domain_id(), c_.max_in_flight);
+  spdlog::info("col-learner: variant {} on {}, domain {}, {} requests in flight",
+               t_.learner.variant, t_.env, participant_->domain_id(), c_.max_in_flight);
   COL_RETURN_IF_ERROR(WaitForReplay());
   const uint64_t pretrain_total = t_.learner.pretrain_loss == PhaseLoss::kNone
                                       ? 0

@@ -58,7 +58,8 @@ Result<BenchUpdateResult> RunBenchUpdate(const BenchUpdateOptions& o) {
   for (int i = 0; i < o.warmup; ++i) COL_RETURN_IF_ERROR(learner->Update(b, Phase::kTrain, &stats));
   const std::clock_t cpu_start = std::clock();
   const auto start = std::chrono::steady_clock::now();
-  for (int i = 0; i < o.updates; ++i) COL_RETURN_IF_ERROR(learner->Update(b, Phase::kTrain, &stats));
+  for (int i = 0; i < o.updates; ++i)
+    COL_RETURN_IF_ERROR(learner->Update(b, Phase::kTrain, &stats));
   const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
   const double cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   BenchUpdateResult r;

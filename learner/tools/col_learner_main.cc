@@ -1,8 +1,9 @@
 // col-learner: the learner process of a distributed col run. Takes the same
 // config file and training flags as col-train, plus the distributed ones. See
 // docs/operations.md.
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
 
 #include "idl/base/log.h"
 #include "idl/base/signals.h"
@@ -11,8 +12,9 @@
 #include "learner/train/train_command.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"col-learner: pre-trains and trains the CoL learner on batches from col-replay, "
-               "publishing weights to the actors over DDS"};
+  CLI::App app{
+      "col-learner: pre-trains and trains the CoL learner on batches from col-replay, "
+      "publishing weights to the actors over DDS"};
   col::learner::LearnerServiceConfig c;
   col::learner::TrainFlags flags(&app, &c.train);
   app.add_option("--learner-id", c.learner_id, "Id of this learner")->capture_default_str();

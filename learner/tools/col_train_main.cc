@@ -2,10 +2,10 @@
 // `col-train --config FILE --out DIR [...]`), and offline learner tools as
 // subcommands (`col-train bench-update ...`). Each binds its flags onto an
 // options struct and calls one function.
+#include <spdlog/spdlog.h>
+
 #include <CLI/CLI.hpp>
 #include <cstdio>
-
-#include <spdlog/spdlog.h>
 
 #include "idl/base/log.h"
 #include "idl/base/signals.h"

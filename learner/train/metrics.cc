@@ -1,11 +1,11 @@
 #include "learner/train/metrics.h"
 
+#include <fmt/format.h>
+
 #include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-
-#include <fmt/format.h>
 
 #include "envsim/environment.h"
 #include "idl/checkpoint_file.h"
@@ -82,19 +82,18 @@ std::string Opt(const std::optional<double>& v) {
 }  // namespace
 
 Status RunWriter::WriteMetrics(const MetricsRow& r) {
-  return metrics_->WriteLine(fmt::format(
-      "{},{},{},{:.3f},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.2f},{:.2f}", r.env_steps, r.updates,
-      r.phase, r.wall_s, Opt(r.train_return_mean), Opt(r.eval_return_mean),
-      Opt(r.eval_return_stderr), r.loss_q, r.loss_actor, r.loss_bc, r.q_mean, r.updates_per_s,
-      r.env_steps_per_s));
+  return metrics_->WriteLine(
+      fmt::format("{},{},{},{:.3f},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.2f},{:.2f}", r.env_steps,
+                  r.updates, r.phase, r.wall_s, Opt(r.train_return_mean), Opt(r.eval_return_mean),
+                  Opt(r.eval_return_stderr), r.loss_q, r.loss_actor, r.loss_bc, r.q_mean,
+                  r.updates_per_s, r.env_steps_per_s));
 }
 
 Status RunWriter::WriteEpisode(const EpisodeSummary& e) {
-  return episodes_->WriteLine(fmt::format("{:.3f},{},{},{},{},{:.4f},{},{},{},{},{}", e.wall_time(),
-                                          e.actor_id(), e.episode_id(), e.evaluation() ? 1 : 0,
-                                          e.seed(), e.episode_return(), e.length(),
-                                          envsim::EndReasonName(e.end()), e.policy_version(), e.learner_step(),
-                                          e.actor_env_steps()));
+  return episodes_->WriteLine(fmt::format(
+      "{:.3f},{},{},{},{},{:.4f},{},{},{},{},{}", e.wall_time(), e.actor_id(), e.episode_id(),
+      e.evaluation() ? 1 : 0, e.seed(), e.episode_return(), e.length(),
+      envsim::EndReasonName(e.end()), e.policy_version(), e.learner_step(), e.actor_env_steps()));
 }
 
 }  // namespace col::learner

@@ -22,8 +22,8 @@ struct MetricsRow {
   uint64_t updates = 0;
   std::string phase;  // "pretrain" or "train"
   double wall_s = 0.0;
-  std::optional<double> train_return_mean;   // training episodes since the last row
-  std::optional<double> eval_return_mean;    // the evaluation made at this row, if any
+  std::optional<double> train_return_mean;  // training episodes since the last row
+  std::optional<double> eval_return_mean;   // the evaluation made at this row, if any
   std::optional<double> eval_return_stderr;
   float loss_q = 0.0f;
   float loss_actor = 0.0f;

@@ -1,9 +1,9 @@
 #include "learner/train/progress.h"
 
+#include <fmt/format.h>
+
 #include <cstdio>
 #include <utility>
-
-#include <fmt/format.h>
 
 #include "learner/col/col_learner.h"
 
@@ -43,11 +43,13 @@ std::string ProgressLine::Format(const ProgressState& s, double env_steps_per_s,
                                  double updates_per_s, double elapsed_s) {
   std::string eta = "?";
   if (s.phase == "pretrain" && s.pretrain_total > 0 && updates_per_s > 0) {
-    eta = Duration(static_cast<double>(s.pretrain_total - std::min(s.pretrain_done, s.pretrain_total)) /
-                   updates_per_s);
+    eta = Duration(
+        static_cast<double>(s.pretrain_total - std::min(s.pretrain_done, s.pretrain_total)) /
+        updates_per_s);
   } else if (s.env_steps_total > 0 && env_steps_per_s > 0) {
-    eta = Duration(static_cast<double>(s.env_steps_total - std::min(s.env_steps, s.env_steps_total)) /
-                   env_steps_per_s);
+    eta =
+        Duration(static_cast<double>(s.env_steps_total - std::min(s.env_steps, s.env_steps_total)) /
+                 env_steps_per_s);
   }
   std::string line = fmt::format("{:<8} | env {}", s.phase, s.env_steps);
   if (s.env_steps_total > 0) line += fmt::format("/{}", s.env_steps_total);

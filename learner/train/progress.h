@@ -14,14 +14,14 @@ namespace col::learner {
 class CoLLearner;
 
 struct ProgressState {
-  std::string phase;             // "pretrain" or "train"
+  std::string phase;  // "pretrain" or "train"
   uint64_t env_steps = 0;
   uint64_t env_steps_total = 0;  // 0 = unknown
   uint64_t updates = 0;
   uint64_t pretrain_done = 0;
   uint64_t pretrain_total = 0;
   std::optional<double> last_eval;
-  std::string extra;             // appended as is (e.g. "lag 2" for distributed runs)
+  std::string extra;  // appended as is (e.g. "lag 2" for distributed runs)
 };
 
 // The state of a run of `learner`: its update counts and its config's pre-training

@@ -1,10 +1,10 @@
 #include "learner/train/train_command.h"
 
-#include <type_traits>
-
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+
+#include <CLI/CLI.hpp>
+#include <type_traits>
 
 #include "idl/base/log.h"
 
@@ -165,7 +165,8 @@ Status TrainFlags::Resolve() {
   for (auto& b : bindings_) {
     if (b->fallback) b->fallback(variant);
   }
-  COL_ASSIGN_OR_RETURN(config_->learner.pretrain_loss, ParsePhaseLoss("pretrain_loss", pretrain_loss_));
+  COL_ASSIGN_OR_RETURN(config_->learner.pretrain_loss,
+                       ParsePhaseLoss("pretrain_loss", pretrain_loss_));
   COL_ASSIGN_OR_RETURN(config_->learner.train_loss, ParsePhaseLoss("train_loss", train_loss_));
   auto act = nn::ParseActivation(activation_);
   if (!act.ok()) return act.status().WithContext("hidden_activation");

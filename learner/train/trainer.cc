@@ -1,5 +1,7 @@
 #include "learner/train/trainer.h"
 
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -7,9 +9,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-
-#include <fmt/format.h>
-#include <spdlog/spdlog.h>
 
 #include "actors/adder.h"
 #include "actors/environment_loop.h"
@@ -28,7 +27,6 @@ namespace col::learner {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
 
 bool UsesDemonstrations(const CoLConfig& c) {
   return c.pretrain_steps > 0 || c.expert_fraction > 0.0;
@@ -97,7 +95,7 @@ class Run {
   uint64_t checkpoints_ = 0;
   bool pretrain_evaluated_ = false;  // the evaluation right after pre-training is done
   Clock::time_point start_ = Clock::now();
-  double wall_offset_ = 0;      // wall seconds of the run before a resume
+  double wall_offset_ = 0;  // wall seconds of the run before a resume
   uint64_t last_log_steps_ = 0, last_eval_steps_ = 0, last_ckpt_steps_ = 0;
   uint64_t rate_steps0_ = 0, rate_updates0_ = 0;
   Clock::time_point rate_t0_ = Clock::now();
@@ -165,8 +163,8 @@ Status Run::Setup(const std::string& config_text) {
     Status s = writer_->WriteEpisode(e);
     if (!s.ok()) spdlog::error("{}", s.ToString());
   };
-  const actors::NoiseConfig noise{.kind = c_.noise, .sigma = c_.noise_sigma,
-                                  .ou_theta = c_.ou_theta};
+  const actors::NoiseConfig noise{
+      .kind = c_.noise, .sigma = c_.noise_sigma, .ou_theta = c_.ou_theta};
   loop_ = std::make_unique<actors::EnvironmentLoop>(
       std::move(envs), &policy_, adder_.get(),
       actors::LoopConfig{.actor_id = 0, .seed = c_.seed, .noise = noise}, on_episode);
@@ -176,8 +174,7 @@ Status Run::Setup(const std::string& config_text) {
       std::move(eval_envs), &policy_, nullptr,
       actors::LoopConfig{.actor_id = 1000000, .seed = c_.seed}, on_episode);
 
-  const bool have_checkpoint =
-      std::filesystem::exists(CheckpointDir() + "/learner.ckpt", ec);
+  const bool have_checkpoint = std::filesystem::exists(CheckpointDir() + "/learner.ckpt", ec);
   if (c_.resume && have_checkpoint) {
     COL_RETURN_IF_ERROR(Restore());
   } else if (c_.resume) {
@@ -217,10 +214,10 @@ Status Run::Evaluate(const char* phase) {
   for (const auto& e : episodes) returns.push_back(e.episode_return());
   const MeanStderr m = ComputeMeanStderr(returns);
   last_eval_ = m.mean;
-  spdlog::info("evaluation at env step {} (update {}): mean return {:.1f} +- {:.1f} over {} "
-               "episodes",
-               loop_->env_steps(), learner_->learner_step(), m.mean, m.stderr_of_mean,
-               episodes.size());
+  spdlog::info(
+      "evaluation at env step {} (update {}): mean return {:.1f} +- {:.1f} over {} "
+      "episodes",
+      loop_->env_steps(), learner_->learner_step(), m.mean, m.stderr_of_mean, episodes.size());
   return WriteRow(phase, m.mean, m.stderr_of_mean);
 }
 
@@ -249,8 +246,8 @@ Status Run::WriteRow(const char* phase, std::optional<double> eval_mean,
 }
 
 void Run::Progress(const char* phase, bool force) {
-  progress_->Update(MakeProgressState(phase, loop_->env_steps(), static_cast<uint64_t>(c_.env_steps),
-                                      *learner_, last_eval_),
+  progress_->Update(MakeProgressState(phase, loop_->env_steps(),
+                                      static_cast<uint64_t>(c_.env_steps), *learner_, last_eval_),
                     force);
 }
 
@@ -299,8 +296,7 @@ Status Run::TrainRl() {
       last_eval_steps_ = steps - steps % static_cast<uint64_t>(c_.eval_every);
       last_log_steps_ = steps;
       COL_RETURN_IF_ERROR(Evaluate("train"));
-    } else if (c_.log_every > 0 &&
-               steps - last_log_steps_ >= static_cast<uint64_t>(c_.log_every)) {
+    } else if (c_.log_every > 0 && steps - last_log_steps_ >= static_cast<uint64_t>(c_.log_every)) {
       last_log_steps_ = steps;
       COL_RETURN_IF_ERROR(WriteRow("train", std::nullopt, std::nullopt));
     }

@@ -16,34 +16,34 @@ namespace col::learner {
 
 struct TrainConfig {
   std::string env = "lunar-lander-continuous";  // registry name or gym id
-  std::string demos;   // demonstration file; required when the variant uses demonstrations
-  std::string out;     // run folder: config, metrics.csv, episodes.csv, checkpoints/
-  uint64_t seed = 0;   // seeds networks, replay sampling, episode seeds and noise
+  std::string demos;           // demonstration file; required when the variant uses demonstrations
+  std::string out;             // run folder: config, metrics.csv, episodes.csv, checkpoints/
+  uint64_t seed = 0;           // seeds networks, replay sampling, episode seeds and noise
   int64_t env_steps = 300000;  // environment steps of the RL phase
   bool resume = false;         // continue from out/checkpoints if present
 
   // Actors.
-  int num_envs = 1;                  // environments stepped together
-  std::string noise = "gaussian";    // "gaussian", "ou" (Ornstein-Uhlenbeck) or "none"
-  float noise_sigma = 0.25f;         // std of Gaussian noise / OU sigma
-  float ou_theta = 0.15f;            // OU mean reversion
-  int env_steps_per_cycle = 100;     // env steps between blocks of updates (authors' code: 100)
+  int num_envs = 1;                // environments stepped together
+  std::string noise = "gaussian";  // "gaussian", "ou" (Ornstein-Uhlenbeck) or "none"
+  float noise_sigma = 0.25f;       // std of Gaussian noise / OU sigma
+  float ou_theta = 0.15f;          // OU mean reversion
+  int env_steps_per_cycle = 100;   // env steps between blocks of updates (authors' code: 100)
 
   // Replay.
-  std::string selector;              // "" = from the variant: fixed_ratio, uniform or prioritized
-  int64_t agent_capacity = 500000;   // agent FIFO capacity
-  int64_t min_replay_size = 1000;    // agent transitions before the first RL update
-  float per_alpha = 0.3f;            // PER priority exponent
-  float per_beta = 1.0f;             // PER importance-weight exponent
-  float per_epsilon = 1e-6f;         // added to |TD error| for the priority
+  std::string selector;             // "" = from the variant: fixed_ratio, uniform or prioritized
+  int64_t agent_capacity = 500000;  // agent FIFO capacity
+  int64_t min_replay_size = 1000;   // agent transitions before the first RL update
+  float per_alpha = 0.3f;           // PER priority exponent
+  float per_beta = 1.0f;            // PER importance-weight exponent
+  float per_epsilon = 1e-6f;        // added to |TD error| for the priority
 
   // Evaluation and logging.
-  int64_t eval_every = 5000;        // env steps between evaluations (and one after pre-training)
-  int eval_episodes = 10;           // deterministic episodes per evaluation
-  uint64_t eval_seed = 1000000;     // first evaluation seed (seeds eval_seed .. +eval_episodes-1)
-  int64_t log_every = 1000;         // env steps (pre-training: updates) between metrics rows
-  int64_t checkpoint_every = 50000; // env steps between checkpoints (0 = only at the end)
-  double progress_seconds = 2.0;    // period of the progress line
+  int64_t eval_every = 5000;         // env steps between evaluations (and one after pre-training)
+  int eval_episodes = 10;            // deterministic episodes per evaluation
+  uint64_t eval_seed = 1000000;      // first evaluation seed (seeds eval_seed .. +eval_episodes-1)
+  int64_t log_every = 1000;          // env steps (pre-training: updates) between metrics rows
+  int64_t checkpoint_every = 50000;  // env steps between checkpoints (0 = only at the end)
+  double progress_seconds = 2.0;     // period of the progress line
 
   CoLConfig learner;  // the algorithm (variant, losses, networks, schedule)
 };

@@ -45,7 +45,8 @@ void FixedRatioSelector::Select(int batch_size, bool expert_only, const BufferSi
   out->clear();
   out->reserve(static_cast<size_t>(batch_size));
   if (n_expert > 0) DrawUniform(BUFFER_EXPERT, sizes.expert, n_expert, rng, out);
-  if (batch_size > n_expert) DrawUniform(BUFFER_AGENT, sizes.agent, batch_size - n_expert, rng, out);
+  if (batch_size > n_expert)
+    DrawUniform(BUFFER_AGENT, sizes.agent, batch_size - n_expert, rng, out);
 }
 
 }  // namespace col::replay

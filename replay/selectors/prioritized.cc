@@ -51,8 +51,8 @@ double PrioritizedSelector::Priority(BufferKind buffer, int64_t slot) const {
 
 double PrioritizedSelector::CurrentBeta() const {
   if (config_.beta_anneal_batches == 0) return config_.beta;
-  const double t = std::min(1.0, static_cast<double>(batches_drawn_) /
-                                     static_cast<double>(config_.beta_anneal_batches));
+  const double t = std::min(
+      1.0, static_cast<double>(batches_drawn_) / static_cast<double>(config_.beta_anneal_batches));
   return config_.beta + t * (config_.beta_final - config_.beta);
 }
 
@@ -92,7 +92,8 @@ void PrioritizedSelector::Select(int batch_size, bool expert_only, const BufferS
       masses_[i] -= expert_mass;
     }
   }
-  if (n_expert > 0) expert_tree_.FindBatch(masses_.data(), static_cast<int>(n_expert), slots_.data());
+  if (n_expert > 0)
+    expert_tree_.FindBatch(masses_.data(), static_cast<int>(n_expert), slots_.data());
   if (n_expert < n) {
     agent_tree_.FindBatch(masses_.data() + n_expert, static_cast<int>(n - n_expert),
                           slots_.data() + n_expert);

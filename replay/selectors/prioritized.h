@@ -43,8 +43,7 @@ class PrioritizedSelector final : public Selector {
               std::vector<Selection>* out) override;
   void UpdatePriority(BufferKind buffer, int64_t slot, float priority) override;
   void SaveState(const std::vector<ItemRef>& items, PrioritySelectorState* state) const override;
-  void RestoreState(const std::vector<ItemRef>& items,
-                    const PrioritySelectorState& state) override;
+  void RestoreState(const std::vector<ItemRef>& items, const PrioritySelectorState& state) override;
 
   // The beta the next batch uses.
   double CurrentBeta() const;
@@ -57,8 +56,8 @@ class PrioritizedSelector final : public Selector {
   void SetPriority(BufferKind buffer, int64_t slot, double priority);
 
   const PrioritizedConfig config_;
-  SumTree expert_tree_;  // p_i^alpha per expert slot
-  SumTree agent_tree_;   // p_i^alpha per agent slot
+  SumTree expert_tree_;                 // p_i^alpha per expert slot
+  SumTree agent_tree_;                  // p_i^alpha per agent slot
   std::vector<float> expert_priority_;  // p_i per expert slot, for checkpoints
   std::vector<float> agent_priority_;   // p_i per agent slot
   double max_priority_;

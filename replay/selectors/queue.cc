@@ -16,8 +16,7 @@ void QueueSelector::Inserted(BufferKind buffer, int64_t slot, uint64_t item_id) 
   pending_.push_back({slot, item_id});
 }
 
-Status QueueSelector::CheckReady(int batch_size, bool expert_only,
-                                 const BufferSizes& sizes) const {
+Status QueueSelector::CheckReady(int batch_size, bool expert_only, const BufferSizes& sizes) const {
   if (expert_only) {
     if (sizes.expert == 0) return FailedPrecondition("queue: expert buffer is empty");
     return Status::Ok();

@@ -23,8 +23,7 @@ class QueueSelector final : public Selector {
   void SaveState(const std::vector<ItemRef>& items, PrioritySelectorState* state) const override;
   // Keeps pending exactly the restored agent items the checkpoint lists as
   // pending (a checkpoint of another selector lists none).
-  void RestoreState(const std::vector<ItemRef>& items,
-                    const PrioritySelectorState& state) override;
+  void RestoreState(const std::vector<ItemRef>& items, const PrioritySelectorState& state) override;
 
   // Agent items waiting to be sampled.
   int64_t pending() const { return static_cast<int64_t>(pending_.size()); }

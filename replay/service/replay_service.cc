@@ -1,6 +1,6 @@
 #include "replay/service/replay_service.h"
 
-#include "idl/base/clock.h"
+#include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <chrono>
@@ -9,10 +9,9 @@
 #include <optional>
 #include <thread>
 
-#include <spdlog/spdlog.h>
-
 #include "envsim/demo_file.h"
 #include "envsim/environment.h"
+#include "idl/base/clock.h"
 #include "idl/dds/reader.h"
 #include "idl/dds/topics.h"
 #include "idl/dds/writer.h"
@@ -109,8 +108,8 @@ Status ReplayProcess::Setup() {
     COL_ASSIGN_OR_RETURN(envsim::DemoFile file, envsim::ReadDemoFile(c_.demos, &spec));
     if (file.truncated) spdlog::warn("{}", file.warning);
     COL_RETURN_IF_ERROR(table_->InsertDemoEpisodes(file.episodes).WithContext(c_.demos));
-    spdlog::info("loaded {} demonstration episodes ({} transitions) from {}",
-                 file.episodes.size(), table_->Sizes().expert, c_.demos);
+    spdlog::info("loaded {} demonstration episodes ({} transitions) from {}", file.episodes.size(),
+                 table_->Sizes().expert, c_.demos);
   } else if (!c_.demos.empty()) {
     spdlog::info("demonstrations come from the restored checkpoint; {} not loaded again", c_.demos);
   }
@@ -118,22 +117,28 @@ Status ReplayProcess::Setup() {
   dds::ParticipantConfig pc = c_.dds;
   pc.name = "col-replay";
   COL_ASSIGN_OR_RETURN(participant_, dds::Participant::Create(pc));
-  COL_ASSIGN_OR_RETURN(auto t, dds::Reader<TransitionChunk>::Create(*participant_, dds::kTransitions));
+  COL_ASSIGN_OR_RETURN(auto t,
+                       dds::Reader<TransitionChunk>::Create(*participant_, dds::kTransitions));
   transitions_.emplace(std::move(t));
-  COL_ASSIGN_OR_RETURN(auto d, dds::Reader<Demonstration>::Create(*participant_, dds::kDemonstrations));
+  COL_ASSIGN_OR_RETURN(auto d,
+                       dds::Reader<Demonstration>::Create(*participant_, dds::kDemonstrations));
   demonstrations_.emplace(std::move(d));
-  COL_ASSIGN_OR_RETURN(auto p, dds::Reader<PriorityUpdate>::Create(*participant_, dds::kPriorities));
+  COL_ASSIGN_OR_RETURN(auto p,
+                       dds::Reader<PriorityUpdate>::Create(*participant_, dds::kPriorities));
   priorities_.emplace(std::move(p));
-  COL_ASSIGN_OR_RETURN(auto r, dds::Reader<SampleRequest>::Create(*participant_, dds::kSampleRequests));
+  COL_ASSIGN_OR_RETURN(auto r,
+                       dds::Reader<SampleRequest>::Create(*participant_, dds::kSampleRequests));
   requests_.emplace(std::move(r));
   COL_ASSIGN_OR_RETURN(auto k, dds::Reader<Control>::Create(*participant_, dds::kControl));
   control_.emplace(std::move(k));
-  COL_ASSIGN_OR_RETURN(auto b, dds::Writer<SampleBatch>::Create(*participant_, dds::kSampleBatches));
+  COL_ASSIGN_OR_RETURN(auto b,
+                       dds::Writer<SampleBatch>::Create(*participant_, dds::kSampleBatches));
   batches_.emplace(std::move(b));
   COL_ASSIGN_OR_RETURN(auto s, dds::Writer<Stats>::Create(*participant_, dds::kStats));
   stats_.emplace(std::move(s));
   if (c_.credit_period_ms > 0) {
-    COL_ASSIGN_OR_RETURN(auto cr, dds::Writer<InsertCredit>::Create(*participant_, dds::kInsertCredit));
+    COL_ASSIGN_OR_RETURN(auto cr,
+                         dds::Writer<InsertCredit>::Create(*participant_, dds::kInsertCredit));
     credit_.emplace(std::move(cr));
   }
   spdlog::info("col-replay serving env {} on DDS domain {} (selector {}, agent capacity {})",

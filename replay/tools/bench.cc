@@ -1,15 +1,14 @@
 #include "replay/tools/bench.h"
 
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <chrono>
+#include <cstdio>
 #include <ctime>
 #include <random>
 #include <vector>
-
-#include <spdlog/spdlog.h>
 
 #include "replay/checkpoint.h"
 #include "replay/synthetic.h"
@@ -89,8 +88,8 @@ Result<BenchResult> RunBench(const BenchConfig& b) {
   std::vector<double> insert;
   {
     // Steady state: the ring is full, so every insert also evicts.
-    COL_ASSIGN_OR_RETURN(auto table, ReplayTable::Create(env, TableConfig(b, "fixed_ratio",
-                                                                          b.fixed_ratio_items)));
+    COL_ASSIGN_OR_RETURN(
+        auto table, ReplayTable::Create(env, TableConfig(b, "fixed_ratio", b.fixed_ratio_items)));
     COL_RETURN_IF_ERROR(Fill(table.get(), &chunks, b.fixed_ratio_items, &episode));
     for (int run = 0; run < b.runs; ++run) {
       const Stopwatch watch(b.cpu_time);
@@ -105,8 +104,8 @@ Result<BenchResult> RunBench(const BenchConfig& b) {
   r.insert_per_s = Median(insert);
 
   {
-    COL_ASSIGN_OR_RETURN(auto table, ReplayTable::Create(env, TableConfig(b, "fixed_ratio",
-                                                                          b.fixed_ratio_items)));
+    COL_ASSIGN_OR_RETURN(
+        auto table, ReplayTable::Create(env, TableConfig(b, "fixed_ratio", b.fixed_ratio_items)));
     COL_RETURN_IF_ERROR(Fill(table.get(), &chunks, b.fixed_ratio_items, &episode));
     Batch batch;
     std::vector<double> us;

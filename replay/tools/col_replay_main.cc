@@ -3,11 +3,11 @@
 // `bench-ingest` measures ingest over DDS between real processes.
 // Flags bind onto the config structs; `--config FILE` reads the same options from
 // a TOML file (the serve options in a [serve] section). See docs/replay.md.
-#include <cstdio>
-#include <string>
+#include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
-#include <spdlog/spdlog.h>
+#include <cstdio>
+#include <string>
 
 #include "idl/base/log.h"
 #include "idl/base/signals.h"
@@ -72,7 +72,8 @@ void AddServeFlags(CLI::App* cmd, col::replay::ReplayServiceConfig* c, RateFlags
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   auto& per = t.selector.prioritized;
-  cmd->add_option("--per-alpha", per.alpha, "prioritized: priority exponent")->capture_default_str();
+  cmd->add_option("--per-alpha", per.alpha, "prioritized: priority exponent")
+      ->capture_default_str();
   cmd->add_option("--per-beta", per.beta, "prioritized: importance-weight exponent")
       ->capture_default_str();
   cmd->add_option("--per-beta-final", per.beta_final, "prioritized: beta after the anneal")
@@ -180,11 +181,13 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   ingest_cmd->add_option("--batch-size", ingest.batch_size, "Sampler's batch size")
       ->capture_default_str();
-  ingest_cmd->add_option("--batches-per-s", ingest.batches_per_s,
-                         "Sampler's request rate (0: as fast as answered, one in flight)")
+  ingest_cmd
+      ->add_option("--batches-per-s", ingest.batches_per_s,
+                   "Sampler's request rate (0: as fast as answered, one in flight)")
       ->capture_default_str();
-  ingest_cmd->add_option("--agent-capacity", ingest.agent_capacity,
-                         "Agent FIFO capacity of the served replay")
+  ingest_cmd
+      ->add_option("--agent-capacity", ingest.agent_capacity,
+                   "Agent FIFO capacity of the served replay")
       ->capture_default_str();
   col::dds::AddDdsFlags(*ingest_cmd, &ingest.dds);
   ingest_cmd->add_option("--role", ingest.role, "internal: run as a publisher or the sampler")

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
+#include <spdlog/spdlog.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -20,8 +21,6 @@
 #include <string>
 #include <thread>
 #include <vector>
-
-#include <spdlog/spdlog.h>
 
 #include "idl/base/signals.h"
 #include "idl/base/subprocess.h"
@@ -183,17 +182,18 @@ Result<RunResult> RunOnce(const IngestBenchConfig& c, int domain, int run,
                        std::to_string(domain) + ")");
   }
 
-  const std::vector<std::string> role = Concat(head, {"bench-ingest", "--chunk",
-                                                      std::to_string(c.chunk_steps)});
-  Child sampler(Concat(Concat(role, {"--role", "sampler", "--batch-size",
-                                     std::to_string(c.batch_size), "--batches-per-s",
-                                     std::to_string(c.batches_per_s)}),
-                       dds_args),
-                (dir / "sampler.out").string());
+  const std::vector<std::string> role =
+      Concat(head, {"bench-ingest", "--chunk", std::to_string(c.chunk_steps)});
+  Child sampler(
+      Concat(Concat(role, {"--role", "sampler", "--batch-size", std::to_string(c.batch_size),
+                           "--batches-per-s", std::to_string(c.batches_per_s)}),
+             dds_args),
+      (dir / "sampler.out").string());
   std::vector<std::unique_ptr<Child>> publishers;
   for (int i = 0; i < c.publishers; ++i) {
     publishers.push_back(std::make_unique<Child>(
-        Concat(Concat(role, {"--role", "publisher", "--actor-id", std::to_string(i + 1)}), dds_args),
+        Concat(Concat(role, {"--role", "publisher", "--actor-id", std::to_string(i + 1)}),
+               dds_args),
         (dir / ("publisher" + std::to_string(i) + ".out")).string()));
     if (!publishers.back()->started()) return Internal("bench-ingest: could not start a publisher");
   }
@@ -207,8 +207,8 @@ Result<RunResult> RunOnce(const IngestBenchConfig& c, int domain, int run,
   if (!s) return Unavailable("bench-ingest: the replay accepted no transition within 60 s");
   const double first = wall;
   const auto window_deadline =
-      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
-                         c.warmup_seconds + c.seconds + 30.0));
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                         std::chrono::duration<double>(c.warmup_seconds + c.seconds + 30.0));
   while ((s = NextReplayStats(stats, window_deadline, &wall)) && wall < first + c.warmup_seconds) {
   }
   if (!s) return Unavailable("bench-ingest: replay stats stopped during the warmup");
@@ -228,7 +228,8 @@ Result<RunResult> RunOnce(const IngestBenchConfig& c, int domain, int run,
   const double pub_cpu = publishers_cpu() - publishers_cpu0;
   const double dt = wall - t0;
   RunResult r;
-  const double chunks = static_cast<double>(s1.inserts_total() - s0.inserts_total()) / c.chunk_steps;
+  const double chunks =
+      static_cast<double>(s1.inserts_total() - s0.inserts_total()) / c.chunk_steps;
   r.ingest_per_s = static_cast<double>(s1.inserts_total() - s0.inserts_total()) / dt;
   r.batches_per_s = static_cast<double>(s1.batches_served() - s0.batches_served()) / dt;
   r.replay_cpu_us_per_chunk = chunks > 0 ? replay_cpu * 1e6 / chunks : 0.0;
@@ -249,7 +250,8 @@ Result<RunResult> RunOnce(const IngestBenchConfig& c, int domain, int run,
     published += *n;
   }
   const int sampler_code = sampler.Wait(seconds(30));
-  const uint64_t received = ReadCounter((dir / "sampler.out").string(), "batches_received").value_or(0);
+  const uint64_t received =
+      ReadCounter((dir / "sampler.out").string(), "batches_received").value_or(0);
   const uint64_t errors = ReadCounter((dir / "sampler.out").string(), "errors").value_or(0);
   const uint64_t expected = published * c.chunk_steps;
   const auto drain = Clock::now() + seconds(30);
@@ -260,14 +262,15 @@ Result<RunResult> RunOnce(const IngestBenchConfig& c, int domain, int run,
   }
   replay.Signal(SIGTERM);
   const int replay_code = replay.Wait(seconds(30));
-  spdlog::info("bench-ingest run {}: {:.0f} transitions/s ({:.0f} chunks of {}/s) from {} "
-               "publishers, {:.1f} batches of {}/s served; CPU per chunk: replay {:.1f} us "
-               "({:.2f} cores), publishers {:.1f} us; published {} chunks, replay stored {} "
-               "transitions, rejected {}; sampler got {} batches ({} errors)",
-               run, r.ingest_per_s, r.ingest_per_s / c.chunk_steps, c.chunk_steps, c.publishers,
-               r.batches_per_s, c.batch_size, r.replay_cpu_us_per_chunk, replay_cpu / dt,
-               r.publisher_cpu_us_per_chunk, published, last.inserts_total(), RejectedTotal(last),
-               received, errors);
+  spdlog::info(
+      "bench-ingest run {}: {:.0f} transitions/s ({:.0f} chunks of {}/s) from {} "
+      "publishers, {:.1f} batches of {}/s served; CPU per chunk: replay {:.1f} us "
+      "({:.2f} cores), publishers {:.1f} us; published {} chunks, replay stored {} "
+      "transitions, rejected {}; sampler got {} batches ({} errors)",
+      run, r.ingest_per_s, r.ingest_per_s / c.chunk_steps, c.chunk_steps, c.publishers,
+      r.batches_per_s, c.batch_size, r.replay_cpu_us_per_chunk, replay_cpu / dt,
+      r.publisher_cpu_us_per_chunk, published, last.inserts_total(), RejectedTotal(last), received,
+      errors);
   if (last.inserts_total() != expected || RejectedTotal(last) != 0) {
     return DataLoss("bench-ingest: publishers sent " + std::to_string(expected) +
                     " transitions, the replay accepted " + std::to_string(last.inserts_total()) +
@@ -285,16 +288,17 @@ Result<RunResult> RunOnce(const IngestBenchConfig& c, int domain, int run,
 Result<IngestBenchResult> RunIngestBench(const IngestBenchConfig& c) {
   if (c.publishers <= 0 || c.chunk_steps == 0 || c.seconds <= 0 || c.runs <= 0 ||
       c.batch_size <= 0 || c.warmup_seconds < 0 || c.batches_per_s < 0) {
-    return InvalidArgument("bench-ingest: publishers, chunk, seconds, runs and batch size must be "
-                           "positive; warmup and batches-per-s >= 0");
+    return InvalidArgument(
+        "bench-ingest: publishers, chunk, seconds, runs and batch size must be "
+        "positive; warmup and batches-per-s >= 0");
   }
   // --dds-domain or $COL_DDS_DOMAIN, else a private one (not 0: the bench floods it).
   int domain = 100 + static_cast<int>(::getpid() % 100);
   if (c.dds.domain_id >= 0 || std::getenv("COL_DDS_DOMAIN") != nullptr) {
     COL_ASSIGN_OR_RETURN(domain, dds::ResolveDomainId(c.dds));
   }
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    ("col_bench_ingest_" + std::to_string(::getpid()));
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("col_bench_ingest_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   std::vector<double> ingest, batches, replay_cpu, publisher_cpu;
   Status failure;

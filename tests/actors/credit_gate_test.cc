@@ -52,8 +52,8 @@ TEST(CreditGateTest, APausedActorResumesOnlyWithEnoughCredit) {
   gate.Update(Credit(3, 10, 30, 4), t0);
   EXPECT_FALSE(gate.MayStep(10, 1, t0));  // 20 granted, 25 needed to resume
   gate.Update(Credit(3, 10, 35, 4), t0);
-  EXPECT_TRUE(gate.MayStep(10, 1, t0));   // 25
-  EXPECT_TRUE(gate.MayStep(33, 1, t0));   // running again: one step at a time
+  EXPECT_TRUE(gate.MayStep(10, 1, t0));  // 25
+  EXPECT_TRUE(gate.MayStep(33, 1, t0));  // running again: one step at a time
   // Alone, the cap is 64 (half of 200 is 100).
   gate.Update(Credit(3, 34, 34, 1), t0);
   EXPECT_FALSE(gate.MayStep(34, 1, t0));

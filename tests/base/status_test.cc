@@ -51,7 +51,8 @@ TEST(StatusTest, EveryCodeHasAName) {
 }
 
 TEST(CheckDeathTest, FailedCheckAborts) {
-  EXPECT_DEATH(COL_CHECK_MSG(1 + 1 == 3, "arithmetic"), "COL_CHECK failed: 1 \\+ 1 == 3: arithmetic");
+  EXPECT_DEATH(COL_CHECK_MSG(1 + 1 == 3, "arithmetic"),
+               "COL_CHECK failed: 1 \\+ 1 == 3: arithmetic");
 }
 
 }  // namespace

@@ -9,20 +9,20 @@
 //   3. ping-pongs --pings small messages (SampleRequest -> SampleBatch echo),
 //      reporting round-trip p50/p99.
 // Prints one line per run and the medians. Not a test: nothing is asserted.
-#include <CLI/CLI.hpp>
+#include <limits.h>
 #include <spdlog/spdlog.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
-#include <limits.h>
 #include <map>
 #include <sstream>
 #include <string>
 #include <thread>
-#include <sys/resource.h>
-#include <unistd.h>
 #include <vector>
 
 #include "idl/base/log.h"
@@ -45,12 +45,12 @@ using std::chrono::milliseconds;
 
 struct BenchConfig {
   std::vector<std::string> profiles = {"local", "local-udp"};  // participant profiles to compare
-  int runs = 3;                    // repetitions per profile (medians are reported)
-  uint64_t chunks = 30000;         // chunks in the throughput phase
-  uint64_t snapshots = 200;        // weight snapshots in the latency phase
+  int runs = 3;                        // repetitions per profile (medians are reported)
+  uint64_t chunks = 30000;             // chunks in the throughput phase
+  uint64_t snapshots = 200;            // weight snapshots in the latency phase
   size_t snapshot_bytes = 150 * 1024;  // size of one snapshot's float data
-  int snapshot_gap_ms = 5;         // pause between snapshots (KEEP_LAST 1 would drop otherwise)
-  uint64_t pings = 2000;           // round trips of the small-message phase
+  int snapshot_gap_ms = 5;             // pause between snapshots (KEEP_LAST 1 would drop otherwise)
+  uint64_t pings = 2000;               // round trips of the small-message phase
   // Internal: run as the peer with this profile and domain.
   std::string peer_profile;
   int domain = -1;
@@ -115,8 +115,9 @@ Status RunPeer(const BenchConfig& c) {
   }
   const double secs = std::chrono::duration<double>(last - first).count();
   const double cpu = CpuSeconds() - cpu_first;
-  std::printf("chunks %llu bytes %llu seconds %.6f cpu %.6f\n", static_cast<unsigned long long>(got),
-              static_cast<unsigned long long>(bytes), secs, cpu);
+  std::printf("chunks %llu bytes %llu seconds %.6f cpu %.6f\n",
+              static_cast<unsigned long long>(got), static_cast<unsigned long long>(bytes), secs,
+              cpu);
   std::fflush(stdout);
 
   // 2. Weight snapshot latency.
@@ -180,10 +181,10 @@ std::map<std::string, double> ParseLine(const std::string& line) {
 
 Result<RunResult> RunOnce(const BenchConfig& c, const std::string& profile, const char* self) {
   const int domain = RandomDomainId();
-  auto peer = PeerProcess::Start({self, "--peer-profile", profile, "--domain",
-                                  std::to_string(domain), "--chunks", std::to_string(c.chunks),
-                                  "--snapshots", std::to_string(c.snapshots), "--pings",
-                                  std::to_string(c.pings)});
+  auto peer =
+      PeerProcess::Start({self, "--peer-profile", profile, "--domain", std::to_string(domain),
+                          "--chunks", std::to_string(c.chunks), "--snapshots",
+                          std::to_string(c.snapshots), "--pings", std::to_string(c.pings)});
   if (!peer) return Fail("could not start the peer");
   ParticipantConfig pc;
   pc.profile = profile;
@@ -298,18 +299,19 @@ int Main(int argc, char** argv) {
       auto r = RunOnce(c, profile, self);
       CleanSharedMemory();
       if (!r.ok()) {
-        std::printf("%-9s run %d FAILED: %s\n", profile.c_str(), run, r.status().ToString().c_str());
+        std::printf("%-9s run %d FAILED: %s\n", profile.c_str(), run,
+                    r.status().ToString().c_str());
         ++failures;
         continue;
       }
-      std::printf("%-9s run %d: %8.0f chunks/s %7.1f MB/s (cpu/chunk writer %.1f us reader %.1f us, "
-                  "retries %llu) | snapshot p50 %7.1f us p99 %8.1f us (%zu/%llu) | rtt p50 %6.1f us "
-                  "p99 %7.1f us\n",
-                  profile.c_str(), run, r->chunks_per_s, r->chunk_mb_per_s,
-                  r->writer_cpu_us_per_chunk, r->reader_cpu_us_per_chunk,
-                  static_cast<unsigned long long>(r->chunk_timeout_retries), r->snapshot_p50_us,
-                  r->snapshot_p99_us, r->snapshots_received,
-                  static_cast<unsigned long long>(c.snapshots), r->rtt_p50_us, r->rtt_p99_us);
+      std::printf(
+          "%-9s run %d: %8.0f chunks/s %7.1f MB/s (cpu/chunk writer %.1f us reader %.1f us, "
+          "retries %llu) | snapshot p50 %7.1f us p99 %8.1f us (%zu/%llu) | rtt p50 %6.1f us "
+          "p99 %7.1f us\n",
+          profile.c_str(), run, r->chunks_per_s, r->chunk_mb_per_s, r->writer_cpu_us_per_chunk,
+          r->reader_cpu_us_per_chunk, static_cast<unsigned long long>(r->chunk_timeout_retries),
+          r->snapshot_p50_us, r->snapshot_p99_us, r->snapshots_received,
+          static_cast<unsigned long long>(c.snapshots), r->rtt_p50_us, r->rtt_p99_us);
       std::fflush(stdout);
       tput.push_back(r->chunks_per_s);
       mbs.push_back(r->chunk_mb_per_s);
@@ -320,11 +322,11 @@ int Main(int argc, char** argv) {
       rtt50.push_back(r->rtt_p50_us);
       rtt99.push_back(r->rtt_p99_us);
     }
-    std::printf("%-9s MEDIAN of %zu: %8.0f chunks/s %7.1f MB/s (cpu/chunk writer %.1f us reader "
-                "%.1f us) | snapshot p50 %7.1f us p99 %8.1f us | rtt p50 %6.1f us p99 %7.1f us\n",
-                profile.c_str(), tput.size(), Median(tput), Median(mbs), Median(wcpu), Median(rcpu),
-                Median(p50), Median(p99),
-                Median(rtt50), Median(rtt99));
+    std::printf(
+        "%-9s MEDIAN of %zu: %8.0f chunks/s %7.1f MB/s (cpu/chunk writer %.1f us reader "
+        "%.1f us) | snapshot p50 %7.1f us p99 %8.1f us | rtt p50 %6.1f us p99 %7.1f us\n",
+        profile.c_str(), tput.size(), Median(tput), Median(mbs), Median(wcpu), Median(rcpu),
+        Median(p50), Median(p99), Median(rtt50), Median(rtt99));
   }
   return failures == 0 ? 0 : 1;
 }

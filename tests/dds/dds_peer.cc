@@ -7,9 +7,9 @@
 //   weights  publish snapshots 1..--versions, print "published N", and keep
 //            serving them to late joiners until stdin closes
 // Exit code 0 on success; errors go to stderr.
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -32,7 +32,7 @@ constexpr milliseconds kMatchTimeout{30000};
 constexpr milliseconds kAckTimeout{60000};
 
 struct PeerConfig {
-  std::string mode;                 // chunks | bad | weights
+  std::string mode;  // chunks | bad | weights
   ParticipantConfig participant;
   uint32_t actor_id = 1;            // actor id stamped on chunks
   uint64_t count = 10000;           // chunks to write (mode chunks)
@@ -62,8 +62,8 @@ Status RunChunks(Participant& p, const PeerConfig& c) {
 }
 
 Status RunBad(Participant& p, const PeerConfig& c) {
-  COL_ASSIGN_OR_RETURN(auto raw, WriterCore::Create(p, kTransitions.spec,
-                                                    TransitionChunk::default_instance(), {}));
+  COL_ASSIGN_OR_RETURN(
+      auto raw, WriterCore::Create(p, kTransitions.spec, TransitionChunk::default_instance(), {}));
   COL_RETURN_IF_ERROR(raw->WaitForReaders(1, kMatchTimeout));
   uint64_t seq = 0;
   auto good = [&]() { return raw->Write(MakeChunk(c.actor_id, seq++)); };
@@ -82,8 +82,8 @@ Status RunBad(Participant& p, const PeerConfig& c) {
   const std::string garbage(300, '\xff');
   for (uint64_t r = 0; r < c.rounds; ++r) {
     COL_RETURN_IF_ERROR(good());
-    COL_RETURN_IF_ERROR(raw->WriteRaw(full.substr(0, full.size() / 2),
-                                      static_cast<uint32_t>(full.size())));
+    COL_RETURN_IF_ERROR(
+        raw->WriteRaw(full.substr(0, full.size() / 2), static_cast<uint32_t>(full.size())));
     COL_RETURN_IF_ERROR(good());
     COL_RETURN_IF_ERROR(raw->WriteRaw(foreign, static_cast<uint32_t>(foreign.size())));
     COL_RETURN_IF_ERROR(good());
@@ -114,7 +114,8 @@ Status RunWeights(Participant& p, const PeerConfig& c) {
 int Main(int argc, char** argv) {
   PeerConfig c;
   CLI::App app("DDS test peer");
-  app.add_option("mode", c.mode, "chunks | bad | weights")->required()
+  app.add_option("mode", c.mode, "chunks | bad | weights")
+      ->required()
       ->check(CLI::IsMember({"chunks", "bad", "weights"}));
   AddDdsFlags(app, &c.participant);
   app.add_option("--actor-id", c.actor_id, "actor id stamped on chunks");

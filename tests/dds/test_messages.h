@@ -10,7 +10,7 @@
 
 namespace col::dds::testing {
 
-inline constexpr uint32_t kObsDim = 8;     // LunarLanderContinuous
+inline constexpr uint32_t kObsDim = 8;  // LunarLanderContinuous
 inline constexpr uint32_t kActionDim = 2;
 inline constexpr uint32_t kChunkSteps = 64;
 
@@ -61,7 +61,8 @@ inline WeightSnapshot MakeWeights(size_t bytes, uint64_t version) {
   const size_t n = bytes / sizeof(float);
   t->add_shape(static_cast<uint32_t>(n));
   t->mutable_data()->Reserve(static_cast<int>(n));
-  for (size_t i = 0; i < n; ++i) t->add_data(static_cast<float>((i * 2654435761u) % 10007) * 1e-3f + version);
+  for (size_t i = 0; i < n; ++i)
+    t->add_data(static_cast<float>((i * 2654435761u) % 10007) * 1e-3f + version);
   return w;
 }
 

@@ -2,17 +2,16 @@
 // dds_peer processes send over the topics of idl/dds/topics.h. Each test uses
 // its own random domain, and ends its peers (by PID) and cleans the shared
 // memory they leave. Timeouts are generous; nothing is timed.
-#include <gtest/gtest.h>
-
 #include <google/protobuf/util/message_differencer.h>
+#include <gtest/gtest.h>
 
 #include <chrono>
 #include <filesystem>
 #include <fstream>
-#include <set>
-#include <sstream>
 #include <functional>
 #include <map>
+#include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -80,9 +79,9 @@ void ExchangeChunksAndWeights(const ParticipantConfig& config,
   std::vector<PeerProcess*> senders;
   for (uint32_t a : actors) {
     // Only actor 1 publishes a snapshot: the weights topic keeps the newest one.
-    senders.push_back(start({"chunks", "--actor-id", std::to_string(a), "--count",
-                             std::to_string(kChunks), "--weights-bytes",
-                             std::to_string(a == 1 ? kWeightBytes : 0)}));
+    senders.push_back(
+        start({"chunks", "--actor-id", std::to_string(a), "--count", std::to_string(kChunks),
+               "--weights-bytes", std::to_string(a == 1 ? kWeightBytes : 0)}));
     ASSERT_NE(senders.back(), nullptr);
   }
 
@@ -114,7 +113,8 @@ void ExchangeChunksAndWeights(const ParticipantConfig& config,
     auto batch = weights->WaitTake(milliseconds(200));
     ASSERT_TRUE(batch.ok()) << batch.status().ToString();
     for (const WeightSnapshot& w : *batch) {
-      snapshot_ok[w.version()] = MessageDifferencer::Equals(w, MakeWeights(kWeightBytes, w.version()));
+      snapshot_ok[w.version()] =
+          MessageDifferencer::Equals(w, MakeWeights(kWeightBytes, w.version()));
     }
   }
   ASSERT_EQ(snapshot_ok.size(), 1u);

@@ -1,11 +1,12 @@
 // The DDS type support (ProtoType over idl/dds/wire.h) carries every message of
 // idl/proto unchanged, and the decoder rejects bad payloads by reason.
-#include <gtest/gtest.h>
+#include "idl/dds/wire.h"
 
 #include <fastdds/rtps/common/SerializedPayload.h>
 #include <google/protobuf/descriptor.h>
 #include <google/protobuf/message.h>
 #include <google/protobuf/util/message_differencer.h>
+#include <gtest/gtest.h>
 
 #include <memory>
 #include <set>
@@ -14,7 +15,6 @@
 
 #include "idl/dds/proto_type.h"
 #include "idl/dds/topics.h"
-#include "idl/dds/wire.h"
 #include "idl/proto/checkpoint.pb.h"
 #include "idl/proto/control.pb.h"
 #include "idl/proto/credit.pb.h"
@@ -111,7 +111,7 @@ std::unique_ptr<Message> NewMessage(const Descriptor* d) {
 
 // Serializes `in` through ProtoType into a payload of exactly the provider's size.
 std::unique_ptr<eprosima::fastrtps::rtps::SerializedPayload_t> Serialize(ProtoType& type,
-                                                                          const Message& in) {
+                                                                         const Message& in) {
   ProtoSample sample;
   sample.in = &in;
   const uint32_t size = type.getSerializedSizeProvider(&sample)();
@@ -129,8 +129,7 @@ TEST(ProtoTypeTest, EveryMessageTypeRoundTripsUnchanged) {
     auto in = NewMessage(d);
     Fill(in.get(), 3, 0);
     ASSERT_GT(in->ByteSizeLong(), 0u);
-    ProtoType type_for(*google::protobuf::MessageFactory::generated_factory()->GetPrototype(d),
-                       64);
+    ProtoType type_for(*google::protobuf::MessageFactory::generated_factory()->GetPrototype(d), 64);
     auto payload = Serialize(type_for, *in);
 
     auto* out_sample = static_cast<ProtoSample*>(type_for.createData());

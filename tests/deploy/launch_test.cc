@@ -2,6 +2,7 @@
 // profile rendering through deploy/netns/dds-profile.sh, and the supervisor stopping
 // a child's whole process group (what a wrapper such as `fastdds discovery` leaves
 // running when only its own PID is signalled).
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -12,8 +13,6 @@
 #include <sstream>
 #include <string>
 #include <thread>
-
-#include <gtest/gtest.h>
 
 #include "deploy/launch/discovery_server.h"
 #include "deploy/launch/supervisor.h"
@@ -99,8 +98,8 @@ TEST(DiscoveryServerTest, RendersTheClientProfileAndTheServerCommand) {
 
   const ChildSpec s = DiscoveryServerChild(*files, *server, out, dir.path() + "/server.log");
   EXPECT_EQ(fs::path(s.binary).filename(), "fast-discovery-server");
-  const std::vector<std::string> want = {"-i", "0", "-l", "127.0.0.1", "-p", "14999",
-                                         "-x", "discovery-server-process@" + out};
+  const std::vector<std::string> want = {"-i", "0",     "-l", "127.0.0.1",
+                                         "-p", "14999", "-x", "discovery-server-process@" + out};
   EXPECT_EQ(s.args, want);
   EXPECT_TRUE(s.restart_on_crash);
 }

@@ -32,8 +32,7 @@ class ColEnvTest : public ::testing::Test {
   // Runs col-env with `args`; returns its exit code and stdout in *out.
   int Run(const std::string& args, std::string* out = nullptr) {
     const std::filesystem::path stdout_path = dir_ / "stdout.txt";
-    const std::string cmd =
-        ColEnv().string() + " " + args + " >" + stdout_path.string() + " 2>&1";
+    const std::string cmd = ColEnv().string() + " " + args + " >" + stdout_path.string() + " 2>&1";
     const int status = std::system(cmd.c_str());
     if (out) {
       std::ifstream in(stdout_path);
@@ -118,7 +117,8 @@ TEST_F(ColEnvTest, RecordThenInspect) {
   const auto demos = dir_ / "demos.pb";
   std::string out;
   ASSERT_EQ(Run("record --env lunar-lander-continuous --expert heuristic --noise 0.05 "
-                "--sluggish 0.1 --episodes 3 --seed 5 --out " + demos.string(),
+                "--sluggish 0.1 --episodes 3 --seed 5 --out " +
+                    demos.string(),
                 &out),
             0)
       << out;
@@ -135,7 +135,8 @@ TEST_F(ColEnvTest, RecordThenInspect) {
   // Recording is reproducible: the same flags give the same episodes.
   const auto again = dir_ / "again.pb";
   ASSERT_EQ(Run("record --env lunar-lander-continuous --expert heuristic --noise 0.05 "
-                "--sluggish 0.1 --episodes 3 --seed 5 --out " + again.string()),
+                "--sluggish 0.1 --episodes 3 --seed 5 --out " +
+                again.string()),
             0);
   auto file2 = ReadDemoFile(again.string());
   ASSERT_TRUE(file2.ok());
@@ -153,7 +154,8 @@ TEST_F(ColEnvTest, RecordCreatesTheOutputsFolders) {
   const auto demos = dir_ / "new" / "demos" / "h.pb";
   std::string out;
   ASSERT_EQ(Run("record --env lunar-lander-continuous --expert heuristic --episodes 1 --seed 0 "
-                "--out " + demos.string(),
+                "--out " +
+                    demos.string(),
                 &out),
             0)
       << out;
@@ -163,7 +165,8 @@ TEST_F(ColEnvTest, RecordCreatesTheOutputsFolders) {
   // A regular file where a folder should be.
   std::ofstream(dir_ / "plain") << "x";
   EXPECT_EQ(Run("record --env lunar-lander-continuous --expert heuristic --episodes 1 --seed 0 "
-                "--out " + (dir_ / "plain" / "h.pb").string(),
+                "--out " +
+                    (dir_ / "plain" / "h.pb").string(),
                 &out),
             1);
   EXPECT_NE(out.find("cannot create"), std::string::npos) << out;

@@ -1,5 +1,4 @@
 #include "envsim/lunar_lander.h"
-#include "envsim/lunar_lander_expert.h"
 
 #include <gtest/gtest.h>
 
@@ -10,6 +9,7 @@
 #include <vector>
 
 #include "envsim/gym_rng.h"
+#include "envsim/lunar_lander_expert.h"
 #include "tests/envsim/reference_data.h"
 
 namespace col::envsim {
@@ -105,7 +105,8 @@ TEST(LunarLander, FirstTwentyHeuristicStepsMatchTrajectory) {
   env.Reset(0, obs);
   for (int step = 0; step <= 20; ++step) {
     SCOPED_TRACE("step " + std::to_string(step));
-    for (int i = 0; i < 8; ++i) EXPECT_NEAR(obs[i], csv.Num(step, kObsColumns[i]), 1e-4) << kObsColumns[i];
+    for (int i = 0; i < 8; ++i)
+      EXPECT_NEAR(obs[i], csv.Num(step, kObsColumns[i]), 1e-4) << kObsColumns[i];
     if (step == 20) break;
     LunarLanderHeuristic(obs, action);
     const StepResult r = env.Step(action, obs);
@@ -211,7 +212,8 @@ TEST(LunarLander, HeuristicStatisticsMatchReference) {
   EXPECT_NEAR(ref_mean, 283.41, 0.01);
   LunarLander env;
   std::vector<Episode> eps;
-  for (uint64_t seed = 0; seed < 100; ++seed) eps.push_back(RunEpisode(env, seed, Policy::kHeuristic));
+  for (uint64_t seed = 0; seed < 100; ++seed)
+    eps.push_back(RunEpisode(env, seed, Policy::kHeuristic));
   const Stats s = Summarize(eps);
   std::printf("heuristic seeds 0-99: mean %.2f std %.2f landed %d (reference %.2f)\n", s.mean,
               s.std, s.landed, ref_mean);
@@ -226,8 +228,8 @@ TEST(LunarLander, RandomActionStatisticsMatchReference) {
   std::vector<Episode> eps;
   for (uint64_t seed = 0; seed < 100; ++seed) eps.push_back(RunEpisode(env, seed, Policy::kRandom));
   const Stats s = Summarize(eps);
-  std::printf("random seeds 0-99: mean %.2f std %.2f landed %d (reference %.2f)\n", s.mean,
-              s.std, s.landed, ref_mean);
+  std::printf("random seeds 0-99: mean %.2f std %.2f landed %d (reference %.2f)\n", s.mean, s.std,
+              s.landed, ref_mean);
   EXPECT_NEAR(s.mean, ref_mean, 0.05 * std::fabs(ref_mean));
 }
 
@@ -273,10 +275,10 @@ TEST(LunarLander, EndReasonsMatchReferenceForMostSeeds) {
     const uint64_t seed = std::stoull(csv.Get(r, "seed"));
     const Episode e = RunEpisode(env, seed, Policy::kRandom);
     const std::string& kind = csv.Get(r, "end_kind");
-    const EndReason want = kind.starts_with("crash")     ? END_CRASHED
-                           : kind.starts_with("landed")  ? END_LANDED
-                           : kind.starts_with("out")     ? END_OUT_OF_BOUNDS
-                                                         : END_TIME_LIMIT;
+    const EndReason want = kind.starts_with("crash")    ? END_CRASHED
+                           : kind.starts_with("landed") ? END_LANDED
+                           : kind.starts_with("out")    ? END_OUT_OF_BOUNDS
+                                                        : END_TIME_LIMIT;
     agree += e.end == want;
   }
   EXPECT_GE(agree, 80) << "of " << csv.rows.size();

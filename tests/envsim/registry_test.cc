@@ -101,8 +101,8 @@ std::vector<float> Actions(DegradedExpert& e, uint64_t seed, int n) {
 }
 
 TEST(DegradedExpert, ReproducibleFromSeedAndClipped) {
-  DegradedExpert e(std::make_unique<CountingExpert>(), {.noise = 2.0f, .sluggish = 0.3f},
-                   {-1, -1}, {1, 1});
+  DegradedExpert e(std::make_unique<CountingExpert>(), {.noise = 2.0f, .sluggish = 0.3f}, {-1, -1},
+                   {1, 1});
   const auto a = Actions(e, 7, 200), b = Actions(e, 7, 200), c = Actions(e, 8, 200);
   EXPECT_EQ(a, b);
   EXPECT_NE(a, c);
@@ -140,7 +140,8 @@ TEST(DegradedExpert, NoiseHasTheRequestedStd) {
 
 TEST(DegradedExpert, NoisyHeuristicStillLandsMostly) {
   auto env = MakeEnvironment("lunar-lander-continuous");
-  auto expert = MakeExpert("lunar-lander-continuous", "heuristic", {.noise = 0.1f, .sluggish = 0.1f});
+  auto expert =
+      MakeExpert("lunar-lander-continuous", "heuristic", {.noise = 0.1f, .sluggish = 0.1f});
   ASSERT_TRUE(env.ok() && expert.ok());
   int landed = 0;
   std::vector<float> obs(8);
@@ -160,7 +161,8 @@ TEST(DegradedExpert, NoisyHeuristicStillLandsMostly) {
 
 TEST(EnvironmentBatch, MatchesSeparateEnvsAndAutoResets) {
   constexpr int kK = 3;
-  auto batch = EnvironmentBatch::Make("lunar-lander-continuous", {.num_envs = kK, .first_seed = 10});
+  auto batch =
+      EnvironmentBatch::Make("lunar-lander-continuous", {.num_envs = kK, .first_seed = 10});
   ASSERT_TRUE(batch.ok()) << batch.status().ToString();
   EnvironmentBatch& b = **batch;
   EXPECT_EQ(b.size(), kK);

@@ -133,8 +133,8 @@ TEST(GoldenTest, ShortCoLRunReproducesTheRecordedRunBitForBit) {
                           " --log-level warn > " + (dir / "log.txt").string() + " 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << ReadText((dir / "log.txt").string());
 
-  const std::string metrics = DeterministicColumns(
-      run + "/metrics.csv", {"wall_s", "updates_per_s", "env_steps_per_s"});
+  const std::string metrics =
+      DeterministicColumns(run + "/metrics.csv", {"wall_s", "updates_per_s", "env_steps_per_s"});
   const std::string episodes_csv = DeterministicColumns(run + "/episodes.csv", {"wall_time"});
   const std::string digest = CheckpointDigest(run);
 

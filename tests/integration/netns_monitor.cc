@@ -13,15 +13,15 @@
 // --announce NAME it also publishes an empty Stats from NAME twice a second, so
 // two monitors in different namespaces show that discovery works between them.
 // Single-threaded: main owns the participant and both readers.
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <map>
 #include <optional>
 #include <string>
-
-#include <CLI/CLI.hpp>
-#include <spdlog/spdlog.h>
 
 #include "idl/base/log.h"
 #include "idl/base/signals.h"
@@ -62,8 +62,7 @@ void PrintStats(double t, const col::Stats& s) {
         static_cast<unsigned long long>(rejected), s.replay().inserts_per_s());
   } else if (s.has_learner()) {
     std::printf("t=%.2f stats learner step=%llu phase=%s weights_version=%llu updates_per_s=%.1f\n",
-                t, static_cast<unsigned long long>(s.learner().step()),
-                s.learner().phase().c_str(),
+                t, static_cast<unsigned long long>(s.learner().step()), s.learner().phase().c_str(),
                 static_cast<unsigned long long>(s.learner().weights_version()),
                 s.learner().updates_per_s());
   } else if (s.has_actor()) {
@@ -86,8 +85,8 @@ col::Status Run(const MonitorConfig& c, const std::atomic<bool>& stop) {
   col::dds::ParticipantConfig dds = c.dds;
   dds.name = "netns-monitor";
   COL_ASSIGN_OR_RETURN(auto participant, col::dds::Participant::Create(dds));
-  COL_ASSIGN_OR_RETURN(auto stats, col::dds::Reader<col::Stats>::Create(*participant,
-                                                                       col::dds::kStats));
+  COL_ASSIGN_OR_RETURN(auto stats,
+                       col::dds::Reader<col::Stats>::Create(*participant, col::dds::kStats));
   std::optional<col::dds::Reader<col::TransitionChunk>> chunks;
   if (c.transitions) {
     COL_ASSIGN_OR_RETURN(chunks, col::dds::Reader<col::TransitionChunk>::Create(
@@ -95,8 +94,8 @@ col::Status Run(const MonitorConfig& c, const std::atomic<bool>& stop) {
   }
   std::optional<col::dds::Writer<col::Stats>> announcer;
   if (!c.announce.empty()) {
-    COL_ASSIGN_OR_RETURN(announcer, col::dds::Writer<col::Stats>::Create(*participant,
-                                                                         col::dds::kStats));
+    COL_ASSIGN_OR_RETURN(announcer,
+                         col::dds::Writer<col::Stats>::Create(*participant, col::dds::kStats));
   }
   if (c.check) {
     std::printf("ok profile '%s' of %s, domain %d\n", dds.profile.c_str(),

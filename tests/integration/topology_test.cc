@@ -9,13 +9,13 @@
 // Under ASan+UBSan (COL_SANITIZED) every process is several times slower: the
 // runs use smaller networks and batches and get longer deadlines, and the test
 // checks the same properties.
+#include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
-
-#include <fcntl.h>
-#include <sys/file.h>
 
 #include <chrono>
 #include <filesystem>
@@ -27,8 +27,6 @@
 #include <string_view>
 #include <thread>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "envsim/demo_file.h"
 #include "envsim/environment.h"
@@ -123,7 +121,8 @@ std::vector<std::string> RemoveUnusedPortsOfDomain(int domain, const std::set<st
     }
     const std::string path = "/dev/shm/" + name;
     if (LockHeld(path + "_el") || LockHeld(path + "_sl")) continue;
-    for (const std::string& f : {path, path + "_el", path + "_sl", "/dev/shm/sem." + name + "_mutex"}) {
+    for (const std::string& f :
+         {path, path + "_el", path + "_sl", "/dev/shm/sem." + name + "_mutex"}) {
       std::error_code ec;
       std::filesystem::remove(f, ec);
     }
@@ -162,7 +161,8 @@ class Launch {
     cargs.push_back(nullptr);
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                     0644);
     posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
     std::vector<std::string> env_strings;
     for (char** e = environ; *e != nullptr; ++e) env_strings.emplace_back(*e);
@@ -262,12 +262,33 @@ class TopologyTest : public ::testing::Test {
   }
 
   std::vector<std::string> Args(const std::string& out, int env_steps) const {
-    std::vector<std::string> args = {
-        "--config", std::string(COL_CONFIG_DIR) + "/col-lunar-dense.toml", "--demos", demos_,
-        "--out", out, "--pretrain-steps", std::to_string(kPretrainSteps), "--env-steps", std::to_string(env_steps),
-        "--eval-every", "1000", "--eval-episodes", "3", "--min-replay-size", "500",
-        "--batch-size", std::to_string(kBatchSize), "--actors", "2", "--evaluators", "1",
-        "--dds-domain", std::to_string(domain_), "--progress-seconds", "1", "--no-plot"};
+    std::vector<std::string> args = {"--config",
+                                     std::string(COL_CONFIG_DIR) + "/col-lunar-dense.toml",
+                                     "--demos",
+                                     demos_,
+                                     "--out",
+                                     out,
+                                     "--pretrain-steps",
+                                     std::to_string(kPretrainSteps),
+                                     "--env-steps",
+                                     std::to_string(env_steps),
+                                     "--eval-every",
+                                     "1000",
+                                     "--eval-episodes",
+                                     "3",
+                                     "--min-replay-size",
+                                     "500",
+                                     "--batch-size",
+                                     std::to_string(kBatchSize),
+                                     "--actors",
+                                     "2",
+                                     "--evaluators",
+                                     "1",
+                                     "--dds-domain",
+                                     std::to_string(domain_),
+                                     "--progress-seconds",
+                                     "1",
+                                     "--no-plot"};
     if (kSanitized) {  // smaller networks than the config's 3 x 128
       for (const char* flag : {"--actor-hidden", "--critic-hidden"}) {
         args.insert(args.end(), {flag, "64", "64"});
@@ -294,7 +315,7 @@ TEST_F(TopologyTest, ShortCoLRunOverDds) {
 
   int rl_batches = 0, pretrain_batches = 0, bad_ratio = 0;
   std::map<uint32_t, uint64_t> first_version, last_version;  // per training actor
-  std::map<uint32_t, ActorStats> last_actor;                  // per training actor
+  std::map<uint32_t, ActorStats> last_actor;                 // per training actor
   std::set<uint32_t> paced;  // training actors that reported pacing by credit
   uint64_t replay_expert = 0, replay_agent = 0, replay_inserts = 0;
   const auto until = Clock::now() + kRunDeadline;
@@ -332,7 +353,7 @@ TEST_F(TopologyTest, ShortCoLRunOverDds) {
   ASSERT_EQ(rc, 0) << ReadFile(dir_ + "/launch.log");
 
   // Both buffers filled as configured; every RL batch is exactly 1/4 expert, 3/4 agent.
-  EXPECT_GT(replay_expert, 300u);   // 3 heuristic episodes are > 100 steps each
+  EXPECT_GT(replay_expert, 300u);  // 3 heuristic episodes are > 100 steps each
   EXPECT_GE(replay_agent, 1000u);
   // The observer may match the replay's batch writer late (discovery under load):
   // it must see most of the pre-training, not all of it.

@@ -120,7 +120,8 @@ TEST(CoLLearnerTest, StatsMatchTheirDefinitions) {
   CoLConfig c = SmallConfig();
   auto learner = MakeLearner(c);
   replay::Batch b = MakeBatch(16, kObs, kAct, 4, 2);
-  for (int i = 0; i < b.size; ++i) b.weight[static_cast<size_t>(i)] = 0.1f * static_cast<float>(i + 1);
+  for (int i = 0; i < b.size; ++i)
+    b.weight[static_cast<size_t>(i)] = 0.1f * static_cast<float>(i + 1);
   const std::vector<float> pi = PolicyActions(*learner, b);
   UpdateStats stats;
   ASSERT_TRUE(learner->Update(b, Phase::kTrain, &stats).ok());
@@ -143,7 +144,8 @@ TEST(CoLLearnerTest, StatsMatchTheirDefinitions) {
   auto whole = MakeLearner(c);
   ASSERT_TRUE(whole->Update(b, Phase::kTrain, &stats).ok());
   double bc_all = 0, q1_unweighted = 0;
-  for (size_t j = 0; j < b.action.size(); ++j) bc_all += (pi[j] - b.action[j]) * (pi[j] - b.action[j]);
+  for (size_t j = 0; j < b.action.size(); ++j)
+    bc_all += (pi[j] - b.action[j]) * (pi[j] - b.action[j]);
   for (float td : stats.td_error) q1_unweighted += td * td;
   EXPECT_NEAR(stats.loss_bc, bc_all / static_cast<double>(b.action.size()), 1e-5);
   EXPECT_NEAR(stats.loss_q, q1_unweighted / 16, 1e-6);
@@ -198,7 +200,8 @@ TEST(CoLLearnerTest, CheckpointResumesBitForBit) {
   auto original = MakeLearner(c);
   UpdateStats stats;
   for (int i = 0; i < 5; ++i) {
-    ASSERT_TRUE(original->Update(MakeBatch(32, kObs, kAct, 32, 10 + i), Phase::kPretrain, &stats).ok());
+    ASSERT_TRUE(
+        original->Update(MakeBatch(32, kObs, kAct, 32, 10 + i), Phase::kPretrain, &stats).ok());
   }
   LearnerCheckpoint ckpt;
   original->SaveCheckpoint(&ckpt);
@@ -285,7 +288,9 @@ TEST_P(PretrainingTest, ReducesBcLossOnALinearExpert) {
   ASSERT_TRUE(learner->Update(LinearExpertBatch(128, 0), Phase::kPretrain, &stats).ok());
   const double initial = stats.loss_bc;
   for (int i = 1; i < 400; ++i) {
-    ASSERT_TRUE(learner->Update(LinearExpertBatch(128, static_cast<uint64_t>(i)), Phase::kPretrain, &stats).ok());
+    ASSERT_TRUE(
+        learner->Update(LinearExpertBatch(128, static_cast<uint64_t>(i)), Phase::kPretrain, &stats)
+            .ok());
   }
   EXPECT_LT(stats.loss_bc, initial / 10) << "initial " << initial;
 }

@@ -19,7 +19,8 @@ std::string SourceDir() {
 }
 
 // Parses `args` (argv without the program name) into a fresh TrainConfig.
-Status Load(const std::vector<std::string>& args, TrainConfig* config, std::string* toml = nullptr) {
+Status Load(const std::vector<std::string>& args, TrainConfig* config,
+            std::string* toml = nullptr) {
   CLI::App app;
   TrainFlags flags(&app, config);
   std::vector<const char*> argv = {"col-train"};
@@ -45,7 +46,8 @@ TEST(ConfigsTest, EveryShippedConfigResolvesToItsVariant) {
     Status s = Load({"--config", entry.path().string(), "--out", "/tmp/unused"}, &c);
     ASSERT_TRUE(s.ok()) << entry.path() << ": " << s.ToString();
     const std::string stem = entry.path().stem().string();
-    EXPECT_EQ(stem.rfind(c.learner.variant + "-", 0), 0u) << stem << " has variant " << c.learner.variant;
+    EXPECT_EQ(stem.rfind(c.learner.variant + "-", 0), 0u)
+        << stem << " has variant " << c.learner.variant;
     if (c.learner.variant == "ddpg") {
       EXPECT_EQ(c.learner.batch_size, 64) << stem;
       EXPECT_EQ(c.learner.actor_hidden, (std::vector<int>{400, 300})) << stem;
@@ -61,8 +63,8 @@ TEST(ConfigsTest, EveryShippedConfigResolvesToItsVariant) {
 TEST(ConfigsTest, VariantDefaultsYieldToExplicitValues) {
   TrainConfig c;
   ASSERT_TRUE(Load({"--variant", "ddpg", "--batch-size", "128", "--out", "x"}, &c).ok());
-  EXPECT_EQ(c.learner.batch_size, 128);              // explicit wins
-  EXPECT_FLOAT_EQ(c.learner.critic_lr, 1e-3f);       // the variant's default
+  EXPECT_EQ(c.learner.batch_size, 128);         // explicit wins
+  EXPECT_FLOAT_EQ(c.learner.critic_lr, 1e-3f);  // the variant's default
   EXPECT_EQ(c.learner.pretrain_loss, PhaseLoss::kNone);
   TrainConfig d;
   ASSERT_TRUE(Load({"--out", "x"}, &d).ok());
@@ -74,12 +76,12 @@ TEST(ConfigsTest, VariantDefaultsYieldToExplicitValues) {
 TEST(ConfigsTest, ResolvedTomlLoadsBackToTheSameConfig) {
   TrainConfig a;
   std::string toml;
-  ASSERT_TRUE(Load({"--variant", "col-per", "--seed", "3", "--actor-hidden", "64", "64",
-                    "--noise", "ou", "--out", "x"},
+  ASSERT_TRUE(Load({"--variant", "col-per", "--seed", "3", "--actor-hidden", "64", "64", "--noise",
+                    "ou", "--out", "x"},
                    &a, &toml)
                   .ok());
-  const auto path = std::filesystem::temp_directory_path() /
-                    ("resolved." + std::to_string(::getpid()) + ".toml");
+  const auto path =
+      std::filesystem::temp_directory_path() / ("resolved." + std::to_string(::getpid()) + ".toml");
   std::ofstream(path) << toml;
   TrainConfig b;
   std::string toml2;
@@ -94,8 +96,8 @@ TEST(ConfigsTest, ResolvedTomlLoadsBackToTheSameConfig) {
 }
 
 TEST(ConfigsTest, BadKeysAndValuesNameTheField) {
-  const auto path = std::filesystem::temp_directory_path() /
-                    ("bad." + std::to_string(::getpid()) + ".toml");
+  const auto path =
+      std::filesystem::temp_directory_path() / ("bad." + std::to_string(::getpid()) + ".toml");
   std::ofstream(path) << "variant = \"col\"\nbatch_sise = 512\n";
   TrainConfig c;
   Status unknown = Load({"--config", path.string(), "--out", "x"}, &c);

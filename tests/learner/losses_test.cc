@@ -37,7 +37,8 @@ Mlp RandomMlp(const MlpSpec& spec, uint64_t seed, float scale) {
 class LossesTest : public ::testing::Test {
  protected:
   LossesTest()
-      : actor_(RandomMlp(MlpSpec{kObs, {6, 5}, kAct, Activation::kElu, Activation::kTanh}, 1, 0.5f)),
+      : actor_(
+            RandomMlp(MlpSpec{kObs, {6, 5}, kAct, Activation::kElu, Activation::kTanh}, 1, 0.5f)),
         critic_(RandomMlp(
             MlpSpec{kObs, {6, 5}, 1, Activation::kElu, Activation::kIdentity, kAct, 1}, 2, 0.5f)),
         actor_target_(RandomMlp(actor_.spec(), 3, 0.5f)),
@@ -99,7 +100,8 @@ TEST_F(LossesTest, TdTargetBootstrapsUnlessDone) {
 }
 
 TEST_F(LossesTest, CriticLossValueIsTheWeightedMeanSquaredTdError) {
-  const CriticLossValue v = CriticLoss(critic_, batch_, LossWeights{2.0f, 0, 0, 0.5f, 0}, &ws_, nullptr);
+  const CriticLossValue v =
+      CriticLoss(critic_, batch_, LossWeights{2.0f, 0, 0, 0.5f, 0}, &ws_, nullptr);
   nn::MlpTape t;
   const Matrix q = critic_.Forward(batch_.obs, batch_.action, &t);
   double q1 = 0;
@@ -147,7 +149,8 @@ TEST_F(LossesTest, ActorCombinedGradient) {
 }
 
 TEST_F(LossesTest, BcAppliesToMaskedSamplesOnly) {
-  const ActorLossValue v = ActorLoss(actor_, critic_, batch_, LossWeights{0, 0, 1.0f, 0, 0}, &ws_, nullptr);
+  const ActorLossValue v =
+      ActorLoss(actor_, critic_, batch_, LossWeights{0, 0, 1.0f, 0, 0}, &ws_, nullptr);
   nn::MlpTape t;
   const Matrix pi = actor_.Forward(batch_.obs, Matrix(), &t);
   double bc = 0;
@@ -155,7 +158,8 @@ TEST_F(LossesTest, BcAppliesToMaskedSamplesOnly) {
   EXPECT_NEAR(v.bc, bc / (3 * kAct), 1e-6);
   EXPECT_DOUBLE_EQ(v.a, 0.0);  // lambda_a = 0 skips the critic
 
-  const ActorLossValue with_q = ActorLoss(actor_, critic_, batch_, LossWeights{0, 1.0f, 0, 0, 0}, &ws_, nullptr);
+  const ActorLossValue with_q =
+      ActorLoss(actor_, critic_, batch_, LossWeights{0, 1.0f, 0, 0, 0}, &ws_, nullptr);
   const Matrix q = critic_.Forward(batch_.obs, pi, &t);
   EXPECT_NEAR(with_q.a, -q.mean(), 1e-6);
 

@@ -81,23 +81,25 @@ TEST_P(MlpGradientTest, MatchesFiniteDifferences) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Activations, MlpGradientTest,
-    ::testing::Values(GradCase{Activation::kElu, Activation::kIdentity, 0, 0},
-                      GradCase{Activation::kRelu, Activation::kIdentity, 0, 0},
-                      GradCase{Activation::kTanh, Activation::kTanh, 0, 0},
-                      GradCase{Activation::kIdentity, Activation::kElu, 0, 0},
-                      GradCase{Activation::kElu, Activation::kRelu, 0, 0},
-                      GradCase{Activation::kElu, Activation::kTanh, 2, 0},
-                      GradCase{Activation::kElu, Activation::kIdentity, 2, 1},
-                      GradCase{Activation::kRelu, Activation::kIdentity, 3, 2}));
+INSTANTIATE_TEST_SUITE_P(Activations, MlpGradientTest,
+                         ::testing::Values(GradCase{Activation::kElu, Activation::kIdentity, 0, 0},
+                                           GradCase{Activation::kRelu, Activation::kIdentity, 0, 0},
+                                           GradCase{Activation::kTanh, Activation::kTanh, 0, 0},
+                                           GradCase{Activation::kIdentity, Activation::kElu, 0, 0},
+                                           GradCase{Activation::kElu, Activation::kRelu, 0, 0},
+                                           GradCase{Activation::kElu, Activation::kTanh, 2, 0},
+                                           GradCase{Activation::kElu, Activation::kIdentity, 2, 1},
+                                           GradCase{Activation::kRelu, Activation::kIdentity, 3,
+                                                    2}));
 
 TEST(ActivationTest, ValuesAtKnownPoints) {
   MlpSpec spec{1, {}, 1, Activation::kIdentity, Activation::kElu};
-  for (auto [act, z, want] :
-       {std::tuple{Activation::kElu, -1.0f, std::exp(-1.0f) - 1.0f}, {Activation::kElu, 2.0f, 2.0f},
-        {Activation::kRelu, -3.0f, 0.0f}, {Activation::kRelu, 3.0f, 3.0f},
-        {Activation::kTanh, 0.5f, std::tanh(0.5f)}, {Activation::kIdentity, -4.0f, -4.0f}}) {
+  for (auto [act, z, want] : {std::tuple{Activation::kElu, -1.0f, std::exp(-1.0f) - 1.0f},
+                              {Activation::kElu, 2.0f, 2.0f},
+                              {Activation::kRelu, -3.0f, 0.0f},
+                              {Activation::kRelu, 3.0f, 3.0f},
+                              {Activation::kTanh, 0.5f, std::tanh(0.5f)},
+                              {Activation::kIdentity, -4.0f, -4.0f}}) {
     spec.output_activation = act;
     Mlp mlp(spec);
     mlp.mutable_params().w[0](0, 0) = 1.0f;

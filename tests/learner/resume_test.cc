@@ -28,7 +28,8 @@ std::string RecordDemos(const std::string& dir) {
   auto expert = envsim::MakeExpert("lunar-lander-continuous", "heuristic");
   EXPECT_TRUE(env.ok() && expert.ok());
   std::vector<DemoEpisode> episodes;
-  for (uint64_t seed = 0; seed < 2; ++seed) episodes.push_back(*envsim::RecordEpisode(**env, **expert, seed));
+  for (uint64_t seed = 0; seed < 2; ++seed)
+    episodes.push_back(*envsim::RecordEpisode(**env, **expert, seed));
   DemoFileHeader header;
   *header.mutable_env() = (*env)->spec().ToProto();
   const std::string path = dir + "/demos.pb";
@@ -136,9 +137,9 @@ TEST(ResumeTest, MissingDemosAndMismatchedFilesAreRefusedBeforeWork) {
   ASSERT_TRUE(env.ok() && expert.ok());
   DemoFileHeader header;
   *header.mutable_env() = (*env)->spec().ToProto();
-  ASSERT_TRUE(envsim::WriteDemoFile(dir + "/quad.pb", header,
-                                    {*envsim::RecordEpisode(**env, **expert, 0)})
-                  .ok());
+  ASSERT_TRUE(
+      envsim::WriteDemoFile(dir + "/quad.pb", header, {*envsim::RecordEpisode(**env, **expert, 0)})
+          .ok());
   c.demos = dir + "/quad.pb";
   Status mismatch = RunTraining(c, "");
   EXPECT_FALSE(mismatch.ok());

@@ -115,7 +115,8 @@ TEST(ProgressLineTest, StateComesFromTheLearnerAndTheCaller) {
   ASSERT_TRUE(learner.ok()) << learner.status().ToString();
   UpdateStats stats;
   for (uint64_t i = 0; i < 3; ++i) {
-    ASSERT_TRUE((*learner)->Update(testing::MakeBatch(16, 4, 2, 16, i), Phase::kPretrain, &stats).ok());
+    ASSERT_TRUE(
+        (*learner)->Update(testing::MakeBatch(16, 4, 2, 16, i), Phase::kPretrain, &stats).ok());
   }
   ASSERT_TRUE((*learner)->Update(testing::MakeBatch(16, 4, 2, 4, 9), Phase::kTrain, &stats).ok());
 

@@ -1,13 +1,12 @@
 #include "replay/checkpoint.h"
 
+#include <google/protobuf/util/message_differencer.h>
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-
-#include <google/protobuf/util/message_differencer.h>
-#include <gtest/gtest.h>
 
 #include "idl/checkpoint_file.h"
 #include "tests/replay/test_util.h"
@@ -32,10 +31,11 @@ class CheckpointTest : public ::testing::Test {
   // A table that has wrapped its ring, seen priority updates and rejections.
   static std::unique_ptr<ReplayTable> Filled(const std::string& selector) {
     auto table = testing::MakeTable(testing::OpenConfig(selector, 100));
-    EXPECT_TRUE(table->InsertDemoEpisodes({testing::IndexedEpisode(20, 0),
-                                           testing::IndexedEpisode(15, 20)})
-                    .ok());
-    for (uint64_t i = 0; i < 9; ++i) EXPECT_TRUE(table->InsertChunk(IndexedChunk(16, 16 * i, 3, i)).ok());
+    EXPECT_TRUE(
+        table->InsertDemoEpisodes({testing::IndexedEpisode(20, 0), testing::IndexedEpisode(15, 20)})
+            .ok());
+    for (uint64_t i = 0; i < 9; ++i)
+      EXPECT_TRUE(table->InsertChunk(IndexedChunk(16, 16 * i, 3, i)).ok());
     TransitionChunk bad = IndexedChunk(4, 0);
     bad.mutable_env()->set_obs_dim(3);
     EXPECT_FALSE(table->InsertChunk(bad).ok());
@@ -76,7 +76,7 @@ TEST_F(CheckpointTest, RoundTripRestoresContentsAndSampling) {
     const Status st = RestoreCheckpoint(path, restored.get());
     ASSERT_TRUE(st.ok()) << st.ToString();
     EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(table->ToCheckpoint(),
-                                                                    restored->ToCheckpoint()));
+                                                                   restored->ToCheckpoint()));
     const ReplayStats a = table->Stats(), b = restored->Stats();
     EXPECT_EQ(b.expert_size(), 35u);
     EXPECT_EQ(b.agent_size(), 100u);
@@ -112,7 +112,8 @@ TEST_F(CheckpointTest, SmallerCapacityKeepsTheNewestItems) {
 TEST_F(CheckpointTest, QueueResumesWithItsUnsampledItemsInOrder) {
   // Capacity 50 and 64 inserted: the ring wrapped and 14 unsampled items were dropped.
   auto table = testing::MakeTable(testing::OpenConfig("queue", 50));
-  for (uint64_t i = 0; i < 4; ++i) ASSERT_TRUE(table->InsertChunk(IndexedChunk(16, 16 * i, 1, i)).ok());
+  for (uint64_t i = 0; i < 4; ++i)
+    ASSERT_TRUE(table->InsertChunk(IndexedChunk(16, 16 * i, 1, i)).ok());
   std::vector<float> before;
   for (int b = 0; b < 3; ++b) {  // hands out rows 14..37, leaves 38..63 pending
     auto batch = table->Sample(8, false, milliseconds(0));
@@ -127,7 +128,7 @@ TEST_F(CheckpointTest, QueueResumesWithItsUnsampledItemsInOrder) {
   auto restored = testing::MakeTable(testing::OpenConfig("queue", 50));
   ASSERT_TRUE(RestoreCheckpoint(path, restored.get()).ok());
   EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(table->ToCheckpoint(),
-                                                                  restored->ToCheckpoint()));
+                                                                 restored->ToCheckpoint()));
   // The restored queue serves exactly the items the original had not handed out, in order,
   // then new ones after them.
   ASSERT_TRUE(restored->InsertChunk(IndexedChunk(6, 64, 1, 4)).ok());
@@ -138,7 +139,8 @@ TEST_F(CheckpointTest, QueueResumesWithItsUnsampledItemsInOrder) {
     after.insert(after.end(), batch->reward.begin(), batch->reward.end());
   }
   ASSERT_EQ(after.size(), 32u);
-  for (size_t i = 0; i < after.size(); ++i) EXPECT_FLOAT_EQ(after[i], 38.0f + static_cast<float>(i));
+  for (size_t i = 0; i < after.size(); ++i)
+    EXPECT_FLOAT_EQ(after[i], 38.0f + static_cast<float>(i));
   EXPECT_EQ(restored->Sample(1, false, milliseconds(0)).status().code(),
             StatusCode::kDeadlineExceeded);
 

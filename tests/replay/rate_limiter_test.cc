@@ -1,9 +1,9 @@
 #include "replay/rate_limiter.h"
 
+#include <gtest/gtest.h>
+
 #include <atomic>
 #include <thread>
-
-#include <gtest/gtest.h>
 
 #include "tests/replay/test_util.h"
 
@@ -39,7 +39,7 @@ TEST(RateLimiterTest, MinSizeThenRatioBand) {
   EXPECT_EQ(ahead.code(), StatusCode::kFailedPrecondition);
   EXPECT_NE(ahead.message().find("needs 1 more inserts"), std::string::npos) << ahead.message();
   EXPECT_TRUE(limiter.CheckInsert(1'000'000).ok());  // inserts never blocked without max_diff
-  limiter.Inserted(1);  // diff 16
+  limiter.Inserted(1);                               // diff 16
   EXPECT_TRUE(limiter.CheckSample(2).ok());
 }
 
@@ -72,7 +72,7 @@ TEST(RateLimiterTest, InsertCreditIsExactlyWhatCheckInsertAdmits) {
   EXPECT_EQ(drain(), 13);  // 10 below the min size, then diff 20 -> 26
   limiter.Sampled(5);      // diff 21: two more inserts fit (23, 25)
   EXPECT_EQ(drain(), 2);
-  limiter.Sampled(14);     // diff 11, below the band: more credit than the capacity
+  limiter.Sampled(14);  // diff 11, below the band: more credit than the capacity
   EXPECT_EQ(drain(), 7);
   EXPECT_FALSE(
       RateLimiter(RateLimiterConfig::SampleToInsertRatio(2.0, 10, 6.0, false)).InsertCredit());
@@ -125,7 +125,7 @@ TEST(TableRateLimiterTest, LearnerWaitsForTheRatio) {
   ReplayTableConfig config = testing::OpenConfig("uniform", 1000);
   config.rate_limiter = RateLimiterConfig::SampleToInsertRatio(1.0, 10, 8.0, false);  // [2, inf)
   auto table = testing::MakeTable(config);
-  ASSERT_TRUE(table->InsertChunk(IndexedChunk(10, 0)).ok());  // diff 10
+  ASSERT_TRUE(table->InsertChunk(IndexedChunk(10, 0)).ok());   // diff 10
   ASSERT_TRUE(table->Sample(8, false, milliseconds(0)).ok());  // diff 2
   const auto ahead = table->Sample(8, false, milliseconds(0));
   EXPECT_EQ(ahead.status().code(), StatusCode::kDeadlineExceeded);

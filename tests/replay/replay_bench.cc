@@ -48,10 +48,10 @@ std::unique_ptr<ReplayTable> Filled(const char* selector, int64_t items) {
 void BM_InsertChunk(benchmark::State& state) {
   const auto steps = static_cast<uint32_t>(state.range(0));
   auto chunks = Chunks(steps);
-  auto table = std::move(ReplayTable::Create(LanderSpec(), Config(state.range(1) ? "prioritized"
-                                                                                  : "fixed_ratio",
-                                                                  500000)))
-                   .value();
+  auto table =
+      std::move(ReplayTable::Create(LanderSpec(),
+                                    Config(state.range(1) ? "prioritized" : "fixed_ratio", 500000)))
+          .value();
   // Steady state: fill the ring first, so the loop measures inserts that evict.
   size_t i = 0;
   for (int64_t done = 0; done < 500000; done += steps) {
@@ -62,7 +62,11 @@ void BM_InsertChunk(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * steps);
 }
-BENCHMARK(BM_InsertChunk)->ArgNames({"steps", "per"})->Args({64, 0})->Args({64, 1})->Args({1000, 0});
+BENCHMARK(BM_InsertChunk)
+    ->ArgNames({"steps", "per"})
+    ->Args({64, 0})
+    ->Args({64, 1})
+    ->Args({1000, 0});
 
 void BM_SampleFixedRatio(benchmark::State& state) {
   auto table = Filled("fixed_ratio", 500000);

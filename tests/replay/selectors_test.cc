@@ -1,8 +1,8 @@
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
-
-#include <gtest/gtest.h>
 
 #include "replay/selectors/fixed_ratio.h"
 #include "replay/selectors/prioritized.h"
@@ -127,8 +127,8 @@ TEST(PrioritizedSelectorTest, SamplingFrequenciesMatchPriorities) {
   for (int b = 0; b < batches; ++b) {
     sel.Select(n, false, {3, 7}, rng, &out);
     for (const Selection& s : out) {
-      const int k = s.buffer == BUFFER_EXPERT ? static_cast<int>(s.slot)
-                                              : 3 + static_cast<int>(s.slot);
+      const int k =
+          s.buffer == BUFFER_EXPERT ? static_cast<int>(s.slot) : 3 + static_cast<int>(s.slot);
       observed[static_cast<size_t>(k)] += 1;
       ASSERT_NEAR(s.probability, p[static_cast<size_t>(k)], 1e-6);
     }

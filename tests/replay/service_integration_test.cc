@@ -3,6 +3,7 @@
 // answered with the request id echoed, a bad chunk counted, a retransmitted chunk
 // rejected as duplicate while a restarted actor's chunk is accepted, a checkpoint
 // written on SIGTERM, and a restart that restores it (and still knows the retransmit).
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -14,8 +15,6 @@
 #include <string>
 #include <thread>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "idl/base/subprocess.h"
 #include "idl/dds/reader.h"
@@ -103,11 +102,25 @@ class ReplayServiceTest : public ::testing::Test {
   void TearDown() override { std::filesystem::remove_all(dir_); }
 
   std::vector<std::string> Args(bool restore) const {
-    std::vector<std::string> a = {Binary(), "--log-level", "warn", "serve",
-                                  "--dds-profile", "local-udp", "--dds-domain",
-                                  std::to_string(domain_), "--agent-capacity", "1000",
-                                  "--min-size", "10", "--no-ratio", "--stats-seconds", "0.1",
-                                  "--checkpoint", checkpoint_, "--checkpoint-seconds", "0"};
+    std::vector<std::string> a = {Binary(),
+                                  "--log-level",
+                                  "warn",
+                                  "serve",
+                                  "--dds-profile",
+                                  "local-udp",
+                                  "--dds-domain",
+                                  std::to_string(domain_),
+                                  "--agent-capacity",
+                                  "1000",
+                                  "--min-size",
+                                  "10",
+                                  "--no-ratio",
+                                  "--stats-seconds",
+                                  "0.1",
+                                  "--checkpoint",
+                                  checkpoint_,
+                                  "--checkpoint-seconds",
+                                  "0"};
     if (restore) a.push_back("--restore");
     return a;
   }
@@ -145,7 +158,8 @@ TEST_F(ReplayServiceTest, ServesBatchesCountsRejectsAndCheckpointsOnSigterm) {
     demo.set_source("test");
     *demo.mutable_episode() = testing::IndexedEpisode(10, 0);
     ASSERT_TRUE(demos->Write(demo).ok());
-    for (uint64_t i = 0; i < 4; ++i) ASSERT_TRUE(transitions->Write(ActorChunk(i, kIncarnation)).ok());
+    for (uint64_t i = 0; i < 4; ++i)
+      ASSERT_TRUE(transitions->Write(ActorChunk(i, kIncarnation)).ok());
     TransitionChunk bad = testing::IndexedChunk(4, 0, 5, 4);
     bad.mutable_env()->set_obs_dim(6);
     ASSERT_TRUE(transitions->Write(bad).ok());
@@ -156,8 +170,8 @@ TEST_F(ReplayServiceTest, ServesBatchesCountsRejectsAndCheckpointsOnSigterm) {
     auto filled = AwaitStats(
         *stats,
         [](const ReplayStats& s) {
-          return s.agent_size() == 80 && s.expert_size() == 10 && s.rejected().contains("obs_dim") &&
-                 s.rejected().contains("duplicate");
+          return s.agent_size() == 80 && s.expert_size() == 10 &&
+                 s.rejected().contains("obs_dim") && s.rejected().contains("duplicate");
         },
         seconds(30));
     ASSERT_TRUE(filled.has_value()) << "the replay never reported 10 expert + 80 agent rows";

@@ -1,7 +1,7 @@
+#include <gtest/gtest.h>
+
 #include <atomic>
 #include <thread>
-
-#include <gtest/gtest.h>
 
 #include "tests/replay/test_util.h"
 
@@ -27,9 +27,10 @@ TEST(ReplayStressTest, ConcurrentInsertSampleAndPriorityUpdates) {
       threads.emplace_back([&, a] {
         for (int c = 0; c < kChunks; ++c) {
           const uint64_t first = static_cast<uint64_t>((a * kChunks + c) * kSteps);
-          const Status st = table->InsertChunk(
-              testing::IndexedChunk(kSteps, first, static_cast<uint32_t>(a), static_cast<uint64_t>(c)),
-              milliseconds(60000));
+          const Status st =
+              table->InsertChunk(testing::IndexedChunk(kSteps, first, static_cast<uint32_t>(a),
+                                                       static_cast<uint64_t>(c)),
+                                 milliseconds(60000));
           if (!st.ok()) ADD_FAILURE() << st.ToString();
         }
       });

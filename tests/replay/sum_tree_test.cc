@@ -1,8 +1,8 @@
 #include "replay/sum_tree.h"
 
-#include <random>
-
 #include <gtest/gtest.h>
+
+#include <random>
 
 namespace col::replay {
 namespace {

@@ -1,7 +1,7 @@
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <set>
-
-#include <gtest/gtest.h>
 
 #include "tests/replay/test_util.h"
 
@@ -68,8 +68,9 @@ TEST(ReplayTableTest, PriorityUpdatesByIdStaleIdsAreCountedBadOnesRejected) {
   EXPECT_GE(top, 63);  // others have probability ~1e-8 each
   // Evict ids 1..4; updating them is stale and changes nothing.
   ASSERT_TRUE(table->InsertChunk(IndexedChunk(4, 8)).ok());
-  ASSERT_TRUE(table->UpdatePriorities(std::vector<uint64_t>{1, 2, 3, 4, 8},
-                                      std::vector<float>{5, 5, 5, 5, 100})
+  ASSERT_TRUE(table
+                  ->UpdatePriorities(std::vector<uint64_t>{1, 2, 3, 4, 8},
+                                     std::vector<float>{5, 5, 5, 5, 100})
                   .ok());
   EXPECT_EQ(table->Stats().stale_priority_updates(), 4u);
   EXPECT_EQ(table->UpdatePriorities(std::vector<uint64_t>{8}, std::vector<float>{1, 2}).code(),

@@ -2,10 +2,10 @@
 // from, so a sampled row can be checked against what was inserted.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <cstdint>
 #include <memory>
-
-#include <gtest/gtest.h>
 
 #include "replay/synthetic.h"
 #include "replay/table.h"

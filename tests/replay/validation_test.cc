@@ -1,8 +1,8 @@
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <functional>
 #include <limits>
-
-#include <gtest/gtest.h>
 
 #include "tests/replay/test_util.h"
 
@@ -20,14 +20,17 @@ struct BadChunk {
 TEST(ValidationTest, EachReasonIsRejectedWholeAndCountedAndGoodChunksStillGoIn) {
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const std::vector<BadChunk> cases = {
-      {"env_name", "env 'cartpole'", [](TransitionChunk* c) { c->mutable_env()->set_name("cartpole"); }},
+      {"env_name", "env 'cartpole'",
+       [](TransitionChunk* c) { c->mutable_env()->set_name("cartpole"); }},
       {"obs_dim", "obs_dim 6", [](TransitionChunk* c) { c->mutable_env()->set_obs_dim(6); }},
-      {"action_dim", "action_dim 4", [](TransitionChunk* c) { c->mutable_env()->set_action_dim(4); }},
+      {"action_dim", "action_dim 4",
+       [](TransitionChunk* c) { c->mutable_env()->set_action_dim(4); }},
       {"num_steps", "num_steps 0", [](TransitionChunk* c) { c->set_num_steps(0); }},
       {"num_steps", "num_steps 5000", [](TransitionChunk* c) { c->set_num_steps(5000); }},
       {"obs_length", "obs has 31", [](TransitionChunk* c) { c->mutable_obs()->RemoveLast(); }},
       {"action_length", "action has 9", [](TransitionChunk* c) { c->add_action(0.f); }},
-      {"reward_length", "reward has 3", [](TransitionChunk* c) { c->mutable_reward()->RemoveLast(); }},
+      {"reward_length", "reward has 3",
+       [](TransitionChunk* c) { c->mutable_reward()->RemoveLast(); }},
       {"next_obs_length", "next_obs has 33", [](TransitionChunk* c) { c->add_next_obs(1.f); }},
       {"terminal_length", "terminal has 5", [](TransitionChunk* c) { c->add_terminal(true); }},
       {"truncated_length", "truncated has 3",
@@ -38,12 +41,13 @@ TEST(ValidationTest, EachReasonIsRejectedWholeAndCountedAndGoodChunksStillGoIn) 
          c->add_step_policy_version(2);
        }},
       {"non_finite", "obs of step 2 [3] is nan", [=](TransitionChunk* c) { c->set_obs(19, nan); }},
-      {"non_finite", "reward of step 1", [](TransitionChunk* c) {
-         c->set_reward(1, std::numeric_limits<float>::infinity());
-       }},
+      {"non_finite", "reward of step 1",
+       [](TransitionChunk* c) { c->set_reward(1, std::numeric_limits<float>::infinity()); }},
       {"non_finite", "action of step 3", [=](TransitionChunk* c) { c->set_action(7, nan); }},
-      {"non_finite", "next_obs of step 0", [=](TransitionChunk* c) { c->set_next_obs(0, -INFINITY); }},
-      {"terminal_and_truncated", "step 2 is both", [](TransitionChunk* c) {
+      {"non_finite", "next_obs of step 0",
+       [=](TransitionChunk* c) { c->set_next_obs(0, -INFINITY); }},
+      {"terminal_and_truncated", "step 2 is both",
+       [](TransitionChunk* c) {
          c->set_terminal(2, true);
          c->set_truncated(2, true);
        }},
