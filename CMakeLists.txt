@@ -58,6 +58,7 @@ add_subdirectory(envsim)
 add_subdirectory(replay)
 add_subdirectory(learner)
 add_subdirectory(actors)
+add_subdirectory(deploy/train)
 add_subdirectory(deploy/launch)
 
 if(COL_BUILD_TESTS)

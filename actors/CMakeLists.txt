@@ -5,13 +5,13 @@ col_warnings(col_actors_noise)
 
 # col_actors: the actor side: adder, rollout loop, the policy backed by the
 # learner's network, and the actor service.
-add_library(col_actors STATIC adder.cc credit_gate.cc environment_loop.cc network_policy.cc noise_factory.cc)
-target_link_libraries(col_actors PUBLIC col_envsim col_actors_noise col_base col_proto
+add_library(col_actors STATIC actor.cc adder.cc credit_gate.cc environment_loop.cc network_policy.cc noise_factory.cc)
+target_link_libraries(col_actors PUBLIC col_envsim col_actors_noise col_base col_core col_proto
   PRIVATE col_learner)
 col_warnings(col_actors)
 
-add_library(col_actor_service STATIC actor_service.cc)
-target_link_libraries(col_actor_service PUBLIC col_actors col_dds)
+add_library(col_actor_service STATIC actor_service.cc dds_variable_client.cc)
+target_link_libraries(col_actor_service PUBLIC col_actors col_replay_client col_dds)
 col_warnings(col_actor_service)
 
 add_executable(col-actor tools/col_actor_main.cc ${COL_ASAN_OPTIONS_SRC})

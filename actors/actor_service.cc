@@ -10,8 +10,9 @@
 #include <utility>
 #include <vector>
 
+#include "actors/actor.h"
+#include "actors/dds_variable_client.h"
 #include "actors/environment_loop.h"
-#include "actors/network_policy.h"
 #include "envsim/environment.h"
 #include "idl/base/clock.h"
 #include "idl/base/log.h"
@@ -21,6 +22,7 @@
 #include "idl/proto/control.pb.h"
 #include "idl/proto/credit.pb.h"
 #include "idl/proto/stats.pb.h"
+#include "replay/client/dds_replay_client.h"
 
 namespace col::actors {
 namespace {
@@ -64,10 +66,10 @@ class ActorProcess {
   const std::atomic<bool>& stop_;
   bool shutdown_ = false;
   std::unique_ptr<dds::Participant> participant_;
-  std::optional<dds::Writer<TransitionChunk>> transitions_;
+  std::unique_ptr<replay::DdsReplayClient> replay_;  // training actors: col/transitions
+  std::unique_ptr<DdsVariableClient> variables_;
   std::optional<dds::Writer<EpisodeSummary>> episodes_;
   std::optional<dds::Writer<Stats>> stats_;
-  std::optional<dds::Reader<WeightSnapshot>> weights_;
   std::optional<dds::Reader<Control>> control_;
   std::optional<dds::Reader<InsertCredit>> credit_;  // training actors with pace_by_credit
   CreditGate gate_;
@@ -79,12 +81,9 @@ class ActorProcess {
   uint64_t credit_pauses_ = 0;
   double credit_wait_s_ = 0;
   int num_envs_ = 1;
-  NetworkPolicy policy_;
   std::unique_ptr<ChunkAdder> adder_;
+  std::unique_ptr<Actor> actor_;
   std::unique_ptr<EnvironmentLoop> loop_;
-  uint64_t newest_version_ = 0;
-  uint64_t learner_step_ = 0;
-  uint64_t weights_received_ = 0;
   double last_latency_ms_ = 0;
   std::vector<double> latencies_ms_;
   Clock::time_point stats_t0_ = Clock::now();
@@ -101,18 +100,13 @@ Status ActorProcess::Open() {
     // Short write deadline: a held-back chunk is retried by the adder's sink, which
     // checks for shutdown between tries. An evaluator sends no transitions and has
     // no writer: the replay counts matched writers as actors sharing its credit.
-    COL_ASSIGN_OR_RETURN(auto t,
-                         dds::Writer<TransitionChunk>::Create(
-                             *participant_, dds::kTransitions,
-                             dds::WriterOptions{.max_retry_time = std::chrono::milliseconds(500)}));
-    transitions_.emplace(std::move(t));
+    COL_ASSIGN_OR_RETURN(replay_, replay::DdsReplayClient::Create(*participant_, {.insert = true}));
   }
   COL_ASSIGN_OR_RETURN(auto ep, dds::Writer<EpisodeSummary>::Create(*participant_, dds::kEpisodes));
   episodes_.emplace(std::move(ep));
   COL_ASSIGN_OR_RETURN(auto st, dds::Writer<Stats>::Create(*participant_, dds::kStats));
   stats_.emplace(std::move(st));
-  COL_ASSIGN_OR_RETURN(auto w, dds::Reader<WeightSnapshot>::Create(*participant_, dds::kWeights));
-  weights_.emplace(std::move(w));
+  COL_ASSIGN_OR_RETURN(variables_, DdsVariableClient::Create(*participant_));
   COL_ASSIGN_OR_RETURN(auto k, dds::Reader<Control>::Create(*participant_, dds::kControl));
   control_.emplace(std::move(k));
   if (!c_.evaluator && c_.pace_by_credit) {
@@ -128,7 +122,7 @@ Status ActorProcess::Open() {
     COL_ASSIGN_OR_RETURN(auto env, envsim::MakeEnvironment(c_.env));
     envs.push_back(std::move(env));
   }
-  const envsim::EnvironmentSpec spec = envs.front()->spec();
+  const EnvironmentSpec spec = envs.front()->spec();
   if (!c_.evaluator) {
     // The replay's rate limiter holds inserts back when the learner is behind; a
     // chunk is then retried until it is accepted or the actor stops, never dropped.
@@ -137,7 +131,7 @@ Status ActorProcess::Open() {
     adder_ =
         std::make_unique<ChunkAdder>(c_.actor_id, spec, n, adder, [this](TransitionChunk&& chunk) {
           for (;;) {
-            Status s = transitions_->Write(chunk);
+            Status s = replay_->Insert(chunk);
             if (s.code() != StatusCode::kDeadlineExceeded) return s;
             // Between steps here: keep the newest weights and shutdown requests current.
             COL_RETURN_IF_ERROR(PollControl());
@@ -159,28 +153,18 @@ Status ActorProcess::Open() {
   };
   LoopConfig lc{.actor_id = c_.actor_id, .seed = c_.seed, .noise = c_.noise};
   if (c_.evaluator) lc.noise.kind = "none";
-  loop_ =
-      std::make_unique<EnvironmentLoop>(std::move(envs), &policy_, adder_.get(), lc, on_episode);
+  actor_ = std::make_unique<Actor>(variables_.get(), adder_.get());
+  loop_ = std::make_unique<EnvironmentLoop>(std::move(envs), actor_.get(), lc, on_episode);
   return Status::Ok();
 }
 
 Result<bool> ActorProcess::PollWeights() {
-  COL_ASSIGN_OR_RETURN(auto snapshots, weights_->Take());
-  if (snapshots.empty()) return false;
-  const WeightSnapshot& w = snapshots.back();
-  newest_version_ = std::max(newest_version_, w.version());
-  if (policy_.has_weights() && w.version() <= policy_.version()) return false;
-  Status s = policy_.LoadWeights(w);
-  if (!s.ok()) {
-    spdlog::error("weights version {} refused: {}", w.version(), s.ToString());
-    return false;
-  }
-  learner_step_ = w.learner_step();
-  loop_->set_learner_step(learner_step_);
-  ++weights_received_;
-  spdlog::debug("acting with weights version {} (learner step {})", w.version(), learner_step_);
-  if (w.publish_time() > 0) {
-    last_latency_ms_ = (UnixSeconds() - w.publish_time()) * 1e3;
+  COL_ASSIGN_OR_RETURN(const bool updated, actor_->Update());
+  if (!updated) return false;
+  spdlog::debug("acting with weights version {} (learner step {})", actor_->policy_version(),
+                actor_->learner_step());
+  if (actor_->weights_publish_time() > 0) {
+    last_latency_ms_ = (UnixSeconds() - actor_->weights_publish_time()) * 1e3;
     latencies_ms_.push_back(last_latency_ms_);
   }
   return true;
@@ -209,12 +193,13 @@ Status ActorProcess::PublishStats() {
   a->set_actor_id(c_.actor_id);
   a->set_env_steps(loop_->env_steps());
   a->set_episodes(loop_->episodes());
-  a->set_policy_version(policy_.version());
-  a->set_policy_lag(newest_version_ - std::min(newest_version_, policy_.version()));
+  a->set_policy_version(actor_->policy_version());
+  a->set_policy_lag(actor_->newest_version() -
+                    std::min(actor_->newest_version(), actor_->policy_version()));
   a->set_env_steps_per_s(static_cast<double>(loop_->env_steps() - stats_steps0_) / dt);
   a->set_chunks_sent(adder_ ? adder_->chunks_sent() : 0);
   a->set_evaluator(c_.evaluator);
-  a->set_weights_received(weights_received_);
+  a->set_weights_received(actor_->weights_received());
   a->set_weights_latency_ms(last_latency_ms_);
   if (!latencies_ms_.empty()) {
     a->set_weights_latency_p50_ms(Percentile(latencies_ms_, 0.5));
@@ -310,11 +295,11 @@ Status ActorProcess::RunTraining() {
   while (!Stopping()) {
     COL_RETURN_IF_ERROR(PollControl());
     COL_RETURN_IF_ERROR(PollWeights().status());
-    const bool no_replay = transitions_->matched_readers() == 0;
-    if (!policy_.has_weights() || no_replay) {
+    const bool no_replay = !replay_->connected();
+    if (!actor_->has_weights() || no_replay) {
       if (ToSeconds(Clock::now() - last_wait_log) >= c_.wait_log_seconds) {
         spdlog::info("waiting for {} (domain {})",
-                     !policy_.has_weights() ? "weights from col-learner on col/weights"
+                     !actor_->has_weights() ? "weights from col-learner on col/weights"
                                             : "col-replay to subscribe to col/transitions",
                      participant_->domain_id());
         last_wait_log = Clock::now();
@@ -332,7 +317,7 @@ Status ActorProcess::RunTraining() {
     if (c_.max_env_steps > 0 && loop_->env_steps() >= c_.max_env_steps) break;
   }
   COL_RETURN_IF_ERROR(adder_->Flush());
-  return transitions_->WaitForAcknowledgments(std::chrono::seconds(5));
+  return replay_->WaitForAcknowledgments(std::chrono::seconds(5));
 }
 
 Status ActorProcess::RunEvaluator() {
@@ -345,7 +330,7 @@ Status ActorProcess::RunEvaluator() {
     COL_RETURN_IF_ERROR(PollControl());
     COL_RETURN_IF_ERROR(PollWeights().status());
     COL_RETURN_IF_ERROR(PublishStats());
-    if (!policy_.has_weights()) {
+    if (!actor_->has_weights()) {
       if (ToSeconds(Clock::now() - last_wait_log) >= c_.wait_log_seconds) {
         spdlog::info("evaluator waiting for weights from col-learner (domain {})",
                      participant_->domain_id());
@@ -355,23 +340,23 @@ Status ActorProcess::RunEvaluator() {
       continue;
     }
     const bool due_updates =
-        !last_eval_step ||
-        (c_.eval_every_updates > 0 && learner_step_ >= *last_eval_step + c_.eval_every_updates);
+        !last_eval_step || (c_.eval_every_updates > 0 &&
+                            actor_->learner_step() >= *last_eval_step + c_.eval_every_updates);
     const bool due_time = c_.eval_every_seconds > 0 &&
                           ToSeconds(Clock::now() - last_eval_time) >= c_.eval_every_seconds &&
-                          learner_step_ != *last_eval_step;
+                          actor_->learner_step() != *last_eval_step;
     if (!due_updates && !due_time) {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
       continue;
     }
-    last_eval_step = learner_step_;
+    last_eval_step = actor_->learner_step();
     last_eval_time = Clock::now();
     const auto episodes = loop_->Evaluate(seeds);
     double sum = 0;
     for (const auto& e : episodes) sum += e.episode_return();
     spdlog::info("evaluation of learner step {} (version {}): mean return {:.1f} over {}",
-                 learner_step_, policy_.version(), sum / static_cast<double>(episodes.size()),
-                 episodes.size());
+                 actor_->learner_step(), actor_->policy_version(),
+                 sum / static_cast<double>(episodes.size()), episodes.size());
   }
   return episodes_->WaitForAcknowledgments(std::chrono::seconds(5));
 }

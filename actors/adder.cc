@@ -11,7 +11,7 @@ uint64_t NewIncarnation() {
   return x;
 }
 
-ChunkAdder::ChunkAdder(uint32_t actor_id, const envsim::EnvironmentSpec& spec, int slots,
+ChunkAdder::ChunkAdder(uint32_t actor_id, const EnvironmentSpec& spec, int slots,
                        AdderConfig config, Sink sink)
     : actor_id_(actor_id),
       spec_(spec),

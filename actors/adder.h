@@ -44,7 +44,7 @@ class ChunkAdder {
   using Sink = std::function<Status(TransitionChunk&&)>;
 
   // `slots` is the number of environments the actor steps (one open chunk each).
-  ChunkAdder(uint32_t actor_id, const envsim::EnvironmentSpec& spec, int slots, AdderConfig config,
+  ChunkAdder(uint32_t actor_id, const EnvironmentSpec& spec, int slots, AdderConfig config,
              Sink sink);
   ChunkAdder(const ChunkAdder&) = delete;
   ChunkAdder& operator=(const ChunkAdder&) = delete;
@@ -78,7 +78,7 @@ class ChunkAdder {
   Status Send(Open& open);
 
   const uint32_t actor_id_;
-  const envsim::EnvironmentSpec spec_;
+  const EnvironmentSpec spec_;
   const EnvSpec spec_proto_;
   const AdderConfig config_;
   Sink sink_;

@@ -15,7 +15,7 @@ uint64_t SplitMix64(uint64_t x) {
   return x ^ (x >> 31);
 }
 
-void Clip(std::span<float> a, const envsim::EnvironmentSpec& spec) {
+void Clip(std::span<float> a, const EnvironmentSpec& spec) {
   for (size_t i = 0; i < a.size(); ++i)
     a[i] = std::clamp(a[i], spec.action_low[i], spec.action_high[i]);
 }
@@ -29,16 +29,14 @@ uint64_t EpisodeSeed(uint64_t base_seed, uint32_t actor_id, uint64_t episode_ind
 }
 
 EnvironmentLoop::EnvironmentLoop(std::vector<std::unique_ptr<envsim::Environment>> envs,
-                                 Policy* policy, ChunkAdder* adder, LoopConfig config,
-                                 EpisodeObserver on_episode)
+                                 Actor* actor, LoopConfig config, EpisodeObserver on_episode)
     : envs_(std::move(envs)),
-      policy_(policy),
-      adder_(adder),
+      actor_(actor),
       config_(config),
       on_episode_(std::move(on_episode)),
       slots_(envs_.size()) {
   COL_CHECK(!envs_.empty());
-  COL_CHECK(policy_ != nullptr);
+  COL_CHECK(actor_ != nullptr);
   COL_CHECK(ValidateNoiseConfig(config_.noise).ok());
   const auto& spec = envs_.front()->spec();
   for (auto& s : slots_) {
@@ -69,13 +67,13 @@ EpisodeSummary EnvironmentLoop::Summary(const Slot& s, EndReason end, bool evalu
   e.set_episode_return(s.episode_return);
   e.set_length(s.length);
   e.set_end(end);
-  e.set_policy_version(policy_->version());
+  e.set_policy_version(actor_->policy_version());
   e.set_evaluation(evaluation);
   e.set_seed(s.seed);
   e.set_env_name(spec().name);
   e.set_actor_env_steps(env_steps_);
   e.set_wall_time(UnixSeconds());
-  e.set_learner_step(learner_step_);
+  e.set_learner_step(actor_->learner_step());
   return e;
 }
 
@@ -84,7 +82,7 @@ Status EnvironmentLoop::StepAll() {
   for (size_t i = 0; i < envs_.size(); ++i) {
     Slot& s = slots_[i];
     if (!s.running) StartEpisode(i);
-    policy_->Act(s.obs, s.action);
+    actor_->SelectAction(s.obs, s.action);
     if (s.noise != nullptr) {
       s.noise->Sample(s.noise_sample);
       for (size_t k = 0; k < s.action.size(); ++k) s.action[k] += s.noise_sample[k];
@@ -94,12 +92,10 @@ Status EnvironmentLoop::StepAll() {
     ++env_steps_;
     ++s.length;
     s.episode_return += r.reward;
-    if (adder_ != nullptr) {
-      Step step{s.obs,        s.action,    r.reward,          s.next_obs,
-                r.terminated, r.truncated, policy_->version()};
-      Status st = adder_->Add(static_cast<int>(i), s.episode_id, step);
-      if (!st.ok() && first_error.ok()) first_error = st;
-    }
+    Step step{
+        s.obs, s.action, r.reward, s.next_obs, r.terminated, r.truncated, actor_->policy_version()};
+    Status st = actor_->Observe(static_cast<int>(i), s.episode_id, step);
+    if (!st.ok() && first_error.ok()) first_error = st;
     std::swap(s.obs, s.next_obs);
     if (r.terminated || r.truncated) {
       s.running = false;
@@ -113,7 +109,7 @@ std::vector<EpisodeSummary> EnvironmentLoop::Evaluate(std::span<const uint64_t> 
   std::vector<EpisodeSummary> out;
   envsim::Environment& env = *envs_.front();
   Slot& s = slots_.front();
-  if (s.running && adder_ != nullptr) (void)adder_->Flush();
+  if (s.running) (void)actor_->Flush();
   s.running = false;
   Slot e;
   e.obs.resize(s.obs.size());
@@ -126,7 +122,7 @@ std::vector<EpisodeSummary> EnvironmentLoop::Evaluate(std::span<const uint64_t> 
     e.episode_return = 0.0;
     env.Reset(seed, e.obs);
     for (;;) {
-      policy_->Act(e.obs, e.action);
+      actor_->SelectAction(e.obs, e.action);
       const envsim::StepResult r = env.Step(e.action, e.next_obs);
       ++e.length;
       e.episode_return += r.reward;
@@ -143,7 +139,7 @@ std::vector<EpisodeSummary> EnvironmentLoop::Evaluate(std::span<const uint64_t> 
 
 Status EnvironmentLoop::AbortEpisodes() {
   for (auto& s : slots_) s.running = false;
-  return adder_ != nullptr ? adder_->Flush() : Status::Ok();
+  return actor_->Flush();
 }
 
 }  // namespace col::actors

@@ -11,9 +11,9 @@
 #include <span>
 #include <vector>
 
+#include "actors/actor.h"
 #include "actors/adder.h"
 #include "actors/noise_factory.h"
-#include "actors/policy.h"
 #include "envsim/environment.h"
 #include "idl/proto/transitions.pb.h"
 
@@ -36,26 +36,28 @@ class EnvironmentLoop {
   using EpisodeObserver = std::function<void(const EpisodeSummary&)>;
 
   // `envs` must be non-empty and share one spec; `config.noise` must be valid.
-  // `adder` may be null (evaluation). `policy` and `adder` outlive the loop.
-  EnvironmentLoop(std::vector<std::unique_ptr<envsim::Environment>> envs, Policy* policy,
-                  ChunkAdder* adder, LoopConfig config, EpisodeObserver on_episode);
+  // `actor` outlives the loop (several loops may share one, e.g. training and
+  // evaluation in col-train).
+  EnvironmentLoop(std::vector<std::unique_ptr<envsim::Environment>> envs, Actor* actor,
+                  LoopConfig config, EpisodeObserver on_episode);
   ~EnvironmentLoop();
   EnvironmentLoop(const EnvironmentLoop&) = delete;
   EnvironmentLoop& operator=(const EnvironmentLoop&) = delete;
 
-  // Steps every environment once, resetting those that have no running episode.
-  // Returns the adder's error (the step itself has happened).
+  // Steps every environment once, resetting those that have no running episode,
+  // and has the actor observe each step. Returns the actor's (adder's) error (the
+  // step itself has happened).
   Status StepAll();
 
   // Runs one complete episode per seed on the first environment with the
-  // deterministic policy (no noise, no adder): evaluation. Aborts any episode
-  // that environment had running.
+  // deterministic policy (no noise, nothing observed): evaluation. Aborts any
+  // episode that environment had running.
   std::vector<EpisodeSummary> Evaluate(std::span<const uint64_t> seeds);
 
   // Ends every running episode without an end step (partial chunks are flushed).
   Status AbortEpisodes();
 
-  const envsim::EnvironmentSpec& spec() const { return envs_.front()->spec(); }
+  const EnvironmentSpec& spec() const { return envs_.front()->spec(); }
   uint64_t env_steps() const { return env_steps_; }
   uint64_t episodes() const { return episodes_; }
   // Continues counting from a checkpoint: the next episode gets index `episodes`,
@@ -64,8 +66,6 @@ class EnvironmentLoop {
     env_steps_ = env_steps;
     episodes_ = episodes;
   }
-  // Learner step of the weights acting now (for episode summaries); set by the owner.
-  void set_learner_step(uint64_t step) { learner_step_ = step; }
 
  private:
   struct Slot {
@@ -81,14 +81,12 @@ class EnvironmentLoop {
   EpisodeSummary Summary(const Slot& s, EndReason end, bool evaluation) const;
 
   std::vector<std::unique_ptr<envsim::Environment>> envs_;
-  Policy* policy_;
-  ChunkAdder* adder_;
+  Actor* actor_;
   const LoopConfig config_;
   EpisodeObserver on_episode_;
   std::vector<Slot> slots_;
   uint64_t env_steps_ = 0;
   uint64_t episodes_ = 0;  // started episodes (the next episode id)
-  uint64_t learner_step_ = 0;
 };
 
 }  // namespace col::actors

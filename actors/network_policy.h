@@ -4,7 +4,7 @@
 
 #include <memory>
 
-#include "actors/policy.h"
+#include "idl/core/policy.h"
 
 namespace col::learner::nn {
 class PolicyNetwork;

@@ -23,6 +23,13 @@ add_library(col_proto STATIC ${COL_PROTO_SRCS})
 target_include_directories(col_proto PUBLIC ${CMAKE_BINARY_DIR})
 target_link_libraries(col_proto PUBLIC protobuf::libprotobuf)
 
+# col_core: the vocabulary every role shares (idl/core/): EnvironmentSpec, Batch,
+# the Policy interface, and the seams between the algorithm and the transport,
+# ReplayClient and VariableClient.
+add_library(col_core STATIC core/environment_spec.cc core/batch.cc core/variable_client.cc)
+target_link_libraries(col_core PUBLIC col_base col_proto)
+col_warnings(col_core)
+
 # col_files: checksummed checkpoint envelopes shared by the replay and the learner.
 add_library(col_files STATIC checkpoint_file.cc)
 target_link_libraries(col_files PUBLIC col_base col_proto)

@@ -14,7 +14,7 @@ add_library(col_learner STATIC
   col/col_learner.cc
   col/losses.cc
   tools/bench_update.cc)
-target_link_libraries(col_learner PUBLIC col_base col_proto Eigen3::Eigen)
+target_link_libraries(col_learner PUBLIC col_base col_proto col_core Eigen3::Eigen)
 # PUBLIC: every translation unit that includes Eigen through the learner's
 # headers must agree on SIMD width and alignment.
 if(COL_NATIVE_ARCH)
@@ -34,27 +34,21 @@ if(OpenMP_CXX_FOUND)
 endif()
 col_warnings(col_learner)
 
-# col-train: offline tools around the learner (bench-update; the training loop
-# subcommand is added by the learner service).
-add_executable(col-train tools/col_train_main.cc)
-target_link_libraries(col-train PRIVATE col_learner CLI11::CLI11)
-col_warnings(col-train)
-
-# col_train_lib: the single-process trainer (col-train) and what col-learner and
-# col-launch share with it: the TrainConfig flags, metrics files, progress line.
+# col_train_lib: the Learner role (learner/learner.h) and what every process of a
+# run shares: the TrainConfig and its flags, the run's files, the progress line.
+# Sees no other role: the replay and the actors come in through idl/core's clients.
 add_library(col_train_lib STATIC
+  learner.cc
   train/metrics.cc
   train/progress.cc
-  train/trainer.cc
+  train/train_config.cc
   train/train_command.cc)
-target_link_libraries(col_train_lib PUBLIC col_learner col_actors col_replay col_envsim col_files
-  CLI11::CLI11)
+target_link_libraries(col_train_lib PUBLIC col_learner col_core col_envsim col_files CLI11::CLI11)
 col_warnings(col_train_lib)
-target_link_libraries(col-train PRIVATE col_train_lib)
 
 # col-learner: the learner process of a distributed run.
 add_library(col_learner_service STATIC service/learner_service.cc)
-target_link_libraries(col_learner_service PUBLIC col_train_lib col_dds)
+target_link_libraries(col_learner_service PUBLIC col_train_lib col_replay_client col_dds)
 col_warnings(col_learner_service)
 add_executable(col-learner tools/col_learner_main.cc ${COL_ASAN_OPTIONS_SRC})
 target_link_libraries(col-learner PRIVATE col_learner_service CLI11::CLI11)

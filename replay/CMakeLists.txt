@@ -3,12 +3,18 @@
 file(GLOB COL_REPLAY_SRCS CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/*.cc ${CMAKE_CURRENT_SOURCE_DIR}/selectors/*.cc)
 add_library(col_replay STATIC ${COL_REPLAY_SRCS})
-target_link_libraries(col_replay PUBLIC col_base col_proto col_files)
+target_link_libraries(col_replay PUBLIC col_base col_proto col_core col_files)
 col_warnings(col_replay)
 
 # col_replay_service: the ReplayTable served over DDS (the body of col-replay serve).
 add_library(col_replay_service STATIC service/replay_service.cc)
 target_link_libraries(col_replay_service PUBLIC col_replay col_dds col_envsim)
 col_warnings(col_replay_service)
+
+# col_replay_client: the ReplayClient implementations (idl/core/replay_client.h):
+# in-process over a ReplayTable, and col-replay over DDS.
+add_library(col_replay_client STATIC client/local_replay_client.cc client/dds_replay_client.cc)
+target_link_libraries(col_replay_client PUBLIC col_replay col_dds)
+col_warnings(col_replay_client)
 
 add_subdirectory(tools)

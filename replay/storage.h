@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "idl/proto/checkpoint.pb.h"
-#include "replay/batch.h"
+#include "idl/core/batch.h"
 
 namespace col::replay {
 

@@ -28,7 +28,7 @@
 #include "idl/proto/stats.pb.h"
 #include "idl/proto/transitions.pb.h"
 #include "replay/agent_buffer.h"
-#include "replay/batch.h"
+#include "idl/core/batch.h"
 #include "replay/duplicate_filter.h"
 #include "replay/expert_buffer.h"
 #include "replay/rate_limiter.h"

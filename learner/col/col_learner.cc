@@ -8,6 +8,7 @@
 #include "learner/col/losses.h"
 #include "learner/nn/adam.h"
 #include "learner/nn/mlp.h"
+#include "learner/nn/policy.h"
 #include "learner/nn/snapshot.h"
 
 namespace col::learner {
@@ -105,12 +106,12 @@ struct CoLLearner::State {
   nn::MlpParams critic_grad;
 
   // Validates `b` and converts it into `batch`.
-  Status Fill(const replay::Batch& b);
+  Status Fill(const Batch& b);
   // `net`'s weights named `name`, with dims and step set.
   WeightSnapshot Snapshot(const nn::Mlp& net, const char* name) const;
 };
 
-Status CoLLearner::State::Fill(const replay::Batch& b) {
+Status CoLLearner::State::Fill(const Batch& b) {
   if (b.obs_dim != obs_dim || b.action_dim != action_dim) {
     return InvalidArgument("batch: obs_dim/action_dim are " + std::to_string(b.obs_dim) + "/" +
                            std::to_string(b.action_dim) + ", the learner was built for " +
@@ -131,8 +132,11 @@ Status CoLLearner::State::Fill(const replay::Batch& b) {
   batch.obs = ConstMap(b.obs.data(), obs_dim, b.size);
   batch.next_obs = ConstMap(b.next_obs.data(), obs_dim, b.size);
   if (config.obs_clip > 0.0f) {
-    batch.obs = batch.obs.cwiseMax(-config.obs_clip).cwiseMin(config.obs_clip);
-    batch.next_obs = batch.next_obs.cwiseMax(-config.obs_clip).cwiseMin(config.obs_clip);
+    nn::ClipObservations(std::span<float>(batch.obs.data(), static_cast<size_t>(batch.obs.size())),
+                         config.obs_clip);
+    nn::ClipObservations(
+        std::span<float>(batch.next_obs.data(), static_cast<size_t>(batch.next_obs.size())),
+        config.obs_clip);
   }
   batch.action = ConstMap(b.action.data(), action_dim, b.size);
   batch.reward = config.reward_scale * Eigen::Map<const nn::RowVector>(b.reward.data(), b.size);
@@ -171,7 +175,7 @@ Result<std::unique_ptr<CoLLearner>> CoLLearner::Create(const CoLConfig& config, 
   return std::unique_ptr<CoLLearner>(new CoLLearner(std::move(state)));
 }
 
-Status CoLLearner::Update(const replay::Batch& batch, Phase phase, UpdateStats* stats) {
+Status CoLLearner::Update(const Batch& batch, Phase phase, UpdateStats* stats) {
   State& s = *state_;
   const PhaseLoss loss = phase == Phase::kPretrain ? s.config.pretrain_loss : s.config.train_loss;
   *stats = UpdateStats();
@@ -217,7 +221,11 @@ WeightSnapshot CoLLearner::State::Snapshot(const nn::Mlp& net, const char* name)
   return snap;
 }
 
-WeightSnapshot CoLLearner::ActorSnapshot() const { return state_->Snapshot(state_->actor, kActor); }
+WeightSnapshot CoLLearner::ActorSnapshot() const {
+  WeightSnapshot snap = state_->Snapshot(state_->actor, kActor);
+  snap.set_obs_clip(state_->config.obs_clip);
+  return snap;
+}
 
 void CoLLearner::SaveCheckpoint(LearnerCheckpoint* ckpt) const {
   const State& s = *state_;

@@ -12,7 +12,7 @@
 #include "idl/proto/checkpoint.pb.h"
 #include "idl/proto/weights.pb.h"
 #include "learner/col/config.h"
-#include "replay/batch.h"
+#include "idl/core/batch.h"
 
 namespace col::learner {
 
@@ -51,7 +51,7 @@ class CoLLearner {
   // of both targets. A batch with the wrong dims or inconsistent array sizes is
   // an InvalidArgument error naming the field; nothing changes then. A phase
   // whose loss is kNone does nothing (stats zeroed, steps not counted).
-  Status Update(const replay::Batch& batch, Phase phase, UpdateStats* stats);
+  Status Update(const Batch& batch, Phase phase, UpdateStats* stats);
 
   // The actor's weights, named "actor/<layer>/{w,b}", with dims and step set.
   WeightSnapshot ActorSnapshot() const;

@@ -79,11 +79,15 @@ Result<std::unique_ptr<PolicyNetwork>> PolicyNetwork::FromSnapshot(const WeightS
   }
   auto mlp = std::make_unique<Mlp>(spec);
   COL_RETURN_IF_ERROR(nn::FromSnapshot(snapshot, net, mlp.get()));
-  return std::unique_ptr<PolicyNetwork>(new PolicyNetwork(std::move(mlp), std::string(net)));
+  auto policy = std::unique_ptr<PolicyNetwork>(new PolicyNetwork(std::move(mlp), std::string(net)));
+  policy->obs_clip_ = snapshot.obs_clip();
+  return policy;
 }
 
 Status PolicyNetwork::Load(const WeightSnapshot& snapshot) {
-  return nn::FromSnapshot(snapshot, net_, mlp_.get());
+  COL_RETURN_IF_ERROR(nn::FromSnapshot(snapshot, net_, mlp_.get()));
+  obs_clip_ = snapshot.obs_clip();
+  return Status::Ok();
 }
 
 void PolicyNetwork::Act(std::span<const float> obs, std::span<float> action) {
@@ -93,7 +97,12 @@ void PolicyNetwork::Act(std::span<const float> obs, std::span<float> action) {
   // the caller's obs lies.
   float* in = scratch_.get() + mlp_->ScratchSize();
   std::copy(obs.begin(), obs.end(), in);
+  if (obs_clip_ > 0.0f) ClipObservations(std::span<float>(in, obs.size()), obs_clip_);
   mlp_->ForwardOne(in, nullptr, action.data(), scratch_.get());
+}
+
+void ClipObservations(std::span<float> obs, float clip) {
+  for (float& v : obs) v = std::clamp(v, -clip, clip);
 }
 
 int PolicyNetwork::obs_dim() const { return mlp_->spec().input_dim; }

@@ -30,7 +30,8 @@ class PolicyNetwork {
   // (FailedPrecondition otherwise; the old weights stay on error).
   Status Load(const WeightSnapshot& snapshot);
 
-  // action = pi(obs). REQUIRES: obs.size() == obs_dim(), action.size() == action_dim().
+  // action = pi(clip(obs)), clipped by the snapshot's obs_clip as the learner
+  // clipped its batches. REQUIRES: obs.size() == obs_dim(), action.size() == action_dim().
   void Act(std::span<const float> obs, std::span<float> action);
 
   int obs_dim() const;
@@ -43,11 +44,17 @@ class PolicyNetwork {
   std::unique_ptr<Mlp> mlp_;
   std::string net_;
   std::string architecture_;
+  float obs_clip_ = 0.0f;  // > 0: inputs clipped to [-obs_clip_, obs_clip_]
   struct FreeDeleter {
     void operator()(float* p) const { std::free(p); }
   };
   std::unique_ptr<float, FreeDeleter> scratch_;  // 64-byte aligned: ScratchSize() + obs_dim floats
 };
+
+// Clips every observation value to [-clip, clip] in place: the one input
+// preprocessing of acting (PolicyNetwork::Act) and of training (CoLLearner,
+// per batch). REQUIRES: clip > 0.
+void ClipObservations(std::span<float> obs, float clip);
 
 // Parses an architecture string produced by MlpSpec::Architecture().
 struct MlpSpec;

@@ -1,9 +1,10 @@
-// The col-learner process body: pre-training on all-expert batches, then RL on
-// the replay's mixed batches, pulled from col-replay over DDS with a bounded
-// number of requests in flight; weights published on col/weights every M
-// updates; metrics.csv / episodes.csv from the actors' episode summaries; learner
-// checkpoints on a period, on shutdown and at the end. It reuses col-train's
-// TrainConfig and CoLLearner, so a config file means the same in both.
+// The col-learner process body: the same learner::Learner col-train runs,
+// composed with a DdsReplayClient (batches from col-replay with a bounded number
+// of requests in flight, PER priorities back) and col/weights (a snapshot every
+// publish_every updates). Pre-training, then RL until the replay has taken
+// env_steps agent transitions; metrics.csv / episodes.csv from the actors'
+// episode summaries; learner checkpoints on a period, on shutdown and at the end.
+// The TrainConfig is col-train's, so a config file means the same in both.
 // RunLearner has one owner thread; `stop` may be set from a signal handler.
 #pragma once
 
@@ -12,7 +13,7 @@
 
 #include "idl/base/status.h"
 #include "idl/dds/participant.h"
-#include "learner/train/trainer.h"
+#include "learner/train/train_config.h"
 
 namespace col::learner {
 

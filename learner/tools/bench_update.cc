@@ -9,13 +9,13 @@
 
 namespace col::learner {
 
-replay::Batch SyntheticBatch(int n, int obs_dim, int action_dim, int n_expert,
+Batch SyntheticBatch(int n, int obs_dim, int action_dim, int n_expert,
                              float terminal_fraction, uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<float> normal;
   std::uniform_real_distribution<float> uniform(-1.0f, 1.0f);
   std::uniform_real_distribution<float> unit(0.0f, 1.0f);
-  replay::Batch b;
+  Batch b;
   b.size = n;
   b.obs_dim = obs_dim;
   b.action_dim = action_dim;
@@ -51,7 +51,7 @@ Result<BenchUpdateResult> RunBenchUpdate(const BenchUpdateOptions& o) {
   COL_ASSIGN_OR_RETURN(std::unique_ptr<CoLLearner> learner,
                        CoLLearner::Create(config, o.obs_dim, o.action_dim));
 
-  const replay::Batch b =
+  const Batch b =
       SyntheticBatch(o.batch, o.obs_dim, o.action_dim, o.batch / 4, 0.01f, /*seed=*/0);
 
   UpdateStats stats;

@@ -6,7 +6,7 @@
 #include <cstdint>
 
 #include "idl/base/status.h"
-#include "replay/batch.h"
+#include "idl/core/batch.h"
 
 namespace col::learner {
 
@@ -30,7 +30,7 @@ struct BenchUpdateResult {
 // A batch of n rows, the first n_expert from the expert buffer: Gaussian
 // observations and rewards, uniform actions in [-1, 1], a terminal_fraction of
 // terminal rows, unit importance weights. Deterministic per seed.
-replay::Batch SyntheticBatch(int n, int obs_dim, int action_dim, int n_expert,
+Batch SyntheticBatch(int n, int obs_dim, int action_dim, int n_expert,
                              float terminal_fraction, uint64_t seed);
 
 // The peer's setting: critic action joined at the input, tau 0.005, 25% expert

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "learner/train/trainer.h"
+#include "learner/train/train_config.h"
 
 namespace CLI {
 class App;

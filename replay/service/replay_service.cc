@@ -87,7 +87,7 @@ class ReplayProcess {
 
 Status ReplayProcess::Setup() {
   COL_ASSIGN_OR_RETURN(auto env, envsim::MakeEnvironment(c_.env));
-  const envsim::EnvironmentSpec spec = env->spec();
+  const EnvironmentSpec spec = env->spec();
   COL_ASSIGN_OR_RETURN(table_, ReplayTable::Create(spec.ToProto(), c_.table));
   bool restored = false;
   if (c_.restore) {

@@ -28,7 +28,7 @@
 #include "idl/dds/topics.h"
 #include "idl/dds/writer.h"
 #include "idl/proto/stats.pb.h"
-#include "replay/batch.h"
+#include "idl/core/batch.h"
 #include "replay/synthetic.h"
 
 extern char** environ;

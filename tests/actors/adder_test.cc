@@ -7,8 +7,8 @@
 namespace col::actors {
 namespace {
 
-envsim::EnvironmentSpec Spec() {
-  envsim::EnvironmentSpec s;
+EnvironmentSpec Spec() {
+  EnvironmentSpec s;
   s.name = "test-env";
   s.obs_dim = 3;
   s.action_dim = 2;

@@ -31,7 +31,7 @@ std::unique_ptr<CoLLearner> MakeLearner(const CoLConfig& c) {
 }
 
 // pi(s_i) for every row, through the published actor snapshot.
-std::vector<float> PolicyActions(const CoLLearner& learner, const replay::Batch& b) {
+std::vector<float> PolicyActions(const CoLLearner& learner, const Batch& b) {
   auto policy = nn::PolicyNetwork::FromSnapshot(learner.ActorSnapshot());
   EXPECT_TRUE(policy.ok());
   std::vector<float> out(b.action.size());
@@ -100,17 +100,17 @@ TEST(CoLConfigTest, ValidationNamesTheField) {
 TEST(CoLLearnerTest, RejectsMalformedBatchesWithoutChangingState) {
   auto learner = MakeLearner(SmallConfig());
   UpdateStats stats;
-  replay::Batch wrong_dims = MakeBatch(8, kObs + 1, kAct, 2, 1);
+  Batch wrong_dims = MakeBatch(8, kObs + 1, kAct, 2, 1);
   Status s = learner->Update(wrong_dims, Phase::kTrain, &stats);
   EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
   EXPECT_NE(s.message().find("obs_dim"), std::string::npos) << s.ToString();
 
-  replay::Batch short_reward = MakeBatch(8, kObs, kAct, 2, 1);
+  Batch short_reward = MakeBatch(8, kObs, kAct, 2, 1);
   short_reward.reward.pop_back();
   s = learner->Update(short_reward, Phase::kTrain, &stats);
   EXPECT_NE(s.message().find("reward"), std::string::npos) << s.ToString();
 
-  replay::Batch bad_weight = MakeBatch(8, kObs, kAct, 2, 1);
+  Batch bad_weight = MakeBatch(8, kObs, kAct, 2, 1);
   bad_weight.weight.resize(3);
   EXPECT_FALSE(learner->Update(bad_weight, Phase::kTrain, &stats).ok());
   EXPECT_EQ(learner->learner_step(), 0u);
@@ -119,7 +119,7 @@ TEST(CoLLearnerTest, RejectsMalformedBatchesWithoutChangingState) {
 TEST(CoLLearnerTest, StatsMatchTheirDefinitions) {
   CoLConfig c = SmallConfig();
   auto learner = MakeLearner(c);
-  replay::Batch b = MakeBatch(16, kObs, kAct, 4, 2);
+  Batch b = MakeBatch(16, kObs, kAct, 4, 2);
   for (int i = 0; i < b.size; ++i)
     b.weight[static_cast<size_t>(i)] = 0.1f * static_cast<float>(i + 1);
   const std::vector<float> pi = PolicyActions(*learner, b);
@@ -154,7 +154,7 @@ TEST(CoLLearnerTest, StatsMatchTheirDefinitions) {
 TEST(CoLLearnerTest, TruncationBootstrapsUnlessConfiguredAsTerminal) {
   CoLConfig c = SmallConfig();
   c.reward_scale = 0.01f;
-  replay::Batch b = MakeBatch(1, kObs, kAct, 0, 3);
+  Batch b = MakeBatch(1, kObs, kAct, 0, 3);
   b.reward[0] = 50.0f;
   // y = r exactly at a terminal: td + Q(s, a) = reward_scale * r.
   b.terminal[0] = 1;
@@ -176,8 +176,8 @@ TEST(CoLLearnerTest, TruncationBootstrapsUnlessConfiguredAsTerminal) {
 TEST(CoLLearnerTest, ObservationClippingEqualsPreClippedInput) {
   CoLConfig c = SmallConfig();
   c.obs_clip = 0.5f;
-  replay::Batch raw = MakeBatch(8, kObs, kAct, 2, 4);
-  replay::Batch clipped = raw;
+  Batch raw = MakeBatch(8, kObs, kAct, 2, 4);
+  Batch clipped = raw;
   for (auto* v : {&clipped.obs, &clipped.next_obs}) {
     for (float& x : *v) x = std::clamp(x, -0.5f, 0.5f);
   }
@@ -219,7 +219,7 @@ TEST(CoLLearnerTest, CheckpointResumesBitForBit) {
 
   UpdateStats a, b;
   for (int i = 0; i < 5; ++i) {
-    const replay::Batch batch = MakeBatch(32, kObs, kAct, 8, 20 + i);
+    const Batch batch = MakeBatch(32, kObs, kAct, 8, 20 + i);
     ASSERT_TRUE(original->Update(batch, Phase::kTrain, &a).ok());
     ASSERT_TRUE(resumed->Update(batch, Phase::kTrain, &b).ok());
     EXPECT_EQ(a.td_error, b.td_error);
@@ -252,7 +252,7 @@ TEST(CoLLearnerTest, BcVariantTouchesOnlyTheActorAndStopsAfterPretraining) {
     return c;
   }());
   UpdateStats stats;
-  const replay::Batch b = MakeBatch(16, kObs, kAct, 16, 5);
+  const Batch b = MakeBatch(16, kObs, kAct, 16, 5);
   ASSERT_TRUE(learner->Update(b, Phase::kPretrain, &stats).ok());
   EXPECT_TRUE(stats.actor_updated);
   EXPECT_FALSE(stats.critic_updated);
@@ -265,8 +265,8 @@ TEST(CoLLearnerTest, BcVariantTouchesOnlyTheActorAndStopsAfterPretraining) {
 }
 
 // A synthetic linear expert a = tanh(M s): pre-training must imitate it.
-replay::Batch LinearExpertBatch(int n, uint64_t seed) {
-  replay::Batch b = MakeBatch(n, kObs, kAct, n, seed);
+Batch LinearExpertBatch(int n, uint64_t seed) {
+  Batch b = MakeBatch(n, kObs, kAct, n, seed);
   const float m[kAct][kObs] = {{0.8f, -0.5f, 0.2f, 0.0f}, {-0.3f, 0.1f, 0.6f, -0.7f}};
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < kAct; ++j) {

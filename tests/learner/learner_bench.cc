@@ -18,7 +18,7 @@ void BM_CoLUpdate(benchmark::State& state) {
   c.batch_size = batch;
   c.critic_action_join = CriticActionJoin::kInput;  // as the PyTorch peer
   auto learner = std::move(CoLLearner::Create(c, 8, 2)).value();
-  const replay::Batch b = testing::MakeBatch(batch, 8, 2, batch / 4, 1);
+  const Batch b = testing::MakeBatch(batch, 8, 2, batch / 4, 1);
   UpdateStats stats;
   for (auto _ : state) {
     const Status s = learner->Update(b, Phase::kTrain, &stats);

@@ -10,7 +10,7 @@
 #include "envsim/expert.h"
 #include "idl/checkpoint_file.h"
 #include "idl/proto/checkpoint.pb.h"
-#include "learner/train/trainer.h"
+#include "deploy/train/trainer.h"
 #include "replay/checkpoint.h"
 
 namespace col::learner {
@@ -81,13 +81,13 @@ TEST(ResumeTest, StoppedAndResumedRunEqualsUninterruptedRun) {
   const std::string demos = RecordDemos(dir);
 
   TrainConfig straight = SmallRun(demos, dir + "/straight", 2000);
-  ASSERT_TRUE(RunTraining(straight, "").ok());
+  ASSERT_TRUE(train::RunTraining(straight, "").ok());
 
   TrainConfig first = SmallRun(demos, dir + "/resumed", 1000);
-  ASSERT_TRUE(RunTraining(first, "").ok());
+  ASSERT_TRUE(train::RunTraining(first, "").ok());
   TrainConfig second = SmallRun(demos, dir + "/resumed", 2000);
   second.resume = true;
-  ASSERT_TRUE(RunTraining(second, "").ok());
+  ASSERT_TRUE(train::RunTraining(second, "").ok());
 
   const LearnerCheckpoint a = ReadLearner(dir + "/straight");
   const LearnerCheckpoint b = ReadLearner(dir + "/resumed");
@@ -127,7 +127,7 @@ TEST(ResumeTest, StoppedAndResumedRunEqualsUninterruptedRun) {
 TEST(ResumeTest, MissingDemosAndMismatchedFilesAreRefusedBeforeWork) {
   const std::string dir = TempDir("col-refuse");
   TrainConfig c = SmallRun("", dir + "/run", 100);
-  Status no_demos = RunTraining(c, "");
+  Status no_demos = train::RunTraining(c, "");
   EXPECT_EQ(no_demos.code(), StatusCode::kInvalidArgument);
   EXPECT_NE(no_demos.message().find("--demos"), std::string::npos) << no_demos.ToString();
 
@@ -141,7 +141,7 @@ TEST(ResumeTest, MissingDemosAndMismatchedFilesAreRefusedBeforeWork) {
       envsim::WriteDemoFile(dir + "/quad.pb", header, {*envsim::RecordEpisode(**env, **expert, 0)})
           .ok());
   c.demos = dir + "/quad.pb";
-  Status mismatch = RunTraining(c, "");
+  Status mismatch = train::RunTraining(c, "");
   EXPECT_FALSE(mismatch.ok());
   EXPECT_NE(mismatch.message().find("quadrotor-landing"), std::string::npos) << mismatch.ToString();
   EXPECT_FALSE(std::filesystem::exists(dir + "/run/metrics.csv"));

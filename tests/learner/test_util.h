@@ -9,12 +9,12 @@
 
 #include "learner/nn/mlp.h"
 #include "learner/tools/bench_update.h"
-#include "replay/batch.h"
+#include "idl/core/batch.h"
 
 namespace col::learner::testing {
 
 // A batch of n rows, the first n_expert from the expert buffer, no terminals.
-inline replay::Batch MakeBatch(int n, int obs_dim, int action_dim, int n_expert, uint64_t seed) {
+inline Batch MakeBatch(int n, int obs_dim, int action_dim, int n_expert, uint64_t seed) {
   return SyntheticBatch(n, obs_dim, action_dim, n_expert, /*terminal_fraction=*/0.0f, seed);
 }
 

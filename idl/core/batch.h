@@ -1,5 +1,6 @@
 // A sampled batch in structure-of-arrays form: what a learner trains on,
-// whether it came from the in-process replay or over DDS (SampleBatch).
+// whether it came from the in-process replay or over DDS (SampleBatch); shared
+// vocabulary of the replay and the learner.
 // A plain value: not thread-safe to mutate concurrently.
 #pragma once
 
@@ -9,7 +10,7 @@
 #include "idl/base/status.h"
 #include "idl/proto/replay.pb.h"
 
-namespace col::replay {
+namespace col {
 
 struct Batch {
   int size = 0;
@@ -42,4 +43,4 @@ void BatchToProto(const Batch& batch, SampleBatch* out);
 // Unavailable carrying the replay's reason.
 Result<Batch> BatchFromProto(const SampleBatch& proto);
 
-}  // namespace col::replay
+}  // namespace col

@@ -1,9 +1,9 @@
-#include "replay/batch.h"
+#include "idl/core/batch.h"
 
 #include <algorithm>
 #include <string>
 
-namespace col::replay {
+namespace col {
 
 void Batch::Resize(int n, int obs_dim_, int action_dim_) {
   size = n;
@@ -101,4 +101,4 @@ Result<Batch> BatchFromProto(const SampleBatch& p) {
   return b;
 }
 
-}  // namespace col::replay
+}  // namespace col

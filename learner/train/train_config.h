@@ -1,12 +1,10 @@
-// Trainer: the whole CoL loop in one process (col-train), composed from the
-// classes the distributed services use: envsim environments, actors'
-// EnvironmentLoop and ChunkAdder, replay's ReplayTable, learner's CoLLearner.
-// Not thread-safe: one owner, Run() on one thread.
+// TrainConfig: the one config of a run, the same keys in col-train, col-learner
+// and col-launch (which translates it into every child's flags): the algorithm,
+// the schedule, the replay, the actors' noise, evaluation and logging. A plain
+// value: not thread-safe to mutate concurrently.
 #pragma once
 
-#include <atomic>
 #include <cstdint>
-#include <memory>
 #include <string>
 
 #include "idl/base/status.h"
@@ -54,12 +52,8 @@ struct TrainConfig {
 std::string ReplaySelectorFor(const TrainConfig& config);
 
 // Checks the whole config before any work starts; the error names the field.
+// The noise fields are checked for range here; the actors check their own
+// constraints again (actors::ValidateNoiseConfig) when they start.
 Status ValidateTrainConfig(const TrainConfig& config);
-
-// Runs the configured training to the end, or until `*stop` becomes true (then it
-// checkpoints and returns Cancelled). Writes the run folder as documented in
-// docs/operations.md; `resolved_config_text` is saved there as config.toml.
-Status RunTraining(const TrainConfig& config, const std::string& resolved_config_text,
-                   const std::atomic<bool>* stop = nullptr);
 
 }  // namespace col::learner

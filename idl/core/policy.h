@@ -9,7 +9,7 @@
 #include "idl/base/status.h"
 #include "idl/proto/weights.pb.h"
 
-namespace col::actors {
+namespace col {
 
 class Policy {
  public:
@@ -27,4 +27,4 @@ class Policy {
   virtual uint64_t version() const = 0;
 };
 
-}  // namespace col::actors
+}  // namespace col

@@ -7,11 +7,11 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 
+#include "deploy/train/trainer.h"
 #include "idl/base/log.h"
 #include "idl/base/signals.h"
 #include "learner/tools/bench_update.h"
 #include "learner/train/train_command.h"
-#include "learner/train/trainer.h"
 
 namespace {
 
@@ -54,7 +54,7 @@ int TrainCommand(col::learner::TrainFlags& flags, const col::learner::TrainConfi
     return 2;
   }
   const std::atomic<bool>& stop = col::InstallStopSignals();
-  const col::Status s = col::learner::RunTraining(config, flags.ToToml(), &stop);
+  const col::Status s = col::train::RunTraining(config, flags.ToToml(), &stop);
   if (s.code() == col::StatusCode::kCancelled) {
     spdlog::warn("{}", s.message());
     return 130;

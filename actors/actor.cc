@@ -1,0 +1,23 @@
+#include "actors/actor.h"
+
+#include <spdlog/spdlog.h>
+
+namespace col::actors {
+
+Result<bool> Actor::Update() {
+  COL_ASSIGN_OR_RETURN(std::optional<WeightSnapshot> w, variables_->Poll());
+  if (!w) return false;
+  if (policy_.has_weights() && w->version() < policy_.version()) return false;
+  Status s = policy_.LoadWeights(*w);
+  if (!s.ok()) {
+    ++weights_refused_;
+    spdlog::error("weights version {} refused: {}", w->version(), s.ToString());
+    return false;
+  }
+  learner_step_ = w->learner_step();
+  publish_time_ = w->publish_time();
+  ++weights_received_;
+  return true;
+}
+
+}  // namespace col::actors

@@ -1,0 +1,212 @@
+#include "learner/learner.h"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+
+#include "idl/base/clock.h"
+
+namespace col::learner {
+
+using Clock = std::chrono::steady_clock;
+
+void Learner::LossAverages::Add(const UpdateStats& s) {
+  q += s.loss_q;
+  actor += s.loss_actor;
+  bc += s.loss_bc;
+  q_mean += s.q_mean;
+  ++n;
+}
+
+void Learner::LossAverages::FillAndReset(MetricsRow* row) {
+  if (n > 0) {
+    row->loss_q = static_cast<float>(q / n);
+    row->loss_actor = static_cast<float>(actor / n);
+    row->loss_bc = static_cast<float>(bc / n);
+    row->q_mean = static_cast<float>(q_mean / n);
+  }
+  *this = LossAverages();
+}
+
+Result<std::unique_ptr<Learner>> Learner::Create(const TrainConfig& config,
+                                                 const EnvironmentSpec& spec, ReplayClient* replay,
+                                                 LearnerOptions options) {
+  COL_CHECK(replay != nullptr && options.env_steps);
+  if (options.publish && options.publish_every < 1) {
+    return InvalidArgument("publish_every: must be >= 1");
+  }
+  CoLConfig lc = config.learner;
+  lc.seed = config.seed;
+  COL_ASSIGN_OR_RETURN(auto algorithm, CoLLearner::Create(lc, spec.obs_dim, spec.action_dim));
+  return std::unique_ptr<Learner>(
+      new Learner(config, spec, replay, std::move(options), std::move(algorithm)));
+}
+
+Learner::Learner(const TrainConfig& config, const EnvironmentSpec& spec, ReplayClient* replay,
+                 LearnerOptions options, std::unique_ptr<CoLLearner> algorithm)
+    : config_(config),
+      spec_(spec),
+      replay_(replay),
+      options_(std::move(options)),
+      algorithm_(std::move(algorithm)) {}
+
+Learner::~Learner() = default;
+
+Status Learner::OpenRunFiles(bool append) {
+  COL_ASSIGN_OR_RETURN(writer_, RunWriter::Open(config_.out, append));
+  return Status::Ok();
+}
+
+Result<bool> Learner::Step(Phase phase, UpdateStats* stats) {
+  const SampleSpec spec{.batch_size = algorithm_->config().batch_size,
+                        .expert_only = phase == Phase::kPretrain,
+                        .timeout = options_.sample_timeout};
+  COL_ASSIGN_OR_RETURN(const bool got, replay_->Sample(spec, &batch_));
+  if (!got) {
+    if (!options_.batch_required) return false;
+    return Unavailable(fmt::format("the replay could not serve a{} batch of {}",
+                                   spec.expert_only ? "n expert-only" : "", spec.batch_size));
+  }
+  COL_RETURN_IF_ERROR(algorithm_->Update(batch_, phase, &last_stats_));
+  if (stats != nullptr) *stats = last_stats_;
+  losses_.Add(last_stats_);
+  if (algorithm_->config().prioritized_replay && !last_stats_.td_error.empty()) {
+    // |TD error| only: the replay's selector adds its epsilon and exponent.
+    priorities_.resize(last_stats_.td_error.size());
+    for (size_t i = 0; i < priorities_.size(); ++i) {
+      priorities_[i] = std::fabs(last_stats_.td_error[i]);
+    }
+    COL_RETURN_IF_ERROR(replay_->UpdatePriorities(batch_.item_id, priorities_));
+  }
+  if (phase == Phase::kTrain && options_.publish &&
+      ++since_publish_ >= static_cast<uint64_t>(options_.publish_every)) {
+    COL_RETURN_IF_ERROR(Publish());
+  }
+  return true;
+}
+
+Status Learner::Pretrain(const std::function<bool()>& stopping,
+                         const std::function<Status()>& between) {
+  const CoLConfig& c = algorithm_->config();
+  const uint64_t total =
+      c.pretrain_loss == PhaseLoss::kNone ? 0 : static_cast<uint64_t>(c.pretrain_steps);
+  if (algorithm_->pretrain_steps_done() >= total) return Status::Ok();
+  in_pretrain_ = true;
+  spdlog::info("pre-training: {} updates on all-expert batches of {}", total, c.batch_size);
+  while (algorithm_->pretrain_steps_done() < total) {
+    if (stopping && stopping()) return Status::Ok();
+    COL_ASSIGN_OR_RETURN(const bool stepped, Step(Phase::kPretrain));
+    if (stepped && config_.log_every > 0 &&
+        algorithm_->pretrain_steps_done() % static_cast<uint64_t>(config_.log_every) == 0) {
+      COL_RETURN_IF_ERROR(WriteRow());
+    }
+    if (between) COL_RETURN_IF_ERROR(between());
+  }
+  return Status::Ok();
+}
+
+Status Learner::Publish() {
+  WeightSnapshot w = algorithm_->ActorSnapshot();
+  w.set_version(++version_);
+  w.set_learner_step(algorithm_->learner_step());
+  w.set_phase(phase_name());
+  w.set_publish_time(UnixSeconds());
+  since_publish_ = 0;
+  return options_.publish(w);
+}
+
+WeightSnapshot Learner::Variables() const {
+  WeightSnapshot w = algorithm_->ActorSnapshot();
+  w.set_version(algorithm_->learner_step());
+  return w;
+}
+
+Status Learner::ObserveEpisode(const EpisodeSummary& e) {
+  COL_CHECK(writer_ != nullptr);
+  COL_RETURN_IF_ERROR(writer_->WriteEpisode(e));
+  if (!e.evaluation()) {
+    train_return_sum_ += e.episode_return();
+    ++train_returns_;
+    return Status::Ok();
+  }
+  std::vector<double>& returns = eval_returns_[e.learner_step()];
+  returns.push_back(e.episode_return());
+  if (static_cast<int>(returns.size()) < config_.eval_episodes) return Status::Ok();
+  const MeanStderr m = ComputeMeanStderr(returns);
+  eval_returns_.erase(e.learner_step());
+  last_eval_ = m.mean;
+  spdlog::info(
+      "evaluation of learner step {} at env step {}: mean return {:.1f} +- {:.1f} over {} "
+      "episodes",
+      e.learner_step(), options_.env_steps(), m.mean, m.stderr_of_mean, config_.eval_episodes);
+  return WriteRow(m.mean, m.stderr_of_mean);
+}
+
+Status Learner::WriteRow(std::optional<double> eval_mean, std::optional<double> eval_stderr) {
+  COL_CHECK(writer_ != nullptr);
+  const auto now = Clock::now();
+  MetricsRow row;
+  row.env_steps = options_.env_steps();
+  row.updates = algorithm_->learner_step();
+  row.phase = phase_name();
+  row.wall_s = wall_s();
+  if (train_returns_ > 0) row.train_return_mean = train_return_sum_ / train_returns_;
+  train_return_sum_ = 0;
+  train_returns_ = 0;
+  row.eval_return_mean = eval_mean;
+  row.eval_return_stderr = eval_stderr;
+  losses_.FillAndReset(&row);
+  const double dt = ToSeconds(now - row_t0_);
+  if (dt > 0) {
+    row.updates_per_s = static_cast<double>(row.updates - row_updates_) / dt;
+    row.env_steps_per_s = static_cast<double>(row.env_steps - row_env_steps_) / dt;
+  }
+  row_t0_ = now;
+  row_updates_ = row.updates;
+  row_env_steps_ = row.env_steps;
+  row_written_ = true;
+  return writer_->WriteMetrics(row);
+}
+
+Status Learner::Finish() {
+  if (row_written_ && row_env_steps_ == options_.env_steps() &&
+      row_updates_ == algorithm_->learner_step()) {
+    return Status::Ok();
+  }
+  return WriteRow();
+}
+
+LearnerCheckpoint Learner::MakeCheckpoint() const {
+  LearnerCheckpoint ck;
+  algorithm_->SaveCheckpoint(&ck);
+  *ck.mutable_env() = spec_.ToProto();
+  ck.set_env_steps(options_.env_steps());
+  ck.set_weights_version(version_);
+  RunCounters& run = *ck.mutable_run();
+  run.set_wall_s(wall_s());
+  if (last_eval_) run.set_last_eval(*last_eval_);
+  return ck;
+}
+
+Status Learner::Restore(const LearnerCheckpoint& ck) {
+  COL_RETURN_IF_ERROR(spec_.CheckCompatible(ck.env()));
+  COL_RETURN_IF_ERROR(algorithm_->LoadCheckpoint(ck));
+  version_ = ck.weights_version();
+  wall_offset_ = ck.run().wall_s();
+  if (ck.run().has_last_eval()) last_eval_ = ck.run().last_eval();
+  row_env_steps_ = ck.env_steps();
+  row_updates_ = algorithm_->learner_step();
+  row_t0_ = Clock::now();
+  row_written_ = true;  // the stopped run wrote its rows up to the checkpoint
+  return Status::Ok();
+}
+
+ProgressState Learner::Progress(uint64_t env_steps_total) const {
+  return MakeProgressState(phase_name(), options_.env_steps(), env_steps_total, *algorithm_,
+                           last_eval_);
+}
+
+double Learner::wall_s() const { return wall_offset_ + ToSeconds(Clock::now() - start_); }
+
+}  // namespace col::learner
