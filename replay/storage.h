@@ -13,8 +13,8 @@
 #include <cstring>
 #include <vector>
 
-#include "idl/proto/checkpoint.pb.h"
 #include "idl/core/batch.h"
+#include "idl/proto/checkpoint.pb.h"
 
 namespace col::replay {
 

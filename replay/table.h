@@ -21,6 +21,7 @@
 
 #include "idl/base/log.h"
 #include "idl/base/status.h"
+#include "idl/core/batch.h"
 #include "idl/proto/checkpoint.pb.h"
 #include "idl/proto/demos.pb.h"
 #include "idl/proto/replay.pb.h"
@@ -28,7 +29,6 @@
 #include "idl/proto/stats.pb.h"
 #include "idl/proto/transitions.pb.h"
 #include "replay/agent_buffer.h"
-#include "idl/core/batch.h"
 #include "replay/duplicate_filter.h"
 #include "replay/expert_buffer.h"
 #include "replay/rate_limiter.h"

@@ -9,10 +9,10 @@
 #include <vector>
 
 #include "idl/base/status.h"
+#include "idl/core/batch.h"
 #include "idl/proto/checkpoint.pb.h"
 #include "idl/proto/weights.pb.h"
 #include "learner/col/config.h"
-#include "idl/core/batch.h"
 
 namespace col::learner {
 

@@ -9,8 +9,8 @@
 
 namespace col::learner {
 
-Batch SyntheticBatch(int n, int obs_dim, int action_dim, int n_expert,
-                             float terminal_fraction, uint64_t seed) {
+Batch SyntheticBatch(int n, int obs_dim, int action_dim, int n_expert, float terminal_fraction,
+                     uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<float> normal;
   std::uniform_real_distribution<float> uniform(-1.0f, 1.0f);
@@ -51,8 +51,7 @@ Result<BenchUpdateResult> RunBenchUpdate(const BenchUpdateOptions& o) {
   COL_ASSIGN_OR_RETURN(std::unique_ptr<CoLLearner> learner,
                        CoLLearner::Create(config, o.obs_dim, o.action_dim));
 
-  const Batch b =
-      SyntheticBatch(o.batch, o.obs_dim, o.action_dim, o.batch / 4, 0.01f, /*seed=*/0);
+  const Batch b = SyntheticBatch(o.batch, o.obs_dim, o.action_dim, o.batch / 4, 0.01f, /*seed=*/0);
 
   UpdateStats stats;
   for (int i = 0; i < o.warmup; ++i) COL_RETURN_IF_ERROR(learner->Update(b, Phase::kTrain, &stats));

@@ -30,8 +30,8 @@ struct BenchUpdateResult {
 // A batch of n rows, the first n_expert from the expert buffer: Gaussian
 // observations and rewards, uniform actions in [-1, 1], a terminal_fraction of
 // terminal rows, unit importance weights. Deterministic per seed.
-Batch SyntheticBatch(int n, int obs_dim, int action_dim, int n_expert,
-                             float terminal_fraction, uint64_t seed);
+Batch SyntheticBatch(int n, int obs_dim, int action_dim, int n_expert, float terminal_fraction,
+                     uint64_t seed);
 
 // The peer's setting: critic action joined at the input, tau 0.005, 25% expert
 // rows, 1% terminal rows, Gaussian observations and rewards, uniform actions.

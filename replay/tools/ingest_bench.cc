@@ -24,11 +24,11 @@
 
 #include "idl/base/signals.h"
 #include "idl/base/subprocess.h"
+#include "idl/core/batch.h"
 #include "idl/dds/reader.h"
 #include "idl/dds/topics.h"
 #include "idl/dds/writer.h"
 #include "idl/proto/stats.pb.h"
-#include "idl/core/batch.h"
 #include "replay/synthetic.h"
 
 extern char** environ;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -188,11 +189,43 @@ TEST(CoLLearnerTest, ObservationClippingEqualsPreClippedInput) {
   ASSERT_TRUE(a->Update(raw, Phase::kTrain, &sa).ok());
   ASSERT_TRUE(b->Update(clipped, Phase::kTrain, &sb).ok());
   EXPECT_EQ(sa.td_error, sb.td_error);
-  EXPECT_EQ(a->ActorSnapshot().SerializeAsString(), b->ActorSnapshot().SerializeAsString());
+  // The same weights; a's snapshot also tells the actors to clip as it did.
+  WeightSnapshot wa = a->ActorSnapshot();
+  const WeightSnapshot wb = b->ActorSnapshot();
+  EXPECT_EQ(wa.obs_clip(), 0.5f);
+  EXPECT_EQ(wb.obs_clip(), 0.0f);
+  wa.set_obs_clip(0.0f);
+  EXPECT_EQ(wa.SerializeAsString(), wb.SerializeAsString());
   UpdateStats sc;
   auto unclipped = MakeLearner(c);
   ASSERT_TRUE(unclipped->Update(raw, Phase::kTrain, &sc).ok());
   EXPECT_NE(sc.td_error, sa.td_error);
+}
+
+// The one policy path: acting applies the learner's obs_clip, so a policy acts on
+// a raw observation exactly as the learner's networks saw it in training.
+TEST(CoLLearnerTest, ActingClipsObservationsAsTrainingDid) {
+  CoLConfig c = SmallConfig();
+  c.obs_clip = 0.5f;
+  auto learner = MakeLearner(c);
+  UpdateStats stats;
+  ASSERT_TRUE(learner->Update(MakeBatch(8, kObs, kAct, 2, 4), Phase::kTrain, &stats).ok());
+  const WeightSnapshot clipping = learner->ActorSnapshot();
+  WeightSnapshot plain = clipping;
+  plain.set_obs_clip(0.0f);
+  auto acting = nn::PolicyNetwork::FromSnapshot(clipping);
+  auto reference = nn::PolicyNetwork::FromSnapshot(plain);
+  ASSERT_TRUE(acting.ok() && reference.ok());
+  std::vector<float> raw(kObs), clipped(kObs), a(kAct), b(kAct), d(kAct);
+  for (int i = 0; i < kObs; ++i) {
+    raw[static_cast<size_t>(i)] = (i % 2 == 0 ? 3.0f : -2.0f) * static_cast<float>(i + 1);
+    clipped[static_cast<size_t>(i)] = std::clamp(raw[static_cast<size_t>(i)], -0.5f, 0.5f);
+  }
+  (*acting)->Act(raw, a);
+  (*reference)->Act(clipped, b);
+  EXPECT_EQ(a, b);
+  (*reference)->Act(raw, d);
+  EXPECT_NE(a, d) << "the raw observation is far outside the clip: the unclipped action differs";
 }
 
 TEST(CoLLearnerTest, CheckpointResumesBitForBit) {

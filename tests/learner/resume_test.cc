@@ -5,12 +5,12 @@
 #include <filesystem>
 #include <fstream>
 
+#include "deploy/train/trainer.h"
 #include "envsim/demo_file.h"
 #include "envsim/environment.h"
 #include "envsim/expert.h"
 #include "idl/checkpoint_file.h"
 #include "idl/proto/checkpoint.pb.h"
-#include "deploy/train/trainer.h"
 #include "replay/checkpoint.h"
 
 namespace col::learner {

@@ -7,9 +7,9 @@
 #include <random>
 #include <vector>
 
+#include "idl/core/batch.h"
 #include "learner/nn/mlp.h"
 #include "learner/tools/bench_update.h"
-#include "idl/core/batch.h"
 
 namespace col::learner::testing {
 
