@@ -1,6 +1,8 @@
 // The environment interface every task implements, and the registry that
 // makes one by name. Environments hold no global state: two instances in one
 // process never affect each other. An Environment is not thread-safe: one owner.
+// The registry is a read-only table: MakeEnvironment and ListEnvironments are
+// safe for concurrent use.
 #pragma once
 
 #include <cstdint>

@@ -1,5 +1,7 @@
 // Reaping child processes without blocking forever: the one wait loop that
-// col's launchers, benchmarks and process tests share.
+// col's launchers, benchmarks and process tests share. Stateless functions,
+// safe to call from any thread; but reap each child from one thread only (once
+// reaped, its pid may belong to another process).
 #pragma once
 
 #include <sys/types.h>

@@ -1,6 +1,7 @@
 // Maps a TopicQos onto Fast DDS writer and reader QoS: the topic's semantics
 // (reliability, durability, history, limits, memory policy) over the timing
-// knobs the XML profile already set. Internal to idl/dds; pure functions.
+// knobs the XML profile already set. Internal to idl/dds. Pure functions: safe
+// from any thread (each call writes only the QoS object it is given).
 #pragma once
 
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>

@@ -1,6 +1,7 @@
 // The DDS flags every col process takes (--dds-profile, --dds-domain,
 // --dds-profile-file), bound onto a ParticipantConfig, so they read the same
-// everywhere.
+// everywhere. Not thread-safe: call from main, which owns the CLI::App and the
+// config, before parsing.
 #pragma once
 
 #include "idl/dds/participant.h"
@@ -11,6 +12,8 @@ class App;
 
 namespace col::dds {
 
+// Adds the three flags to `app`, each bound to its field of `config` (which must
+// outlive the parse) and showing that field's current value as its default.
 void AddDdsFlags(CLI::App& app, ParticipantConfig* config);
 
 }  // namespace col::dds

@@ -1,7 +1,9 @@
 // The Fast DDS side of a Participant, shared by Writer and Reader: the native
 // participant and its topics, which DDS allows only once per name and
 // participant, so they are reference-counted here. Internal to idl/dds.
-// AcquireTopic/ReleaseTopic are safe for concurrent use.
+// A ParticipantImpl is safe for concurrent use: AcquireTopic/ReleaseTopic take
+// its mutex, `endpoints` is atomic and the rest is immutable; the Participant
+// that owns it creates and destroys it.
 #pragma once
 
 #include <atomic>

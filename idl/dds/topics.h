@@ -200,7 +200,9 @@ inline constexpr Topic<Stats> kStats{{
     .consumers = "col-launch, monitors",
 }};
 
-// Launcher/operator -> every process: phase changes, pause/resume, shutdown.
+// Commands to every process: phase changes, pause/resume, shutdown. In col 0.1
+// only col-learner writes (CONTROL_SHUTDOWN when its env-step budget is
+// reached); the rest is reserved for a launcher or operator (control.proto).
 // TransientLocal so a process that starts late sees the commands in force.
 inline constexpr Topic<Control> kControl{{
     .name = "col/control",
@@ -213,7 +215,7 @@ inline constexpr Topic<Control> kControl{{
             .max_payload_bytes = 4u << 10,
             .initial_payload_bytes = 128,
             .max_blocking_ms = 100},
-    .producers = "col-launch, operator",
+    .producers = "col-learner, operator",
     .consumers = "every process",
 }};
 

@@ -1,4 +1,6 @@
 // Selector configuration by name and the factory the ReplayTable uses.
+// Stateless functions: safe for concurrent use. The selectors they make are not
+// thread-safe (one owner, see interface.h).
 #pragma once
 
 #include <memory>
