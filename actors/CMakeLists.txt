@@ -10,8 +10,8 @@ target_link_libraries(col_actors PUBLIC col_envsim col_actors_noise col_base col
   PRIVATE col_learner)
 col_warnings(col_actors)
 
-add_library(col_actor_service STATIC actor_service.cc dds_variable_client.cc)
-target_link_libraries(col_actor_service PUBLIC col_actors col_replay_client col_dds)
+add_library(col_actor_service STATIC actor_service.cc)
+target_link_libraries(col_actor_service PUBLIC col_actors col_dds_clients)
 col_warnings(col_actor_service)
 
 add_executable(col-actor tools/col_actor_main.cc ${COL_ASAN_OPTIONS_SRC})

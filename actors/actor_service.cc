@@ -11,18 +11,18 @@
 #include <vector>
 
 #include "actors/actor.h"
-#include "actors/dds_variable_client.h"
 #include "actors/environment_loop.h"
 #include "envsim/environment.h"
 #include "idl/base/clock.h"
 #include "idl/base/log.h"
+#include "idl/dds/dds_replay_client.h"
+#include "idl/dds/dds_variable_client.h"
 #include "idl/dds/reader.h"
 #include "idl/dds/topics.h"
 #include "idl/dds/writer.h"
 #include "idl/proto/control.pb.h"
 #include "idl/proto/credit.pb.h"
 #include "idl/proto/stats.pb.h"
-#include "replay/client/dds_replay_client.h"
 
 namespace col::actors {
 namespace {
@@ -66,8 +66,8 @@ class ActorProcess {
   const std::atomic<bool>& stop_;
   bool shutdown_ = false;
   std::unique_ptr<dds::Participant> participant_;
-  std::unique_ptr<replay::DdsReplayClient> replay_;  // training actors: col/transitions
-  std::unique_ptr<DdsVariableClient> variables_;
+  std::unique_ptr<dds::DdsReplayClient> replay_;  // training actors: col/transitions
+  std::unique_ptr<dds::DdsVariableClient> variables_;
   std::optional<dds::Writer<EpisodeSummary>> episodes_;
   std::optional<dds::Writer<Stats>> stats_;
   std::optional<dds::Reader<Control>> control_;
@@ -100,13 +100,13 @@ Status ActorProcess::Open() {
     // Short write deadline: a held-back chunk is retried by the adder's sink, which
     // checks for shutdown between tries. An evaluator sends no transitions and has
     // no writer: the replay counts matched writers as actors sharing its credit.
-    COL_ASSIGN_OR_RETURN(replay_, replay::DdsReplayClient::Create(*participant_, {.insert = true}));
+    COL_ASSIGN_OR_RETURN(replay_, dds::DdsReplayClient::Create(*participant_, {.insert = true}));
   }
   COL_ASSIGN_OR_RETURN(auto ep, dds::Writer<EpisodeSummary>::Create(*participant_, dds::kEpisodes));
   episodes_.emplace(std::move(ep));
   COL_ASSIGN_OR_RETURN(auto st, dds::Writer<Stats>::Create(*participant_, dds::kStats));
   stats_.emplace(std::move(st));
-  COL_ASSIGN_OR_RETURN(variables_, DdsVariableClient::Create(*participant_));
+  COL_ASSIGN_OR_RETURN(variables_, dds::DdsVariableClient::Create(*participant_));
   COL_ASSIGN_OR_RETURN(auto k, dds::Reader<Control>::Create(*participant_, dds::kControl));
   control_.emplace(std::move(k));
   if (!c_.evaluator && c_.pace_by_credit) {

@@ -48,7 +48,7 @@ col_warnings(col_train_lib)
 
 # col-learner: the learner process of a distributed run.
 add_library(col_learner_service STATIC service/learner_service.cc)
-target_link_libraries(col_learner_service PUBLIC col_train_lib col_replay_client col_dds)
+target_link_libraries(col_learner_service PUBLIC col_train_lib col_dds_clients)
 col_warnings(col_learner_service)
 add_executable(col-learner tools/col_learner_main.cc ${COL_ASAN_OPTIONS_SRC})
 target_link_libraries(col-learner PRIVATE col_learner_service CLI11::CLI11)

@@ -11,10 +11,10 @@ add_library(col_replay_service STATIC service/replay_service.cc)
 target_link_libraries(col_replay_service PUBLIC col_replay col_dds col_envsim)
 col_warnings(col_replay_service)
 
-# col_replay_client: the ReplayClient implementations (idl/core/replay_client.h):
-# in-process over a ReplayTable, and col-replay over DDS.
-add_library(col_replay_client STATIC client/local_replay_client.cc client/dds_replay_client.cc)
-target_link_libraries(col_replay_client PUBLIC col_replay col_dds)
+# col_replay_client: the in-process ReplayClient (idl/core/replay_client.h) over a
+# ReplayTable; the DDS one is idl/dds/dds_replay_client.h.
+add_library(col_replay_client STATIC client/local_replay_client.cc)
+target_link_libraries(col_replay_client PUBLIC col_replay)
 col_warnings(col_replay_client)
 
 add_subdirectory(tools)

@@ -15,3 +15,9 @@ target_link_libraries(col_dds PUBLIC col_base col_proto PRIVATE fastrtps fastcdr
 # Last-resort location of deploy/fastdds/local.xml (see ResolveProfileFile).
 target_compile_definitions(col_dds PRIVATE COL_DDS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 col_warnings(col_dds)
+
+# col_dds_clients: the seams over DDS, DdsReplayClient (col-replay's topics) and
+# DdsVariableClient (col/weights), behind idl/core's interfaces.
+add_library(col_dds_clients STATIC dds_replay_client.cc dds_variable_client.cc)
+target_link_libraries(col_dds_clients PUBLIC col_dds col_core)
+col_warnings(col_dds_clients)

@@ -12,6 +12,7 @@
 
 #include "envsim/environment.h"
 #include "idl/base/clock.h"
+#include "idl/dds/dds_replay_client.h"
 #include "idl/dds/reader.h"
 #include "idl/dds/topics.h"
 #include "idl/dds/writer.h"
@@ -20,7 +21,6 @@
 #include "learner/learner.h"
 #include "learner/train/metrics.h"
 #include "learner/train/progress.h"
-#include "replay/client/dds_replay_client.h"
 
 namespace col::learner {
 namespace {
@@ -51,7 +51,7 @@ class LearnerProcess {
   const std::atomic<bool>& stop_;
   bool shutdown_ = false;
   std::unique_ptr<dds::Participant> participant_;
-  std::unique_ptr<replay::DdsReplayClient> replay_;
+  std::unique_ptr<dds::DdsReplayClient> replay_;
   std::unique_ptr<Learner> learner_;
   std::unique_ptr<ProgressLine> progress_;
   std::optional<dds::Writer<WeightSnapshot>> weights_;
@@ -71,7 +71,7 @@ Status LearnerProcess::Open(const std::string& config_text) {
   dds::ParticipantConfig pc = c_.dds;
   pc.name = "col-learner";
   COL_ASSIGN_OR_RETURN(participant_, dds::Participant::Create(pc));
-  COL_ASSIGN_OR_RETURN(replay_, replay::DdsReplayClient::Create(
+  COL_ASSIGN_OR_RETURN(replay_, dds::DdsReplayClient::Create(
                                     *participant_, {.sample = true,
                                                     .learner_id = c_.learner_id,
                                                     .max_in_flight = c_.max_in_flight,

@@ -19,7 +19,7 @@
 #include "idl/dds/writer.h"
 #include "idl/proto/replay.pb.h"
 
-namespace col::replay {
+namespace col::dds {
 
 struct DdsReplayClientConfig {
   bool insert = false;  // open col/transitions (actors)
@@ -35,7 +35,7 @@ struct DdsReplayClientConfig {
 class DdsReplayClient : public ReplayClient {
  public:
   // `participant` outlives the client.
-  static Result<std::unique_ptr<DdsReplayClient>> Create(dds::Participant& participant,
+  static Result<std::unique_ptr<DdsReplayClient>> Create(Participant& participant,
                                                          const DdsReplayClientConfig& config);
 
   Status Insert(const TransitionChunk& chunk) override;
@@ -62,10 +62,10 @@ class DdsReplayClient : public ReplayClient {
   Status Request(const SampleSpec& spec);
 
   const DdsReplayClientConfig config_;
-  std::optional<dds::Writer<TransitionChunk>> transitions_;
-  std::optional<dds::Writer<SampleRequest>> requests_;
-  std::optional<dds::Reader<SampleBatch>> batches_;
-  std::optional<dds::Writer<PriorityUpdate>> priorities_;
+  std::optional<Writer<TransitionChunk>> transitions_;
+  std::optional<Writer<SampleRequest>> requests_;
+  std::optional<Reader<SampleBatch>> batches_;
+  std::optional<Writer<PriorityUpdate>> priorities_;
   std::map<uint64_t, std::chrono::steady_clock::time_point> in_flight_;  // request id -> sent
   std::deque<Batch> ready_;          // answers taken but not yet returned
   std::optional<bool> expert_only_;  // kind of the requests in flight
@@ -75,4 +75,4 @@ class DdsReplayClient : public ReplayClient {
   uint64_t batches_refused_ = 0;
 };
 
-}  // namespace col::replay
+}  // namespace col::dds

@@ -10,12 +10,12 @@
 #include "idl/dds/participant.h"
 #include "idl/dds/reader.h"
 
-namespace col::actors {
+namespace col::dds {
 
 class DdsVariableClient : public VariableClient {
  public:
   // `participant` outlives the client.
-  static Result<std::unique_ptr<DdsVariableClient>> Create(dds::Participant& participant);
+  static Result<std::unique_ptr<DdsVariableClient>> Create(Participant& participant);
 
   // The newest snapshot taken, if its version is above every one returned before.
   Result<std::optional<WeightSnapshot>> Poll() override;
@@ -24,10 +24,10 @@ class DdsVariableClient : public VariableClient {
   bool connected() const { return weights_->matched_writers() > 0; }
 
  private:
-  explicit DdsVariableClient(dds::Reader<WeightSnapshot> reader) : weights_(std::move(reader)) {}
-  std::optional<dds::Reader<WeightSnapshot>> weights_;
+  explicit DdsVariableClient(Reader<WeightSnapshot> reader) : weights_(std::move(reader)) {}
+  std::optional<Reader<WeightSnapshot>> weights_;
   uint64_t newest_version_ = 0;
   std::optional<uint64_t> returned_;  // version of the last snapshot Poll returned
 };
 
-}  // namespace col::actors
+}  // namespace col::dds

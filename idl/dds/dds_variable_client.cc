@@ -1,15 +1,13 @@
-#include "actors/dds_variable_client.h"
+#include "idl/dds/dds_variable_client.h"
 
 #include <algorithm>
 
 #include "idl/dds/topics.h"
 
-namespace col::actors {
+namespace col::dds {
 
-Result<std::unique_ptr<DdsVariableClient>> DdsVariableClient::Create(
-    dds::Participant& participant) {
-  COL_ASSIGN_OR_RETURN(auto reader,
-                       dds::Reader<WeightSnapshot>::Create(participant, dds::kWeights));
+Result<std::unique_ptr<DdsVariableClient>> DdsVariableClient::Create(Participant& participant) {
+  COL_ASSIGN_OR_RETURN(auto reader, Reader<WeightSnapshot>::Create(participant, kWeights));
   return std::unique_ptr<DdsVariableClient>(new DdsVariableClient(std::move(reader)));
 }
 
@@ -23,4 +21,4 @@ Result<std::optional<WeightSnapshot>> DdsVariableClient::Poll() {
   return std::optional<WeightSnapshot>(std::move(w));
 }
 
-}  // namespace col::actors
+}  // namespace col::dds

@@ -1,33 +1,29 @@
-#include "replay/client/dds_replay_client.h"
+#include "idl/dds/dds_replay_client.h"
 
 #include <spdlog/spdlog.h>
 
 #include "idl/dds/topics.h"
 
-namespace col::replay {
+namespace col::dds {
 
 using Clock = std::chrono::steady_clock;
 
 Result<std::unique_ptr<DdsReplayClient>> DdsReplayClient::Create(
-    dds::Participant& participant, const DdsReplayClientConfig& config) {
+    Participant& participant, const DdsReplayClientConfig& config) {
   if (config.max_in_flight < 1) return InvalidArgument("max_in_flight: must be >= 1");
   std::unique_ptr<DdsReplayClient> c(new DdsReplayClient(config));
   if (config.insert) {
-    COL_ASSIGN_OR_RETURN(auto t,
-                         dds::Writer<TransitionChunk>::Create(
-                             participant, dds::kTransitions,
-                             dds::WriterOptions{.max_retry_time = config.insert_retry_time}));
+    COL_ASSIGN_OR_RETURN(auto t, Writer<TransitionChunk>::Create(
+                                     participant, kTransitions,
+                                     WriterOptions{.max_retry_time = config.insert_retry_time}));
     c->transitions_.emplace(std::move(t));
   }
   if (config.sample) {
-    COL_ASSIGN_OR_RETURN(auto rq,
-                         dds::Writer<SampleRequest>::Create(participant, dds::kSampleRequests));
+    COL_ASSIGN_OR_RETURN(auto rq, Writer<SampleRequest>::Create(participant, kSampleRequests));
     c->requests_.emplace(std::move(rq));
-    COL_ASSIGN_OR_RETURN(auto b,
-                         dds::Reader<SampleBatch>::Create(participant, dds::kSampleBatches));
+    COL_ASSIGN_OR_RETURN(auto b, Reader<SampleBatch>::Create(participant, kSampleBatches));
     c->batches_.emplace(std::move(b));
-    COL_ASSIGN_OR_RETURN(auto p,
-                         dds::Writer<PriorityUpdate>::Create(participant, dds::kPriorities));
+    COL_ASSIGN_OR_RETURN(auto p, Writer<PriorityUpdate>::Create(participant, kPriorities));
     c->priorities_.emplace(std::move(p));
   }
   return c;
@@ -117,4 +113,4 @@ Status DdsReplayClient::WaitForAcknowledgments(std::chrono::milliseconds timeout
   return transitions_->WaitForAcknowledgments(timeout);
 }
 
-}  // namespace col::replay
+}  // namespace col::dds
