@@ -1,6 +1,8 @@
-# col_base: the error type and logging every col library uses.
-add_library(col_base STATIC base/status.cc base/log.cc base/signals.cc base/subprocess.cc)
-target_link_libraries(col_base PUBLIC spdlog::spdlog Threads::Threads)
+# col_base: the error type, logging and the main() runner every col library and
+# binary uses. CLI11 (header-only) is private: main_runner.h forward-declares CLI::App.
+add_library(col_base STATIC base/status.cc base/log.cc base/signals.cc base/subprocess.cc
+                            base/main_runner.cc)
+target_link_libraries(col_base PUBLIC spdlog::spdlog Threads::Threads PRIVATE CLI11::CLI11)
 col_warnings(col_base)
 
 # col_proto: the generated protobuf messages of every topic and file format.

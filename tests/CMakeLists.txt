@@ -27,8 +27,8 @@ endfunction()
 
 col_test(base_test
   SOURCES base/status_test.cc base/log_test.cc base/checkpoint_file_test.cc base/subprocess_test.cc
-          proto/roundtrip_test.cc
-  LIBS col_base col_proto col_files)
+          base/main_runner_test.cc proto/roundtrip_test.cc
+  LIBS col_base col_proto col_files CLI11::CLI11)
 
 foreach(sub dds envsim replay learner actors integration deploy bench golden style)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
