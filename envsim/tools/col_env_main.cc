@@ -2,7 +2,7 @@
 // a policy over seeds to a CSV, `reset-info` dumps what reset drew (to compare with
 // gym's reference), `bench` measures steps per second, `record` writes expert
 // demonstrations and `inspect` summarises a demonstration file.
-// Exit codes: 0 ok, 1 a runtime failure (a file that cannot be written), 2 bad flags.
+// Exit codes as idl/base/main_runner.h: 0 ok, 1 a runtime failure, 2 bad flags.
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -25,13 +25,11 @@
 #include "envsim/gym_rng.h"
 #include "envsim/lunar_lander.h"
 #include "idl/base/log.h"
+#include "idl/base/main_runner.h"
 #include "idl/base/status.h"
 
 namespace col::envsim {
 namespace {
-
-constexpr int kExitRuntime = 1;
-constexpr int kExitUsage = 2;
 
 struct RolloutOptions {
   std::string env = "lunar-lander-continuous";  // registry name or gym id
@@ -151,7 +149,7 @@ Result<std::unique_ptr<Expert>> MakePolicy(const std::string& name, const Enviro
     }
     policy = std::make_unique<ConstantPolicy>(std::move(action));
   } else if (name == "heuristic") {
-    return MakeExpert(spec.name, "heuristic", quality);
+    return FlagValueError(MakeExpert(spec.name, "heuristic", quality));
   } else {
     return InvalidArgument("--policy '" + name +
                            "': expected heuristic, random, zero or constant:A,B");
@@ -197,7 +195,7 @@ Status RunList() {
 
 Status RunRollout(const RolloutOptions& o) {
   COL_ASSIGN_OR_RETURN(const std::vector<uint64_t> seeds, ParseSeeds(o.seeds));
-  COL_ASSIGN_OR_RETURN(std::unique_ptr<Environment> env, MakeEnvironment(o.env));
+  COL_ASSIGN_OR_RETURN(std::unique_ptr<Environment> env, FlagValueError(MakeEnvironment(o.env)));
   const EnvironmentSpec spec = env->spec();
   COL_ASSIGN_OR_RETURN(std::unique_ptr<Expert> policy, MakePolicy(o.policy, spec, o.quality));
   std::FILE* out = nullptr;
@@ -254,7 +252,7 @@ Status RunRollout(const RolloutOptions& o) {
 
 Status RunResetInfo(const ResetInfoOptions& o) {
   COL_ASSIGN_OR_RETURN(const std::vector<uint64_t> seeds, ParseSeeds(o.seeds));
-  COL_ASSIGN_OR_RETURN(std::unique_ptr<Environment> env, MakeEnvironment(o.env));
+  COL_ASSIGN_OR_RETURN(std::unique_ptr<Environment> env, FlagValueError(MakeEnvironment(o.env)));
   auto* lander = dynamic_cast<LunarLander*>(env.get());
   if (lander == nullptr) {
     return InvalidArgument("--env " + o.env + ": reset-info is only defined for the lunar lander");
@@ -283,8 +281,9 @@ Status RunResetInfo(const ResetInfoOptions& o) {
 Status RunBench(const BenchOptions& o) {
   if (o.batch < 1) return InvalidArgument("--batch " + std::to_string(o.batch) + " must be >= 1");
   if (!(o.seconds > 0)) return InvalidArgument("--seconds must be > 0");
-  COL_ASSIGN_OR_RETURN(std::unique_ptr<EnvironmentBatch> batch,
-                       EnvironmentBatch::Make(o.env, {.num_envs = o.batch, .first_seed = 0}));
+  COL_ASSIGN_OR_RETURN(
+      std::unique_ptr<EnvironmentBatch> batch,
+      FlagValueError(EnvironmentBatch::Make(o.env, {.num_envs = o.batch, .first_seed = 0})));
   const EnvironmentSpec& spec = batch->spec();
   // Actions drawn before timing: uniform in the bounds, as the random reference policy.
   NumpyRandomState rng = NumpyRandomState::FromLegacySeed(0);
@@ -323,9 +322,9 @@ Status RunRecord(const RecordOptions& o, const std::string& command_line) {
   if (o.episodes < 1) {
     return InvalidArgument("--episodes " + std::to_string(o.episodes) + " must be >= 1");
   }
-  COL_ASSIGN_OR_RETURN(std::unique_ptr<Environment> env, MakeEnvironment(o.env));
+  COL_ASSIGN_OR_RETURN(std::unique_ptr<Environment> env, FlagValueError(MakeEnvironment(o.env)));
   COL_ASSIGN_OR_RETURN(std::unique_ptr<Expert> expert,
-                       MakeExpert(env->spec().name, o.expert, o.quality));
+                       FlagValueError(MakeExpert(env->spec().name, o.expert, o.quality)));
   COL_RETURN_IF_ERROR(CreateParentDirs(o.out));
   DemoFileHeader header;
   *header.mutable_env() = env->spec().ToProto();
@@ -433,38 +432,21 @@ int Main(int argc, char** argv) {
   CLI::App* inspect = app.add_subcommand("inspect", "summarise a demonstration file");
   inspect->add_option("file", inspect_path, "demonstration file")->required();
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : kExitUsage;
-  }
-  if (Status s = SetupLogging("col-env", log_level); !s.ok()) {
-    std::fprintf(stderr, "col-env: %s\n", s.ToString().c_str());
-    return kExitUsage;
-  }
-  std::string command_line;
-  for (int i = 0; i < argc; ++i) {
-    if (i > 0) command_line.push_back(' ');
-    command_line.append(argv[i]);
-  }
-
-  Status status;
-  if (app.got_subcommand("list")) status = RunList();
-  if (rollout->parsed()) status = RunRollout(ro);
-  if (reset_info->parsed()) status = RunResetInfo(ri);
-  if (bench->parsed()) status = RunBench(bo);
-  if (record->parsed()) status = RunRecord(rec, command_line);
-  if (inspect->parsed()) status = RunInspect(inspect_path);
-  if (status.ok()) return 0;
-  spdlog::error("{}", status.ToString());
-  // Bad flag values and unknown names are usage errors; the rest are runtime failures.
-  const bool usage = status.code() == StatusCode::kInvalidArgument ||
-                     (status.code() == StatusCode::kNotFound &&
-                      status.message().find("unknown environment") != std::string::npos) ||
-                     (status.code() == StatusCode::kNotFound &&
-                      status.message().find("has no expert") != std::string::npos);
-  return usage ? kExitUsage : kExitRuntime;
+  return RunMain("col-env", app, argc, argv, [&]() -> Status {
+    COL_RETURN_IF_ERROR(SetupLogging("col-env", log_level));
+    std::string command_line;
+    for (int i = 0; i < argc; ++i) {
+      if (i > 0) command_line.push_back(' ');
+      command_line.append(argv[i]);
+    }
+    if (app.got_subcommand("list")) return RunList();
+    if (rollout->parsed()) return RunRollout(ro);
+    if (reset_info->parsed()) return RunResetInfo(ri);
+    if (bench->parsed()) return RunBench(bo);
+    if (record->parsed()) return RunRecord(rec, command_line);
+    if (inspect->parsed()) return RunInspect(inspect_path);
+    return InvalidArgument("no subcommand");  // require_subcommand(1) rules it out
+  });
 }
 
 }  // namespace
