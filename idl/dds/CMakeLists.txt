@@ -1,13 +1,16 @@
 # col_dds: protobuf messages on Fast DDS topics (type support, participant,
-# typed writer/reader, the topic table). Fast DDS stays out of the public
-# headers (participant.h, writer.h, reader.h, topics.h, wire.h).
+# typed writer/reader, the topic table) and the service toolkit every process
+# uses (endpoints.h, control.h, stats_publisher.h). Fast DDS stays out of the
+# public headers (participant.h, writer.h, reader.h, topics.h, wire.h).
 add_library(col_dds STATIC
+  control.cc
   dds_status.cc
   endpoint_qos.cc
   flags.cc
   participant.cc
   proto_type.cc
   reader.cc
+  stats_publisher.cc
   topics.cc
   wire.cc
   writer.cc)
