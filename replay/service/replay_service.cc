@@ -7,12 +7,17 @@
 #include <filesystem>
 #include <mutex>
 #include <optional>
+#include <string>
+#include <string_view>
 #include <thread>
 
 #include "envsim/demo_file.h"
 #include "envsim/environment.h"
 #include "idl/base/clock.h"
+#include "idl/dds/control.h"
+#include "idl/dds/endpoints.h"
 #include "idl/dds/reader.h"
+#include "idl/dds/stats_publisher.h"
 #include "idl/dds/topics.h"
 #include "idl/dds/writer.h"
 #include "idl/proto/control.pb.h"
@@ -25,6 +30,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using std::chrono::milliseconds;
+
+// This process's address on col/control and col/stats.
+constexpr std::string_view kName = "col-replay";
 
 // Owns the DDS endpoints and the table; the two worker threads are std::jthread
 // members declared last, so they are joined before anything they use is destroyed.
@@ -46,7 +54,8 @@ class ReplayProcess {
   void ServeLoop();
   // Publishes the insert credit whenever it changes (and every 250 ms).
   void CreditLoop();
-  Status PublishStats();
+  // Adds the table's counters to a col/stats report.
+  void FillStats(Stats& s) const;
   Status Checkpoint();
   bool Stopping() const { return stopping_.load() || stop_.load(); }
   void RequestStop() {
@@ -79,7 +88,7 @@ class ReplayProcess {
   std::optional<dds::Reader<SampleRequest>> requests_;
   std::optional<dds::Reader<Control>> control_;
   std::optional<dds::Writer<SampleBatch>> batches_;
-  std::optional<dds::Writer<Stats>> stats_;
+  std::optional<dds::StatsPublisher> stats_;
   std::optional<dds::Writer<InsertCredit>> credit_;  // credit thread; unset without limited inserts
   CreditLedger ledger_{c_.credit};
   std::vector<std::jthread> workers_;
@@ -115,32 +124,19 @@ Status ReplayProcess::Setup() {
   }
 
   dds::ParticipantConfig pc = c_.dds;
-  pc.name = "col-replay";
+  pc.name = std::string(kName);
   COL_ASSIGN_OR_RETURN(participant_, dds::Participant::Create(pc));
-  COL_ASSIGN_OR_RETURN(auto t,
-                       dds::Reader<TransitionChunk>::Create(*participant_, dds::kTransitions));
-  transitions_.emplace(std::move(t));
-  COL_ASSIGN_OR_RETURN(auto d,
-                       dds::Reader<Demonstration>::Create(*participant_, dds::kDemonstrations));
-  demonstrations_.emplace(std::move(d));
-  COL_ASSIGN_OR_RETURN(auto p,
-                       dds::Reader<PriorityUpdate>::Create(*participant_, dds::kPriorities));
-  priorities_.emplace(std::move(p));
-  COL_ASSIGN_OR_RETURN(auto r,
-                       dds::Reader<SampleRequest>::Create(*participant_, dds::kSampleRequests));
-  requests_.emplace(std::move(r));
-  COL_ASSIGN_OR_RETURN(auto k, dds::Reader<Control>::Create(*participant_, dds::kControl));
-  control_.emplace(std::move(k));
-  COL_ASSIGN_OR_RETURN(auto b,
-                       dds::Writer<SampleBatch>::Create(*participant_, dds::kSampleBatches));
-  batches_.emplace(std::move(b));
-  COL_ASSIGN_OR_RETURN(auto s, dds::Writer<Stats>::Create(*participant_, dds::kStats));
-  stats_.emplace(std::move(s));
-  if (c_.credit_period_ms > 0) {
-    COL_ASSIGN_OR_RETURN(auto cr,
-                         dds::Writer<InsertCredit>::Create(*participant_, dds::kInsertCredit));
-    credit_.emplace(std::move(cr));
-  }
+  dds::Participant& p = *participant_;
+  COL_RETURN_IF_ERROR(dds::Open(p, dds::kTransitions, &transitions_));
+  COL_RETURN_IF_ERROR(dds::Open(p, dds::kDemonstrations, &demonstrations_));
+  COL_RETURN_IF_ERROR(dds::Open(p, dds::kPriorities, &priorities_));
+  COL_RETURN_IF_ERROR(dds::Open(p, dds::kSampleRequests, &requests_));
+  COL_RETURN_IF_ERROR(dds::Open(p, dds::kControl, &control_));
+  COL_RETURN_IF_ERROR(dds::Open(p, dds::kSampleBatches, &batches_));
+  COL_ASSIGN_OR_RETURN(auto stats,
+                       dds::StatsPublisher::Create(p, std::string(kName), c_.stats_seconds));
+  stats_.emplace(std::move(stats));
+  if (c_.credit_period_ms > 0) COL_RETURN_IF_ERROR(dds::Open(p, dds::kInsertCredit, &credit_));
   spdlog::info("col-replay serving env {} on DDS domain {} (selector {}, agent capacity {})",
                c_.env, participant_->domain_id(), c_.table.selector.name, c_.table.agent_capacity);
   return Status::Ok();
@@ -215,16 +211,12 @@ void ReplayProcess::CreditLoop() {
   }
 }
 
-Status ReplayProcess::PublishStats() {
-  Stats s;
-  s.set_source("col-replay");
-  s.set_wall_time(UnixSeconds());
+void ReplayProcess::FillStats(Stats& s) const {
   *s.mutable_replay() = table_->Stats();
   // DDS-level rejections (malformed payloads) join the table's own reasons.
   for (const auto& [reason, n] : transitions_->rejected().ToMap()) {
     (*s.mutable_replay()->mutable_rejected())["dds_" + reason] += n;
   }
-  return stats_->Write(s);
 }
 
 Status ReplayProcess::Checkpoint() {
@@ -241,7 +233,8 @@ Status ReplayProcess::Run() {
   workers_.emplace_back([this] { IngestLoop(); });
   workers_.emplace_back([this] { ServeLoop(); });
   if (credit_) workers_.emplace_back([this] { CreditLoop(); });
-  auto last_stats = Clock::now();
+  // The table computes its own rates; the interval is not needed here.
+  const auto fill = [this](Stats& s, double) { FillStats(s); };
   auto last_checkpoint = Clock::now();
   Status status;
   while (!Stopping()) {
@@ -251,15 +244,14 @@ Status ReplayProcess::Run() {
       break;
     }
     for (const Control& k : *commands) {
-      if (k.command() == CONTROL_SHUTDOWN && (k.target().empty() || k.target() == "col-replay")) {
+      if (dds::IsShutdownFor(k, kName)) {
         spdlog::info("shutdown requested by '{}'", k.sender());
         stopping_ = true;
       }
     }
     const auto now = Clock::now();
-    if (std::chrono::duration<double>(now - last_stats).count() >= c_.stats_seconds) {
-      last_stats = now;
-      if (Status s = PublishStats(); !s.ok()) spdlog::warn("stats not sent: {}", s.ToString());
+    if (Status s = stats_->MaybePublish(fill, now); !s.ok()) {
+      spdlog::warn("stats not sent: {}", s.ToString());
     }
     if (c_.checkpoint_seconds > 0 &&
         std::chrono::duration<double>(now - last_checkpoint).count() >= c_.checkpoint_seconds) {
@@ -273,7 +265,9 @@ Status ReplayProcess::Run() {
     std::lock_guard<std::mutex> lock(error_mu_);
     if (status.ok()) status = error_;
   }
-  if (Status s = PublishStats(); !s.ok()) spdlog::warn("final stats not sent: {}", s.ToString());
+  if (Status s = stats_->Publish(fill); !s.ok()) {
+    spdlog::warn("final stats not sent: {}", s.ToString());
+  }
   // The final checkpoint is written even after a worker failed: the data is good.
   if (Status s = Checkpoint(); !s.ok()) return s;
   const ReplayStats st = table_->Stats();
