@@ -14,6 +14,7 @@
 #include "envsim/demo_file.h"
 #include "envsim/environment.h"
 #include "idl/base/clock.h"
+#include "idl/base/main_runner.h"
 #include "idl/dds/control.h"
 #include "idl/dds/endpoints.h"
 #include "idl/dds/reader.h"
@@ -95,7 +96,8 @@ class ReplayProcess {
 };
 
 Status ReplayProcess::Setup() {
-  COL_ASSIGN_OR_RETURN(auto env, envsim::MakeEnvironment(c_.env));
+  // An unknown --env is a config error (exit 2), as in every col binary.
+  COL_ASSIGN_OR_RETURN(auto env, FlagValueError(envsim::MakeEnvironment(c_.env)));
   const envsim::EnvironmentSpec spec = env->spec();
   COL_ASSIGN_OR_RETURN(table_, ReplayTable::Create(spec.ToProto(), c_.table));
   bool restored = false;

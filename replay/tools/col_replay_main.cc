@@ -3,6 +3,7 @@
 // `bench-ingest` measures ingest over DDS between real processes.
 // Flags bind onto the config structs; `--config FILE` reads the same options from
 // a TOML file (the serve options in a [serve] section). See docs/replay.md.
+// Exit codes as idl/base/main_runner.h: 0 done, 1 runtime failure, 2 usage or config.
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -10,6 +11,7 @@
 #include <string>
 
 #include "idl/base/log.h"
+#include "idl/base/main_runner.h"
 #include "idl/base/signals.h"
 #include "idl/dds/flags.h"
 #include "replay/service/replay_service.h"
@@ -18,33 +20,27 @@
 
 namespace {
 
-int RunBenchCommand(const col::replay::BenchConfig& config) {
+col::Status RunBenchCommand(const col::replay::BenchConfig& config) {
   auto result = col::replay::RunBench(config);
-  if (!result.ok()) {
-    spdlog::error("bench failed: {}", result.status().ToString());
-    return 1;
-  }
+  if (!result.ok()) return result.status().WithContext("bench failed");
   const col::replay::BenchResult& r = *result;
   std::printf("per_update512_us=%.2f to_checkpoint_s=%.3f save_checkpoint_s=%.3f\n",
               r.per_update512_us, r.to_checkpoint_s, r.save_checkpoint_s);
   std::printf("insert_per_s=%.0f sample512_us=%.2f per_sample512_us=%.2f\n", r.insert_per_s,
               r.sample512_us, r.per_sample512_us);
-  return 0;
+  return col::Status::Ok();
 }
 
-int RunIngestBenchCommand(const col::replay::IngestBenchConfig& config) {
+col::Status RunIngestBenchCommand(const col::replay::IngestBenchConfig& config) {
   if (config.role == "publisher") return col::replay::RunIngestPublisher(config);
   if (config.role == "sampler") return col::replay::RunIngestSampler(config);
   auto result = col::replay::RunIngestBench(config);
-  if (!result.ok()) {
-    spdlog::error("bench-ingest failed: {}", result.status().ToString());
-    return 1;
-  }
+  if (!result.ok()) return result.status().WithContext("bench-ingest failed");
   std::printf("replay_cpu_us_per_chunk=%.1f publisher_cpu_us_per_chunk=%.1f\n",
               result->replay_cpu_us_per_chunk, result->publisher_cpu_us_per_chunk);
   std::printf("ingest_per_s=%.0f chunks_per_s=%.0f batches_per_s=%.1f\n", result->ingest_per_s,
               result->chunks_per_s, result->batches_per_s);
-  return 0;
+  return col::Status::Ok();
 }
 
 // Binds the serve flags onto `c`; the rate limiter is set from the simpler
@@ -115,18 +111,13 @@ void AddServeFlags(CLI::App* cmd, col::replay::ReplayServiceConfig* c, RateFlags
   col::dds::AddDdsFlags(*cmd, &c->dds);
 }
 
-int RunServeCommand(col::replay::ReplayServiceConfig c, const RateFlags& r) {
+col::Status RunServeCommand(col::replay::ReplayServiceConfig c, const RateFlags& r) {
   c.table.rate_limiter =
       r.no_ratio ? col::replay::RateLimiterConfig::MinSize(r.min_size)
                  : col::replay::RateLimiterConfig::SampleToInsertRatio(
                        r.samples_per_insert, r.min_size, r.error_buffer, r.block_inserts);
   const std::atomic<bool>& stop = col::InstallStopSignals();
-  const col::Status s = col::replay::RunReplayService(c, stop);
-  if (!s.ok()) {
-    spdlog::error("{}", s.ToString());
-    return 1;
-  }
-  return 0;
+  return col::replay::RunReplayService(c, stop);
 }
 
 }  // namespace
@@ -195,13 +186,11 @@ int main(int argc, char** argv) {
   ingest_cmd->add_option("--actor-id", ingest.actor_id, "internal: publisher's actor id")
       ->group("");
 
-  CLI11_PARSE(app, argc, argv);
-  if (col::Status st = col::SetupLogging("col-replay", log_level); !st.ok()) {
-    std::fprintf(stderr, "%s\n", st.ToString().c_str());
-    return 2;
-  }
-  if (serve_cmd->parsed()) return RunServeCommand(serve, rate);
-  if (bench_cmd->parsed()) return RunBenchCommand(bench);
-  if (ingest_cmd->parsed()) return RunIngestBenchCommand(ingest);
-  return 2;
+  return col::RunMain("col-replay", app, argc, argv, [&]() -> col::Status {
+    COL_RETURN_IF_ERROR(col::SetupLogging("col-replay", log_level));
+    if (serve_cmd->parsed()) return RunServeCommand(serve, rate);
+    if (bench_cmd->parsed()) return RunBenchCommand(bench);
+    if (ingest_cmd->parsed()) return RunIngestBenchCommand(ingest);
+    return col::InvalidArgument("no subcommand");  // require_subcommand(1) rules it out
+  });
 }

@@ -325,23 +325,17 @@ Result<IngestBenchResult> RunIngestBench(const IngestBenchConfig& c) {
   return out;
 }
 
-int RunIngestPublisher(const IngestBenchConfig& c) {
+Status RunIngestPublisher(const IngestBenchConfig& c) {
   const std::atomic<bool>& stop = InstallStopSignals();
   dds::ParticipantConfig pc = c.dds;
   pc.name = "bench-ingest-publisher-" + std::to_string(c.actor_id);
   auto participant = dds::Participant::Create(pc);
-  if (!participant.ok()) {
-    spdlog::error("{}", participant.status().ToString());
-    return 1;
-  }
+  if (!participant.ok()) return participant.status();
   auto writer = dds::Writer<TransitionChunk>::Create(**participant, dds::kTransitions);
-  if (!writer.ok()) {
-    spdlog::error("{}", writer.status().ToString());
-    return 1;
-  }
+  if (!writer.ok()) return writer.status();
   if (Status st = writer->WaitForReaders(1, milliseconds(30000)); !st.ok()) {
-    spdlog::error("publisher {}: no col-replay on col/transitions: {}", c.actor_id, st.ToString());
-    return 1;
+    return st.WithContext("publisher " + std::to_string(c.actor_id) +
+                          ": no col-replay on col/transitions");
   }
   // A pool of valid chunks; each write stamps a fresh identity on one of them,
   // as col-actor's adder does: episodes of ~1000 steps cut into chunks.
@@ -369,10 +363,7 @@ int RunIngestPublisher(const IngestBenchConfig& c) {
     chunk.set_policy_version(published / 100);
     Status st = writer->Write(chunk);
     if (st.code() == StatusCode::kDeadlineExceeded) continue;  // held back: retry the same chunk
-    if (!st.ok()) {
-      spdlog::error("publisher {}: {}", c.actor_id, st.ToString());
-      return 1;
-    }
+    if (!st.ok()) return st.WithContext("publisher " + std::to_string(c.actor_id));
     ++published;
   }
   if (Status st = writer->WaitForAcknowledgments(milliseconds(20000)); !st.ok()) {
@@ -380,30 +371,25 @@ int RunIngestPublisher(const IngestBenchConfig& c) {
   }
   std::printf("published_chunks=%llu\n", static_cast<unsigned long long>(published));
   std::fflush(stdout);
-  return 0;
+  return Status::Ok();
 }
 
-int RunIngestSampler(const IngestBenchConfig& c) {
+Status RunIngestSampler(const IngestBenchConfig& c) {
   const std::atomic<bool>& stop = InstallStopSignals();
   dds::ParticipantConfig pc = c.dds;
   pc.name = "bench-ingest-sampler";
   auto participant = dds::Participant::Create(pc);
-  if (!participant.ok()) {
-    spdlog::error("{}", participant.status().ToString());
-    return 1;
-  }
+  if (!participant.ok()) return participant.status();
   auto demos = dds::Writer<Demonstration>::Create(**participant, dds::kDemonstrations);
   auto requests = dds::Writer<SampleRequest>::Create(**participant, dds::kSampleRequests);
   auto batches = dds::Reader<SampleBatch>::Create(**participant, dds::kSampleBatches);
   if (!demos.ok() || !requests.ok() || !batches.ok()) {
-    spdlog::error("sampler: DDS endpoints not created");
-    return 1;
+    return Unavailable("sampler: DDS endpoints not created");
   }
   if (!demos->WaitForReaders(1, milliseconds(30000)).ok() ||
       !requests->WaitForReaders(1, milliseconds(30000)).ok() ||
       !batches->WaitForWriters(1, milliseconds(30000)).ok()) {
-    spdlog::error("sampler: col-replay not matched within 30 s");
-    return 1;
+    return DeadlineExceeded("sampler: col-replay not matched within 30 s");
   }
   // The expert buffer, so fixed-ratio batches can be made.
   Demonstration demo;
@@ -411,8 +397,7 @@ int RunIngestSampler(const IngestBenchConfig& c) {
   demo.set_source("bench-ingest");
   *demo.mutable_episode() = SyntheticEpisode(LanderSpec(), 1000, 7);
   if (Status st = demos->Write(demo); !st.ok()) {
-    spdlog::error("sampler: demonstration not sent: {}", st.ToString());
-    return 1;
+    return st.WithContext("sampler: demonstration not sent");
   }
   uint64_t received = 0, errors = 0, id = 0;
   const auto period = c.batches_per_s > 0
@@ -434,7 +419,7 @@ int RunIngestSampler(const IngestBenchConfig& c) {
     const auto deadline = Clock::now() + seconds(10);
     while (!answered && !stop.load() && Clock::now() < deadline) {
       auto got = batches->WaitTake(milliseconds(100));
-      if (!got.ok()) return 1;
+      if (!got.ok()) return got.status().WithContext("sampler");
       for (const SampleBatch& b : *got) {
         if (b.request_id() != id) continue;
         answered = true;
@@ -459,7 +444,7 @@ int RunIngestSampler(const IngestBenchConfig& c) {
   std::printf("batches_received=%llu errors=%llu\n", static_cast<unsigned long long>(received),
               static_cast<unsigned long long>(errors));
   std::fflush(stdout);
-  return 0;
+  return Status::Ok();
 }
 
 }  // namespace col::replay

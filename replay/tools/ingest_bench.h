@@ -59,8 +59,9 @@ Result<IngestBenchResult> RunIngestBench(const IngestBenchConfig& config);
 
 // The child roles (config.role set). Run until SIGTERM / SIGINT, then print one
 // "key=value" line on stdout (publisher: published_chunks=N, sampler:
-// batches_received=N errors=M). Return the process exit code.
-int RunIngestPublisher(const IngestBenchConfig& config);
-int RunIngestSampler(const IngestBenchConfig& config);
+// batches_received=N errors=M). Errors: DDS setup, no col-replay matched, a
+// failed write or take (col-replay's main turns them into exit code 1).
+Status RunIngestPublisher(const IngestBenchConfig& config);
+Status RunIngestSampler(const IngestBenchConfig& config);
 
 }  // namespace col::replay
