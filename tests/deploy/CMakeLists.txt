@@ -13,3 +13,8 @@ set_tests_properties(deploy_topology_check PROPERTIES
 if(TARGET col_launch_lib)
   col_test(launch_test SOURCES launch_test.cc LIBS col_launch_lib)
 endif()
+
+# col-launch's topology builder: every child's command line from a TrainConfig.
+if(TARGET col_launch_topology)
+  col_test(launch_topology_test SOURCES topology_test.cc LIBS col_launch_topology)
+endif()

@@ -1,0 +1,113 @@
+#include "deploy/launch/topology.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+namespace col::launch {
+namespace {
+
+std::string Fmt(double v) { return fmt::format("{}", v); }
+
+void Append(std::vector<std::string>* args, std::initializer_list<std::string> more) {
+  args->insert(args->end(), more.begin(), more.end());
+}
+
+}  // namespace
+
+uint64_t EvalEveryUpdates(const learner::TrainConfig& train) {
+  return static_cast<uint64_t>(
+      std::max(1.0, static_cast<double>(train.eval_every) * train.learner.updates_per_env_step));
+}
+
+Topology BuildTopology(const learner::TrainConfig& train, const LaunchOptions& o,
+                       const LaunchContext& ctx) {
+  const std::string& out = train.out;
+  auto with_dds = [&](std::vector<std::string> a) {
+    Append(&a, {"--dds-domain", std::to_string(ctx.dds_domain), "--dds-profile", ctx.dds_profile});
+    if (!ctx.dds_profile_file.empty()) Append(&a, {"--dds-profile-file", ctx.dds_profile_file});
+    return a;
+  };
+  auto with_log = [&](std::vector<std::string> a) {
+    Append(&a, {"--log-level", ctx.log_level});
+    if (o.stats_seconds > 0) Append(&a, {"--stats-seconds", Fmt(o.stats_seconds)});
+    return a;
+  };
+  const auto& L = train.learner;
+  const double samples_per_insert = L.updates_per_env_step * L.batch_size;
+
+  Topology t;
+  // The server first: clients ping it every 250 ms until they are matched.
+  if (ctx.discovery_server) t.children.push_back(*ctx.discovery_server);
+
+  // col-replay takes --log-level before its subcommand.
+  std::vector<std::string> replay_args = {
+      "--log-level",
+      ctx.log_level,
+      "serve",
+      "--env",
+      train.env,
+      "--seed",
+      std::to_string(train.seed),
+      "--agent-capacity",
+      std::to_string(train.agent_capacity),
+      "--selector",
+      learner::ReplaySelectorFor(train),
+      "--expert-fraction",
+      Fmt(L.expert_fraction),
+      "--per-alpha",
+      Fmt(train.per_alpha),
+      "--per-beta",
+      Fmt(train.per_beta),
+      "--per-epsilon",
+      Fmt(train.per_epsilon),
+      "--samples-per-insert",
+      Fmt(samples_per_insert),
+      "--min-size",
+      std::to_string(train.min_replay_size),
+      "--block-inserts",  // actors wait for the learner: holds the update-to-data ratio
+      "--checkpoint",
+      out + "/checkpoints/replay.ckpt",
+      "--checkpoint-seconds",
+      Fmt(o.replay_checkpoint_seconds)};
+  if (!train.demos.empty()) Append(&replay_args, {"--demos", train.demos});
+  if (o.stats_seconds > 0) Append(&replay_args, {"--stats-seconds", Fmt(o.stats_seconds)});
+  if (train.resume) replay_args.push_back("--restore");
+  t.children.push_back({"col-replay", ctx.bin_dir + "/col-replay", with_dds(replay_args),
+                        out + "/logs/col-replay.log", false, 0});
+
+  std::vector<std::string> learner_args = {"--config",        ctx.config_path,
+                                           "--out",           out,
+                                           "--publish-every", std::to_string(o.publish_every)};
+  if (train.resume) learner_args.push_back("--resume");
+  t.children.push_back({"col-learner", ctx.bin_dir + "/col-learner",
+                        with_log(with_dds(learner_args)), out + "/logs/col-learner.log", false, 0});
+
+  for (int i = 0; i < o.actors; ++i) {
+    const std::string name = fmt::format("col-actor-{}", i);
+    t.actor_names.push_back(name);
+    t.children.push_back(
+        {name, ctx.bin_dir + "/col-actor",
+         with_log(
+             with_dds({"--env", train.env, "--actor-id", std::to_string(i), "--seed",
+                       std::to_string(train.seed * 1000 + static_cast<uint64_t>(i)), "--num-envs",
+                       std::to_string(train.num_envs), "--noise", train.noise, "--noise-sigma",
+                       Fmt(train.noise_sigma), "--ou-theta", Fmt(train.ou_theta)})),
+         out + "/logs/" + name + ".log", true, 10});
+  }
+  const uint64_t eval_every_updates = EvalEveryUpdates(train);
+  for (int j = 0; j < o.evaluators; ++j) {
+    const std::string name = fmt::format("col-evaluator-{}", j);
+    t.actor_names.push_back(name);
+    t.children.push_back(
+        {name, ctx.bin_dir + "/col-actor",
+         with_log(with_dds({"--env", train.env, "--eval", "--actor-id", std::to_string(1000 + j),
+                            "--eval-episodes", std::to_string(train.eval_episodes), "--eval-seed",
+                            std::to_string(train.eval_seed), "--eval-every-updates",
+                            std::to_string(eval_every_updates)})),
+         out + "/logs/" + name + ".log", true, 10});
+  }
+  return t;
+}
+
+}  // namespace col::launch
