@@ -8,7 +8,7 @@ CreditLedger::CreditLedger(CreditLedgerConfig config) : config_(config) {}
 
 void CreditLedger::Processed(uint32_t actor, uint64_t sequence, uint64_t steps,
                              Clock::time_point now) {
-  std::lock_guard<std::mutex> lock(mu_);
+  MutexLock lock(&mu_);
   auto [it, added] = actors_.try_emplace(actor);
   if (sequence == 0) it->second.processed = 0;
   it->second.processed += steps;
@@ -31,7 +31,7 @@ InsertCredit CreditLedger::Grant(const ReplayTable::Credit& credit, Clock::time_
   const uint64_t steps = static_cast<uint64_t>(std::max<int64_t>(0, credit.steps));
   m.set_credit_steps(steps);
   m.set_capacity_steps(static_cast<uint64_t>(std::max<int64_t>(credit.steps, credit.capacity)));
-  std::lock_guard<std::mutex> lock(mu_);
+  MutexLock lock(&mu_);
   auto active = [&](const Actor& a) { return now - a.last_seen <= config_.actor_timeout; };
   const uint64_t n = static_cast<uint64_t>(std::count_if(
       actors_.begin(), actors_.end(), [&](const auto& a) { return active(a.second); }));

@@ -13,8 +13,8 @@
 #include <chrono>
 #include <cstdint>
 #include <map>
-#include <mutex>
 
+#include "idl/base/mutex.h"
 #include "idl/proto/credit.pb.h"
 #include "replay/table.h"
 
@@ -55,8 +55,8 @@ class CreditLedger {
   };
 
   const CreditLedgerConfig config_;
-  mutable std::mutex mu_;
-  std::map<uint32_t, Actor> actors_;  // GUARDED_BY(mu_)
+  mutable Mutex mu_;
+  std::map<uint32_t, Actor> actors_ COL_GUARDED_BY(mu_);
 };
 
 }  // namespace col::replay

@@ -15,30 +15,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Waits on `cv` until `ready()` is ok or closed, up to `timeout`. Returns the
-// last readiness status (not ok on timeout) and adds the time waited to *waited_s.
-template <typename Ready>
-Status WaitUntil(std::condition_variable& cv, std::unique_lock<std::mutex>& lock,
-                 std::chrono::milliseconds timeout, const bool& closed, Ready ready, int* waiters,
-                 double* waited_s) {
-  Status st = ready();
-  if (st.ok() || closed || timeout.count() <= 0) return st;
-  const auto start = Clock::now();
-  auto pred = [&] {
-    st = ready();
-    return st.ok() || closed;
-  };
-  ++*waiters;
-  if (timeout == kWaitForever) {
-    cv.wait(lock, pred);
-  } else {
-    cv.wait_until(lock, start + timeout, pred);
-  }
-  --*waiters;
-  *waited_s += std::chrono::duration<double>(Clock::now() - start).count();
-  return st;
-}
-
 Status CheckEnvSpec(const EnvSpec& env) {
   if (env.name().empty()) return InvalidArgument("replay: env spec has no name");
   if (env.obs_dim() == 0 || env.obs_dim() > 4096) {
@@ -101,9 +77,31 @@ ReplayTable::ReplayTable(const EnvSpec& env, const ReplayTableConfig& config,
 
 ReplayTable::~ReplayTable() { Close(); }
 
+template <typename Ready>
+Status ReplayTable::WaitLocked(MutexLock& lock, std::condition_variable& cv,
+                               std::chrono::milliseconds timeout, Ready ready, int* waiters,
+                               double* waited_s) {
+  Status st = ready();
+  if (st.ok() || closed_ || timeout.count() <= 0) return st;
+  const auto start = Clock::now();
+  auto pred = [&]() COL_REQUIRES(mu_) {
+    st = ready();
+    return st.ok() || closed_;
+  };
+  ++*waiters;
+  if (timeout == kWaitForever) {
+    lock.Wait(cv, pred);
+  } else {
+    lock.WaitUntil(cv, start + timeout, pred);
+  }
+  --*waiters;
+  *waited_s += std::chrono::duration<double>(Clock::now() - start).count();
+  return st;
+}
+
 void ReplayTable::Close() {
   {
-    std::lock_guard<std::mutex> lock(mu_);
+    MutexLock lock(&mu_);
     closed_ = true;
   }
   can_sample_.notify_all();
@@ -111,22 +109,22 @@ void ReplayTable::Close() {
 }
 
 void ReplayTable::Seed(uint64_t seed) {
-  std::lock_guard<std::mutex> lock(mu_);
+  MutexLock lock(&mu_);
   rng_.seed(seed);
 }
 
 ReplayTable::Waiters ReplayTable::Waiting() const {
-  std::lock_guard<std::mutex> lock(mu_);
+  MutexLock lock(&mu_);
   return {sample_waiters_, insert_waiters_};
 }
 
 double ReplayTable::InsertWaitSeconds() const {
-  std::lock_guard<std::mutex> lock(mu_);
+  MutexLock lock(&mu_);
   return insert_wait_s_;
 }
 
 ReplayTable::Credit ReplayTable::InsertCredit() const {
-  std::lock_guard<std::mutex> lock(mu_);
+  MutexLock lock(&mu_);
   const std::optional<int64_t> steps = limiter_.InsertCredit();
   if (!steps) return {};
   return {.unlimited = false,
@@ -135,13 +133,13 @@ ReplayTable::Credit ReplayTable::InsertCredit() const {
 }
 
 BufferSizes ReplayTable::Sizes() const {
-  std::lock_guard<std::mutex> lock(mu_);
+  MutexLock lock(&mu_);
   return {expert_->size(), agent_->size()};
 }
 
 void ReplayTable::CountRejection(const std::string& reason, const Status& status) {
   {
-    std::lock_guard<std::mutex> lock(mu_);
+    MutexLock lock(&mu_);
     ++rejected_[reason];
   }
   LogRejection(reason, status);
@@ -164,10 +162,10 @@ Status ReplayTable::InsertChunk(const TransitionChunk& chunk, std::chrono::milli
   }
   const auto n = static_cast<int64_t>(chunk.num_steps());
   {
-    std::unique_lock<std::mutex> lock(mu_);
+    MutexLock lock(&mu_);
     if (limiter_.CanBlockInserts()) {
-      Status st = WaitUntil(
-          can_insert_, lock, timeout, closed_, [&] { return limiter_.CheckInsert(n); },
+      Status st = WaitLocked(
+          lock, can_insert_, timeout, [&]() COL_REQUIRES(mu_) { return limiter_.CheckInsert(n); },
           &insert_waiters_, &insert_wait_s_);
       if (closed_) return Cancelled("replay is closed");
       if (!st.ok()) return DeadlineExceeded(st.message());
@@ -178,7 +176,7 @@ Status ReplayTable::InsertChunk(const TransitionChunk& chunk, std::chrono::milli
     // chunk held by the limiter cannot both pass.
     if (Status dup = duplicates_.Check(chunk); !dup.ok()) {
       ++rejected_["duplicate"];
-      lock.unlock();
+      lock.Unlock();
       LogRejection("duplicate", dup);
       return dup;
     }
@@ -232,7 +230,7 @@ Status ReplayTable::InsertDemoEpisodes(const std::vector<DemoEpisode>& episodes)
     }
   }
   {
-    std::lock_guard<std::mutex> lock(mu_);
+    MutexLock lock(&mu_);
     if (closed_) return Cancelled("replay is closed");
     for (const DemoEpisode& e : episodes) AppendDemoLocked(e);
   }
@@ -247,7 +245,7 @@ Status ReplayTable::InsertDemonstration(const Demonstration& demo) {
     return st;
   }
   {
-    std::lock_guard<std::mutex> lock(mu_);
+    MutexLock lock(&mu_);
     if (closed_) return Cancelled("replay is closed");
     AppendDemoLocked(demo.episode());
     expert_inserts_runtime_ += demo.episode().num_steps();
@@ -274,12 +272,15 @@ Status ReplayTable::Sample(int batch_size, bool expert_only, std::chrono::millis
     return InvalidArgument("replay: batch_size " + std::to_string(batch_size) + " is outside 1.." +
                            std::to_string(config_.max_batch_size));
   }
-  if (!expert_only) COL_RETURN_IF_ERROR(limiter_.CheckBatchFits(batch_size));
+  bool wake_inserters = false;
   {
-    std::unique_lock<std::mutex> lock(mu_);
-    Status st = WaitUntil(
-        can_sample_, lock, timeout, closed_,
-        [&] { return CanSampleLocked(batch_size, expert_only); }, &sample_waiters_, &wait_s_);
+    MutexLock lock(&mu_);
+    // The limiter's bounds are fixed at construction, but it is read under mu_ like the rest.
+    if (!expert_only) COL_RETURN_IF_ERROR(limiter_.CheckBatchFits(batch_size));
+    Status st = WaitLocked(
+        lock, can_sample_, timeout,
+        [&]() COL_REQUIRES(mu_) { return CanSampleLocked(batch_size, expert_only); },
+        &sample_waiters_, &wait_s_);
     if (closed_) return Cancelled("replay is closed");
     if (!st.ok()) {
       return DeadlineExceeded("no batch of " + std::to_string(batch_size) + " within " +
@@ -289,7 +290,7 @@ Status ReplayTable::Sample(int batch_size, bool expert_only, std::chrono::millis
     selector_->Select(batch_size, expert_only, sizes, rng_, &selection_);
     out->Resize(batch_size, static_cast<int>(env_.obs_dim()), static_cast<int>(env_.action_dim()));
     constexpr int kAhead = 8;  // rows prefetched ahead of the copy
-    auto storage_of = [&](const Selection& s) -> const TransitionStorage& {
+    auto storage_of = [&](const Selection& s) COL_REQUIRES(mu_) -> const TransitionStorage& {
       return s.buffer == BUFFER_EXPERT ? expert_->storage() : agent_->storage();
     };
     for (int i = 0; i < std::min(kAhead, batch_size); ++i) {
@@ -312,8 +313,9 @@ Status ReplayTable::Sample(int batch_size, bool expert_only, std::chrono::millis
     if (!expert_only) limiter_.Sampled(batch_size);
     samples_total_ += static_cast<uint64_t>(batch_size);
     ++batches_served_;
+    wake_inserters = limiter_.CanBlockInserts();
   }
-  if (limiter_.CanBlockInserts()) can_insert_.notify_all();
+  if (wake_inserters) can_insert_.notify_all();
   return Status::Ok();
 }
 
@@ -330,7 +332,7 @@ void ReplayTable::Answer(const SampleRequest& request, SampleBatch* out) {
   } else {
     BatchToProto(batch, out);
   }
-  std::lock_guard<std::mutex> lock(mu_);
+  MutexLock lock(&mu_);
   out->set_expert_size(static_cast<uint64_t>(expert_->size()));
   out->set_agent_size(static_cast<uint64_t>(agent_->size()));
   out->set_inserts_total(inserts_total_);
@@ -353,7 +355,7 @@ Status ReplayTable::UpdatePriorities(std::span<const uint64_t> ids,
       return st;
     }
   }
-  std::lock_guard<std::mutex> lock(mu_);
+  MutexLock lock(&mu_);
   for (size_t i = 0; i < ids.size(); ++i) {
     if (auto slot = agent_->Find(ids[i])) {
       selector_->UpdatePriority(BUFFER_AGENT, *slot, priorities[i]);
@@ -372,7 +374,7 @@ Status ReplayTable::UpdatePriorities(const PriorityUpdate& u) {
 }
 
 ReplayStats ReplayTable::Stats() {
-  std::lock_guard<std::mutex> lock(mu_);
+  MutexLock lock(&mu_);
   ReplayStats s;
   s.set_expert_size(static_cast<uint64_t>(expert_->size()));
   s.set_agent_size(static_cast<uint64_t>(agent_->size()));
@@ -412,7 +414,7 @@ std::vector<ItemRef> ReplayTable::ItemsLocked() const {
 }
 
 ReplayCheckpoint ReplayTable::ToCheckpoint() const {
-  std::lock_guard<std::mutex> lock(mu_);
+  MutexLock lock(&mu_);
   ReplayCheckpoint c;
   *c.mutable_env() = env_;
   for (int64_t i = 0; i < expert_->size(); ++i) {
@@ -517,7 +519,7 @@ Status ReplayTable::Restore(const ReplayCheckpoint& c) {
                  config_.agent_capacity, c.agent().size(), agent->evicted());
   }
 
-  std::unique_lock<std::mutex> lock(mu_);
+  MutexLock lock(&mu_);
   expert_ = std::move(expert);
   agent_ = std::move(agent);
   selector_ = std::move(selector);
@@ -553,7 +555,7 @@ Status ReplayTable::Restore(const ReplayCheckpoint& c) {
   last_stats_inserts_ = inserts_total_;
   last_stats_samples_ = samples_total_;
   last_stats_time_ = Clock::now();
-  lock.unlock();
+  lock.Unlock();
   can_sample_.notify_all();
   can_insert_.notify_all();
   return Status::Ok();

@@ -14,12 +14,12 @@
 #include <cstdint>
 #include <map>
 #include <memory>
-#include <mutex>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "idl/base/log.h"
+#include "idl/base/mutex.h"
 #include "idl/base/status.h"
 #include "idl/proto/checkpoint.pb.h"
 #include "idl/proto/demos.pb.h"
@@ -148,52 +148,62 @@ class ReplayTable {
               std::unique_ptr<Selector> selector);
 
   // Counts a rejected input and logs it once per reason and period.
-  void CountRejection(const std::string& reason, const Status& status);
-  // The logging half of CountRejection. REQUIRES: mu_ not held.
-  void LogRejection(const std::string& reason, const Status& status);
-  // Ok when a batch can be drawn now, else the reason. REQUIRES: mu_ held.
-  Status CanSampleLocked(int batch_size, bool expert_only) const;
-  // Appends demonstration rows. REQUIRES: mu_ held, episode validated.
-  void AppendDemoLocked(const DemoEpisode& episode);
-  // Every stored item in buffer order. REQUIRES: mu_ held.
-  std::vector<ItemRef> ItemsLocked() const;
+  void CountRejection(const std::string& reason, const Status& status) COL_EXCLUDES(mu_);
+  // The logging half of CountRejection.
+  void LogRejection(const std::string& reason, const Status& status) COL_EXCLUDES(mu_);
+  // Waits on `cv` (through `lock`, which holds mu_) until `ready()` is ok or the
+  // table is closed, up to `timeout`. Returns the last readiness status (not ok on
+  // timeout), counts the caller in *waiters meanwhile and adds the time waited to
+  // *waited_s.
+  template <typename Ready>
+  Status WaitLocked(MutexLock& lock, std::condition_variable& cv, std::chrono::milliseconds timeout,
+                    Ready ready, int* waiters, double* waited_s) COL_REQUIRES(mu_);
+  // Ok when a batch can be drawn now, else the reason.
+  Status CanSampleLocked(int batch_size, bool expert_only) const COL_REQUIRES(mu_);
+  // Appends demonstration rows. REQUIRES: episode validated.
+  void AppendDemoLocked(const DemoEpisode& episode) COL_REQUIRES(mu_);
+  // Every stored item in buffer order.
+  std::vector<ItemRef> ItemsLocked() const COL_REQUIRES(mu_);
 
   const EnvSpec env_;
   const ReplayTableConfig config_;
   EveryPeriod log_every_;
 
-  mutable std::mutex mu_;
-  std::condition_variable can_sample_;                // signalled on inserts and Close
-  std::condition_variable can_insert_;                // signalled on samples and Close
-  bool closed_ = false;                               // GUARDED_BY(mu_)
-  int sample_waiters_ = 0;                            // GUARDED_BY(mu_)
-  int insert_waiters_ = 0;                            // GUARDED_BY(mu_)
-  std::unique_ptr<ExpertBuffer> expert_;              // GUARDED_BY(mu_)
-  std::unique_ptr<AgentBuffer> agent_;                // GUARDED_BY(mu_)
-  std::unique_ptr<Selector> selector_;                // GUARDED_BY(mu_)
-  RateLimiter limiter_;                               // GUARDED_BY(mu_)
-  Rng rng_;                                           // GUARDED_BY(mu_)
-  std::vector<Selection> selection_;                  // GUARDED_BY(mu_), reused per batch
-  uint64_t next_item_id_ = 1;                         // GUARDED_BY(mu_)
-  uint64_t next_demo_episode_ = 0;                    // GUARDED_BY(mu_)
-  std::map<uint32_t, uint64_t> actor_next_sequence_;  // GUARDED_BY(mu_)
-  DuplicateFilter duplicates_;                        // GUARDED_BY(mu_)
+  mutable Mutex mu_;
+  std::condition_variable can_sample_;  // signalled on inserts and Close
+  std::condition_variable can_insert_;  // signalled on samples and Close
+  bool closed_ COL_GUARDED_BY(mu_) = false;
+  int sample_waiters_ COL_GUARDED_BY(mu_) = 0;
+  int insert_waiters_ COL_GUARDED_BY(mu_) = 0;
+  std::unique_ptr<ExpertBuffer> expert_ COL_GUARDED_BY(mu_);
+  std::unique_ptr<AgentBuffer> agent_ COL_GUARDED_BY(mu_);
+  std::unique_ptr<Selector> selector_ COL_GUARDED_BY(mu_);
+  RateLimiter limiter_ COL_GUARDED_BY(mu_);
+  Rng rng_ COL_GUARDED_BY(mu_);
+  std::vector<Selection> selection_ COL_GUARDED_BY(mu_);  // reused per batch
+  uint64_t next_item_id_ COL_GUARDED_BY(mu_) = 1;
+  uint64_t next_demo_episode_ COL_GUARDED_BY(mu_) = 0;
+  std::map<uint32_t, uint64_t> actor_next_sequence_ COL_GUARDED_BY(mu_);
+  DuplicateFilter duplicates_ COL_GUARDED_BY(mu_);
 
-  // Counters. GUARDED_BY(mu_)
-  uint64_t inserts_total_ = 0;  // agent transitions accepted
-  uint64_t expert_inserts_runtime_ = 0;
-  uint64_t samples_total_ = 0;
-  uint64_t batches_served_ = 0;
-  uint64_t stale_priority_updates_ = 0;
-  uint64_t sequence_gaps_ = 0;
-  uint64_t evicted_before_restore_ = 0;  // evictions counted by a restored checkpoint
-  double wait_s_ = 0.0;                  // samplers' waits (ReplayStats.rate_limiter_wait_s)
-  double insert_wait_s_ = 0.0;           // inserters' waits (InsertWaitSeconds)
-  std::map<std::string, uint64_t> rejected_;
+  // Counters.
+  uint64_t inserts_total_ COL_GUARDED_BY(mu_) = 0;  // agent transitions accepted
+  uint64_t expert_inserts_runtime_ COL_GUARDED_BY(mu_) = 0;
+  uint64_t samples_total_ COL_GUARDED_BY(mu_) = 0;
+  uint64_t batches_served_ COL_GUARDED_BY(mu_) = 0;
+  uint64_t stale_priority_updates_ COL_GUARDED_BY(mu_) = 0;
+  uint64_t sequence_gaps_ COL_GUARDED_BY(mu_) = 0;
+  // Evictions counted by a restored checkpoint.
+  uint64_t evicted_before_restore_ COL_GUARDED_BY(mu_) = 0;
+  // Samplers' waits (ReplayStats.rate_limiter_wait_s).
+  double wait_s_ COL_GUARDED_BY(mu_) = 0.0;
+  // Inserters' waits (InsertWaitSeconds).
+  double insert_wait_s_ COL_GUARDED_BY(mu_) = 0.0;
+  std::map<std::string, uint64_t> rejected_ COL_GUARDED_BY(mu_);
   // Stats() rate window.
-  std::chrono::steady_clock::time_point last_stats_time_;
-  uint64_t last_stats_inserts_ = 0;
-  uint64_t last_stats_samples_ = 0;
+  std::chrono::steady_clock::time_point last_stats_time_ COL_GUARDED_BY(mu_);
+  uint64_t last_stats_inserts_ COL_GUARDED_BY(mu_) = 0;
+  uint64_t last_stats_samples_ COL_GUARDED_BY(mu_) = 0;
 };
 
 }  // namespace col::replay

@@ -20,7 +20,7 @@ Status SetupLogging(const std::string& process_name, const std::string& level) {
 
 bool EveryPeriod::ShouldLog(const std::string& key, uint64_t* suppressed) {
   const auto now = std::chrono::steady_clock::now();
-  std::lock_guard<std::mutex> lock(mu_);
+  MutexLock lock(&mu_);
   auto [it, inserted] = entries_.try_emplace(key);
   Entry& e = it->second;
   if (inserted || now - e.last >= period_) {

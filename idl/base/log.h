@@ -10,9 +10,9 @@
 #include <chrono>
 #include <cstdint>
 #include <map>
-#include <mutex>
 #include <string>
 
+#include "idl/base/mutex.h"
 #include "idl/base/status.h"
 
 namespace col {
@@ -40,8 +40,8 @@ class EveryPeriod {
     uint64_t suppressed = 0;
   };
   const std::chrono::steady_clock::duration period_;
-  std::mutex mu_;
-  std::map<std::string, Entry> entries_;  // GUARDED_BY(mu_)
+  Mutex mu_;
+  std::map<std::string, Entry> entries_ COL_GUARDED_BY(mu_);
 };
 
 }  // namespace col

@@ -11,10 +11,10 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <filesystem>
-#include <mutex>
 #include <set>
 #include <vector>
 
+#include "idl/base/mutex.h"
 #include "idl/dds/dds_status.h"
 #include "idl/dds/participant_impl.h"
 #include "idl/dds/proto_type.h"
@@ -36,9 +36,9 @@ std::string EnvOr(const char* name, const std::string& fallback) {
 
 // Loads each profile file once per process: Fast DDS keeps profiles globally.
 Status LoadProfilesOnce(const std::string& path) {
-  static std::mutex mu;
-  static std::set<std::string> loaded;  // GUARDED_BY(mu)
-  std::lock_guard<std::mutex> lock(mu);
+  static Mutex mu;
+  static std::set<std::string> loaded COL_GUARDED_BY(mu);
+  MutexLock lock(&mu);
   if (loaded.count(path) != 0) return Status::Ok();
   auto rc = fdds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(path);
   COL_RETURN_IF_ERROR(
@@ -161,7 +161,7 @@ ParticipantImpl::~ParticipantImpl() {
 Result<fdds::Topic*> ParticipantImpl::AcquireTopic(const TopicSpec& spec,
                                                    const google::protobuf::Message& prototype) {
   const std::string name(spec.name);
-  std::lock_guard<std::mutex> lock(mu_);
+  MutexLock lock(&mu_);
   auto it = topics_.find(name);
   if (it != topics_.end()) {
     ++it->second.refs;
@@ -182,7 +182,7 @@ Result<fdds::Topic*> ParticipantImpl::AcquireTopic(const TopicSpec& spec,
 }
 
 void ParticipantImpl::ReleaseTopic(fdds::Topic* topic) {
-  std::lock_guard<std::mutex> lock(mu_);
+  MutexLock lock(&mu_);
   auto it = topics_.find(topic->get_name());
   COL_CHECK(it != topics_.end() && it->second.topic == topic);
   if (--it->second.refs > 0) return;

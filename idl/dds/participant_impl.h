@@ -6,9 +6,9 @@
 
 #include <atomic>
 #include <map>
-#include <mutex>
 #include <string>
 
+#include "idl/base/mutex.h"
 #include "idl/base/status.h"
 #include "idl/dds/participant.h"
 #include "idl/dds/topics.h"
@@ -50,8 +50,8 @@ class ParticipantImpl {
     int refs = 0;
   };
   eprosima::fastdds::dds::DomainParticipant* const participant_;
-  std::mutex mu_;
-  std::map<std::string, TopicEntry> topics_;  // GUARDED_BY(mu_), by topic name
+  Mutex mu_;
+  std::map<std::string, TopicEntry> topics_ COL_GUARDED_BY(mu_);  // by topic name
 };
 
 }  // namespace col::dds

@@ -13,9 +13,9 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
-#include <mutex>
 
 #include "idl/base/log.h"
+#include "idl/base/mutex.h"
 #include "idl/dds/dds_status.h"
 #include "idl/dds/endpoint_qos.h"
 #include "idl/dds/participant_impl.h"
@@ -50,7 +50,7 @@ struct ReaderCore::Impl : public fdds::DataReaderListener {
 
   void on_data_available(fdds::DataReader*) override {
     {
-      std::lock_guard<std::mutex> lock(mu);
+      MutexLock lock(&mu);
       data_signalled = true;
     }
     cv.notify_all();
@@ -59,7 +59,7 @@ struct ReaderCore::Impl : public fdds::DataReaderListener {
   void on_subscription_matched(fdds::DataReader*,
                                const fdds::SubscriptionMatchedStatus& status) override {
     {
-      std::lock_guard<std::mutex> lock(mu);
+      MutexLock lock(&mu);
       matched = status.current_count;
     }
     cv.notify_all();
@@ -88,10 +88,10 @@ struct ReaderCore::Impl : public fdds::DataReaderListener {
   std::array<std::atomic<uint64_t>, kNumRejectReasons> rejected{};
   std::atomic<uint64_t> taken{0};
   EveryPeriod log_every{std::chrono::minutes(1)};
-  mutable std::mutex mu;
+  mutable Mutex mu;
   std::condition_variable cv;
-  bool data_signalled = false;  // GUARDED_BY(mu)
-  int matched = 0;              // GUARDED_BY(mu)
+  bool data_signalled COL_GUARDED_BY(mu) = false;
+  int matched COL_GUARDED_BY(mu) = 0;
 };
 
 Result<std::unique_ptr<ReaderCore>> ReaderCore::Create(Participant& participant,
@@ -144,21 +144,22 @@ Result<bool> ReaderCore::TakeNext(google::protobuf::Message* out) {
 }
 
 bool ReaderCore::WaitForData(std::chrono::steady_clock::time_point deadline) {
-  std::unique_lock<std::mutex> lock(impl_->mu);
-  const bool signalled =
-      impl_->cv.wait_until(lock, deadline, [&] { return impl_->data_signalled; });
+  MutexLock lock(&impl_->mu);
+  const bool signalled = lock.WaitUntil(
+      impl_->cv, deadline, [&]() COL_REQUIRES(impl_->mu) { return impl_->data_signalled; });
   impl_->data_signalled = false;
   return signalled;
 }
 
 int ReaderCore::matched_writers() const {
-  std::lock_guard<std::mutex> lock(impl_->mu);
+  MutexLock lock(&impl_->mu);
   return impl_->matched;
 }
 
 Status ReaderCore::WaitForWriters(int n, std::chrono::milliseconds timeout) {
-  std::unique_lock<std::mutex> lock(impl_->mu);
-  if (!impl_->cv.wait_for(lock, timeout, [&] { return impl_->matched >= n; })) {
+  MutexLock lock(&impl_->mu);
+  if (!lock.WaitFor(impl_->cv, timeout,
+                    [&]() COL_REQUIRES(impl_->mu) { return impl_->matched >= n; })) {
     return DeadlineExceeded(impl_->Name("waiting for writers") + ": " +
                             std::to_string(impl_->matched) + " of " + std::to_string(n) +
                             " matched after " + std::to_string(timeout.count()) + " ms");

@@ -12,9 +12,9 @@
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
-#include <mutex>
 #include <thread>
 
+#include "idl/base/mutex.h"
 #include "idl/dds/dds_status.h"
 #include "idl/dds/endpoint_qos.h"
 #include "idl/dds/participant_impl.h"
@@ -48,7 +48,7 @@ struct WriterCore::Impl : public fdds::DataWriterListener {
   void on_publication_matched(fdds::DataWriter*,
                               const fdds::PublicationMatchedStatus& status) override {
     {
-      std::lock_guard<std::mutex> lock(mu);
+      MutexLock lock(&mu);
       matched = status.current_count;
     }
     cv.notify_all();
@@ -89,9 +89,9 @@ struct WriterCore::Impl : public fdds::DataWriterListener {
   fdds::DataWriter* writer = nullptr;
   std::atomic<uint64_t> written{0};
   std::atomic<uint64_t> timeout_retries{0};
-  std::mutex mu;
+  Mutex mu;
   std::condition_variable cv;
-  int matched = 0;  // GUARDED_BY(mu)
+  int matched COL_GUARDED_BY(mu) = 0;
 };
 
 Result<std::unique_ptr<WriterCore>> WriterCore::Create(Participant& participant,
@@ -144,13 +144,14 @@ Status WriterCore::WriteRaw(const std::string& body, uint32_t declared_length) {
 }
 
 int WriterCore::matched_readers() const {
-  std::lock_guard<std::mutex> lock(impl_->mu);
+  MutexLock lock(&impl_->mu);
   return impl_->matched;
 }
 
 Status WriterCore::WaitForReaders(int n, std::chrono::milliseconds timeout) {
-  std::unique_lock<std::mutex> lock(impl_->mu);
-  if (!impl_->cv.wait_for(lock, timeout, [&] { return impl_->matched >= n; })) {
+  MutexLock lock(&impl_->mu);
+  if (!lock.WaitFor(impl_->cv, timeout,
+                    [&]() COL_REQUIRES(impl_->mu) { return impl_->matched >= n; })) {
     return DeadlineExceeded(impl_->Name("waiting for readers") + ": " +
                             std::to_string(impl_->matched) + " of " + std::to_string(n) +
                             " matched after " + std::to_string(timeout.count()) + " ms");

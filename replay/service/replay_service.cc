@@ -5,13 +5,13 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
-#include <mutex>
 #include <optional>
 #include <thread>
 
 #include "envsim/demo_file.h"
 #include "envsim/environment.h"
 #include "idl/base/clock.h"
+#include "idl/base/mutex.h"
 #include "idl/dds/reader.h"
 #include "idl/dds/topics.h"
 #include "idl/dds/writer.h"
@@ -56,7 +56,7 @@ class ReplayProcess {
   // Records the first error of a worker and stops the process.
   void Fail(const Status& s) {
     {
-      std::lock_guard<std::mutex> lock(error_mu_);
+      MutexLock lock(&error_mu_);
       if (error_.ok()) error_ = s;
     }
     spdlog::error("{}", s.ToString());
@@ -66,8 +66,8 @@ class ReplayProcess {
   const ReplayServiceConfig c_;
   const std::atomic<bool>& stop_;
   std::atomic<bool> stopping_{false};
-  std::mutex error_mu_;
-  Status error_;  // GUARDED_BY(error_mu_)
+  Mutex error_mu_;
+  Status error_ COL_GUARDED_BY(error_mu_);
 
   std::unique_ptr<ReplayTable> table_;
   std::unique_ptr<dds::Participant> participant_;
@@ -270,7 +270,7 @@ Status ReplayProcess::Run() {
   RequestStop();
   workers_.clear();
   {
-    std::lock_guard<std::mutex> lock(error_mu_);
+    MutexLock lock(&error_mu_);
     if (status.ok()) status = error_;
   }
   if (Status s = PublishStats(); !s.ok()) spdlog::warn("final stats not sent: {}", s.ToString());
