@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs what is missing, builds col and runs every test with ctest.
+# Installs what is missing, builds col and runs every test with ctest; the release run
+# also runs deploy/tsa-check.sh (clang thread-safety analysis) between build and tests.
 # Usage: deploy/test.sh [--sanitize] [ctest args...]
 #   --sanitize   build and test the ASan+UBSan preset instead of Release
 # Exits non-zero on any build or test failure.
@@ -26,6 +27,11 @@ echo "test.sh: building with $jobs jobs"
 start=$(date +%s)
 cmake --build --preset "$preset" -j "$jobs"
 echo "test.sh: build took $(( $(date +%s) - start )) s"
+
+# Once per CI run (the default preset): clang-14's thread-safety analysis of the libraries.
+if [[ "$preset" == release ]]; then
+  deploy/tsa-check.sh
+fi
 
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
