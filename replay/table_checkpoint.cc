@@ -67,7 +67,7 @@ std::vector<ItemRef> ReplayTable::ItemsLocked() const {
 }
 
 ReplayCheckpoint ReplayTable::ToCheckpoint() const {
-  std::lock_guard<std::mutex> lock(mu_);
+  MutexLock lock(&mu_);
   ReplayCheckpoint c;
   *c.mutable_env() = env_;
   for (int64_t i = 0; i < expert_->size(); ++i) {
@@ -132,7 +132,7 @@ Status ReplayTable::Restore(const ReplayCheckpoint& c) {
                  config_.agent_capacity, c.agent().size(), agent->evicted());
   }
 
-  std::unique_lock<std::mutex> lock(mu_);
+  MutexLock lock(&mu_);
   expert_ = std::move(expert);
   agent_ = std::move(agent);
   selector_ = std::move(selector);
@@ -168,7 +168,7 @@ Status ReplayTable::Restore(const ReplayCheckpoint& c) {
   last_stats_inserts_ = inserts_total_;
   last_stats_samples_ = samples_total_;
   last_stats_time_ = Clock::now();
-  lock.unlock();
+  lock.Unlock();
   can_sample_.notify_all();
   can_insert_.notify_all();
   return Status::Ok();

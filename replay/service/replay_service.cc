@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
-#include <mutex>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -15,6 +14,7 @@
 #include "envsim/environment.h"
 #include "idl/base/clock.h"
 #include "idl/base/main_runner.h"
+#include "idl/base/mutex.h"
 #include "idl/dds/control.h"
 #include "idl/dds/endpoints.h"
 #include "idl/dds/reader.h"
@@ -66,7 +66,7 @@ class ReplayProcess {
   // Records the first error of a worker and stops the process.
   void Fail(const Status& s) {
     {
-      std::lock_guard<std::mutex> lock(error_mu_);
+      MutexLock lock(&error_mu_);
       if (error_.ok()) error_ = s;
     }
     spdlog::error("{}", s.ToString());
@@ -76,8 +76,8 @@ class ReplayProcess {
   const ReplayServiceConfig c_;
   const std::atomic<bool>& stop_;
   std::atomic<bool> stopping_{false};
-  std::mutex error_mu_;
-  Status error_;  // GUARDED_BY(error_mu_)
+  Mutex error_mu_;
+  Status error_ COL_GUARDED_BY(error_mu_);
 
   std::unique_ptr<ReplayTable> table_;
   std::unique_ptr<dds::Participant> participant_;
@@ -264,7 +264,7 @@ Status ReplayProcess::Run() {
   RequestStop();
   workers_.clear();
   {
-    std::lock_guard<std::mutex> lock(error_mu_);
+    MutexLock lock(&error_mu_);
     if (status.ok()) status = error_;
   }
   if (Status s = stats_->Publish(fill); !s.ok()) {
