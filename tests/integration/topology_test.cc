@@ -9,29 +9,18 @@
 // Under ASan+UBSan (COL_SANITIZED) every process is several times slower: the
 // runs use smaller networks and batches and get longer deadlines, and the test
 // checks the same properties.
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <spawn.h>
-#include <sys/file.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
 #include <string>
-#include <string_view>
-#include <thread>
 #include <vector>
 
-#include "envsim/demo_file.h"
-#include "envsim/environment.h"
-#include "envsim/expert.h"
-#include "idl/base/subprocess.h"
 #include "idl/dds/participant.h"
 #include "idl/dds/reader.h"
 #include "idl/dds/topics.h"
@@ -39,12 +28,17 @@
 #include "idl/proto/stats.pb.h"
 #include "idl/proto/transitions.pb.h"
 #include "idl/proto/weights.pb.h"
-
-extern char** environ;
+#include "tests/integration/launch_util.h"
 
 namespace col {
 namespace {
 
+using integration::ChildProcess;
+using integration::NumberAfter;
+using integration::ProcessesMentioning;
+using integration::ReadFile;
+using integration::RemoveUnusedPortsOfDomain;
+using integration::ShmFilesOfDomain;
 using Clock = std::chrono::steady_clock;
 using std::chrono::milliseconds;
 using std::chrono::seconds;
@@ -62,153 +56,6 @@ constexpr int kPretrainSteps = 600;
 // How long one run may take before the test gives up on it.
 constexpr seconds kRunDeadline{kSanitized ? 420 : 240};
 
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// The decimal number right after `prefix` in `text` (searching from `from`), or -1.
-long long NumberAfter(const std::string& text, const std::string& prefix, size_t from = 0,
-                      size_t* end = nullptr) {
-  const size_t at = text.find(prefix, from);
-  if (at == std::string::npos) return -1;
-  size_t i = at + prefix.size(), j = i;
-  while (j < text.size() && text[j] >= '0' && text[j] <= '9') ++j;
-  if (j == i) return -1;
-  if (end) *end = j;
-  return std::stoll(text.substr(i, j - i));
-}
-
-// Shared-memory files of one DDS domain: Fast DDS names them after the port,
-// and a domain owns ports 7400 + 250 * domain .. + 249.
-std::vector<std::string> ShmFilesOfDomain(int domain) {
-  std::vector<std::string> out;
-  std::error_code ec;
-  for (const auto& e : std::filesystem::directory_iterator("/dev/shm", ec)) {
-    const std::string name = e.path().filename().string();
-    const long long port = NumberAfter(name, "fastrtps_port");
-    if (port < 0) continue;
-    if (port >= 7400 + 250 * domain && port < 7400 + 250 * (domain + 1)) out.push_back(name);
-  }
-  return out;
-}
-
-// True if a live process holds `lock` (a Fast DDS port's "_el"/"_sl" listener
-// lock file): its owner keeps an flock on it while the port is open.
-bool LockHeld(const std::string& lock) {
-  const int fd = ::open(lock.c_str(), O_RDONLY);
-  if (fd < 0) return false;
-  const bool held = ::flock(fd, LOCK_EX | LOCK_NB) != 0;
-  ::close(fd);
-  return held;
-}
-
-// Removes the port files of `domain` that no live listener holds, except
-// `keep`, and returns their names. A process killed with SIGKILL never drops
-// its references to the ports of the peers it wrote to, so once those peers end
-// cleanly (removing their lock files) the ports stay in /dev/shm with no lock
-// file: `fastdds shm clean` only judges ports that have one.
-std::vector<std::string> RemoveUnusedPortsOfDomain(int domain, const std::set<std::string>& keep) {
-  std::vector<std::string> removed;
-  for (const std::string& name : ShmFilesOfDomain(domain)) {
-    // Only the port itself ("fastrtps_portN"), not its lock or "sem.*_mutex" files.
-    constexpr std::string_view kPort = "fastrtps_port";
-    if (keep.count(name) || !name.starts_with(kPort) ||
-        name.find_first_not_of("0123456789", kPort.size()) != std::string::npos) {
-      continue;
-    }
-    const std::string path = "/dev/shm/" + name;
-    if (LockHeld(path + "_el") || LockHeld(path + "_sl")) continue;
-    for (const std::string& f :
-         {path, path + "_el", path + "_sl", "/dev/shm/sem." + name + "_mutex"}) {
-      std::error_code ec;
-      std::filesystem::remove(f, ec);
-    }
-    removed.push_back(name);
-  }
-  return removed;
-}
-
-// Processes whose command line names `needle` (our run folder).
-std::vector<int> ProcessesMentioning(const std::string& needle) {
-  std::vector<int> pids;
-  std::error_code ec;
-  for (const auto& e : std::filesystem::directory_iterator("/proc", ec)) {
-    const std::string name = e.path().filename().string();
-    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
-    std::string cmd = ReadFile(e.path().string() + "/cmdline");
-    for (char& ch : cmd) {
-      if (ch == '\0') ch = ' ';
-    }
-    if (cmd.find(needle) != std::string::npos && std::stoi(name) != ::getpid()) {
-      pids.push_back(std::stoi(name));
-    }
-  }
-  return pids;
-}
-
-// col-launch as a child process with its output in a file; killed by PID if the
-// test ends first.
-class Launch {
- public:
-  Launch(const std::vector<std::string>& args, const std::string& log, int domain) {
-    std::vector<std::string> argv = {COL_LAUNCH_BIN};
-    argv.insert(argv.end(), args.begin(), args.end());
-    std::vector<char*> cargs;
-    for (const auto& a : argv) cargs.push_back(const_cast<char*>(a.c_str()));
-    cargs.push_back(nullptr);
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                     0644);
-    posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
-    std::vector<std::string> env_strings;
-    for (char** e = environ; *e != nullptr; ++e) env_strings.emplace_back(*e);
-    env_strings.push_back("COL_DDS_DOMAIN=" + std::to_string(domain));
-    std::vector<char*> envp;
-    for (auto& e : env_strings) envp.push_back(e.data());
-    envp.push_back(nullptr);
-    if (posix_spawn(&pid_, cargs[0], &fa, nullptr, cargs.data(), envp.data()) != 0) pid_ = -1;
-    posix_spawn_file_actions_destroy(&fa);
-  }
-  ~Launch() {
-    if (pid_ > 0) {
-      ::kill(pid_, SIGTERM);
-      Wait(seconds(60));
-      if (pid_ > 0) {
-        ::kill(pid_, SIGKILL);
-        ::waitpid(pid_, nullptr, 0);
-      }
-    }
-  }
-  bool running() {
-    if (pid_ <= 0) return false;
-    if (const std::optional<int> code = TryReap(pid_)) {
-      pid_ = -1;
-      exit_code_ = *code;
-      return false;
-    }
-    return true;
-  }
-  // Waits up to `budget` for the exit; returns the exit code, or -1 if still running.
-  int Wait(seconds budget) {
-    if (pid_ > 0) {
-      if (const std::optional<int> code = WaitForExit(pid_, budget, milliseconds(50))) {
-        pid_ = -1;
-        exit_code_ = *code;
-      }
-    }
-    return pid_ > 0 ? -1 : exit_code_;
-  }
-  int pid() const { return pid_; }
-
- private:
-  pid_t pid_ = -1;
-  int exit_code_ = -1;
-};
-
 class TopologyTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -219,22 +66,9 @@ class TopologyTest : public ::testing::Test {
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
     // 3 heuristic demonstrations are enough for a short run.
-    auto env = envsim::MakeEnvironment("lunar-lander-continuous");
-    ASSERT_TRUE(env.ok());
-    auto expert = envsim::MakeExpert("lunar-lander-continuous", "heuristic");
-    ASSERT_TRUE(expert.ok());
-    std::vector<DemoEpisode> episodes;
-    for (uint64_t seed = 0; seed < 3; ++seed) {
-      auto ep = envsim::RecordEpisode(**env, **expert, seed);
-      ASSERT_TRUE(ep.ok());
-      episodes.push_back(*ep);
-    }
-    DemoFileHeader header;
-    *header.mutable_env() = (*env)->spec().ToProto();
-    header.set_source(DEMO_SOURCE_SCRIPTED);
-    header.set_expert("heuristic");
     demos_ = dir_ + "/demos.pb";
-    ASSERT_TRUE(envsim::WriteDemoFile(demos_, header, episodes).ok());
+    const Status demos = integration::WriteHeuristicDemos(demos_, 3);
+    ASSERT_TRUE(demos.ok()) << demos.ToString();
     // Files another run left behind are not this test's to judge.
     for (const auto& f : ShmFilesOfDomain(domain_)) shm_before_.insert(f);
     dds::ParticipantConfig pc;
@@ -259,6 +93,11 @@ class TopologyTest : public ::testing::Test {
       if (!shm_before_.count(f)) left.push_back(f);
     }
     return left;
+  }
+
+  // col-launch on the test's domain, its output in `log`.
+  ChildProcess Launch(const std::vector<std::string>& args, const std::string& log) const {
+    return ChildProcess(COL_LAUNCH_BIN, args, log, {"COL_DDS_DOMAIN=" + std::to_string(domain_)});
   }
 
   std::vector<std::string> Args(const std::string& out, int env_steps) const {
@@ -310,7 +149,7 @@ TEST_F(TopologyTest, ShortCoLRunOverDds) {
   auto stats = dds::Reader<Stats>::Create(*observer_, dds::kStats);
   ASSERT_TRUE(batches.ok() && stats.ok());
   const std::string out = dir_ + "/run";
-  Launch launch(Args(out, 4000), dir_ + "/launch.log", domain_);
+  ChildProcess launch = Launch(Args(out, 4000), dir_ + "/launch.log");
   ASSERT_GT(launch.pid(), 0);
 
   int rl_batches = 0, pretrain_batches = 0, bad_ratio = 0;
@@ -425,7 +264,7 @@ TEST_F(TopologyTest, KilledActorIsRestartedAndNoAcceptedDataIsLost) {
   auto stats = dds::Reader<Stats>::Create(*observer_, dds::kStats);
   ASSERT_TRUE(stats.ok());
   const std::string out = dir_ + "/run";
-  Launch launch(Args(out, 6000), dir_ + "/launch.log", domain_);
+  ChildProcess launch = Launch(Args(out, 6000), dir_ + "/launch.log");
   uint64_t inserts_before_kill = 0, inserts_max = 0, agent_size_last = 0;
   bool killed = false;
   const auto until = Clock::now() + kRunDeadline;
@@ -477,7 +316,7 @@ TEST_F(TopologyTest, LateJoiningSubscriberGetsCurrentWeightsAtOnce) {
   auto stats = dds::Reader<Stats>::Create(*observer_, dds::kStats);
   ASSERT_TRUE(stats.ok());
   const std::string out = dir_ + "/run";
-  Launch launch(Args(out, 3000), dir_ + "/launch.log", domain_);
+  ChildProcess launch = Launch(Args(out, 3000), dir_ + "/launch.log");
   uint64_t learner_version = 0;
   const auto until = Clock::now() + kRunDeadline;
   while (launch.running() && Clock::now() < until && learner_version < 3) {

@@ -1,0 +1,206 @@
+// Helpers the integration tests share to run col binaries as child processes
+// and to check what a run leaves behind: a ChildProcess (killed by pid if the
+// test ends first), the shared-memory files of a DDS domain, the processes
+// still naming a run folder, and a small heuristic demonstration file.
+// ChildProcess is not thread-safe (one owner); the free functions are stateless.
+#pragma once
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/file.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "envsim/demo_file.h"
+#include "envsim/environment.h"
+#include "envsim/expert.h"
+#include "idl/base/status.h"
+#include "idl/base/subprocess.h"
+
+extern char** environ;
+
+namespace col::integration {
+
+inline std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The decimal number right after `prefix` in `text` (searching from `from`), or -1.
+inline long long NumberAfter(const std::string& text, const std::string& prefix, size_t from = 0,
+                             size_t* end = nullptr) {
+  const size_t at = text.find(prefix, from);
+  if (at == std::string::npos) return -1;
+  size_t i = at + prefix.size(), j = i;
+  while (j < text.size() && text[j] >= '0' && text[j] <= '9') ++j;
+  if (j == i) return -1;
+  if (end) *end = j;
+  return std::stoll(text.substr(i, j - i));
+}
+
+// Shared-memory files of one DDS domain: Fast DDS names them after the port,
+// and a domain owns ports 7400 + 250 * domain .. + 249.
+inline std::vector<std::string> ShmFilesOfDomain(int domain) {
+  std::vector<std::string> out;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator("/dev/shm", ec)) {
+    const std::string name = e.path().filename().string();
+    const long long port = NumberAfter(name, "fastrtps_port");
+    if (port < 0) continue;
+    if (port >= 7400 + 250 * domain && port < 7400 + 250 * (domain + 1)) out.push_back(name);
+  }
+  return out;
+}
+
+// True if a live process holds `lock` (a Fast DDS port's "_el"/"_sl" listener
+// lock file): its owner keeps an flock on it while the port is open.
+inline bool LockHeld(const std::string& lock) {
+  const int fd = ::open(lock.c_str(), O_RDONLY);
+  if (fd < 0) return false;
+  const bool held = ::flock(fd, LOCK_EX | LOCK_NB) != 0;
+  ::close(fd);
+  return held;
+}
+
+// Removes the port files of `domain` that no live listener holds, except
+// `keep`, and returns their names. A process killed with SIGKILL never drops
+// its references to the ports of the peers it wrote to, so once those peers end
+// cleanly (removing their lock files) the ports stay in /dev/shm with no lock
+// file: `fastdds shm clean` only judges ports that have one.
+inline std::vector<std::string> RemoveUnusedPortsOfDomain(int domain,
+                                                          const std::set<std::string>& keep) {
+  std::vector<std::string> removed;
+  for (const std::string& name : ShmFilesOfDomain(domain)) {
+    // Only the port itself ("fastrtps_portN"), not its lock or "sem.*_mutex" files.
+    constexpr std::string_view kPort = "fastrtps_port";
+    if (keep.count(name) || !name.starts_with(kPort) ||
+        name.find_first_not_of("0123456789", kPort.size()) != std::string::npos) {
+      continue;
+    }
+    const std::string path = "/dev/shm/" + name;
+    if (LockHeld(path + "_el") || LockHeld(path + "_sl")) continue;
+    for (const std::string& f :
+         {path, path + "_el", path + "_sl", "/dev/shm/sem." + name + "_mutex"}) {
+      std::error_code ec;
+      std::filesystem::remove(f, ec);
+    }
+    removed.push_back(name);
+  }
+  return removed;
+}
+
+// Processes whose command line names `needle` (a run folder).
+inline std::vector<int> ProcessesMentioning(const std::string& needle) {
+  std::vector<int> pids;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator("/proc", ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::string cmd = ReadFile(e.path().string() + "/cmdline");
+    for (char& ch : cmd) {
+      if (ch == '\0') ch = ' ';
+    }
+    if (cmd.find(needle) != std::string::npos && std::stoi(name) != ::getpid()) {
+      pids.push_back(std::stoi(name));
+    }
+  }
+  return pids;
+}
+
+// A col binary as a child process with stdout and stderr in `log` and
+// `extra_env` ("NAME=value") added to this process's environment; sent SIGTERM
+// (then SIGKILL after 60 s) by pid if it still runs when destroyed.
+class ChildProcess {
+ public:
+  ChildProcess(const std::string& binary, const std::vector<std::string>& args,
+               const std::string& log, const std::vector<std::string>& extra_env = {}) {
+    std::vector<std::string> argv = {binary};
+    argv.insert(argv.end(), args.begin(), args.end());
+    std::vector<char*> cargs;
+    for (const auto& a : argv) cargs.push_back(const_cast<char*>(a.c_str()));
+    cargs.push_back(nullptr);
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                     0644);
+    posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
+    std::vector<std::string> env_strings;
+    for (char** e = environ; *e != nullptr; ++e) env_strings.emplace_back(*e);
+    env_strings.insert(env_strings.end(), extra_env.begin(), extra_env.end());
+    std::vector<char*> envp;
+    for (auto& e : env_strings) envp.push_back(e.data());
+    envp.push_back(nullptr);
+    if (posix_spawn(&pid_, cargs[0], &fa, nullptr, cargs.data(), envp.data()) != 0) pid_ = -1;
+    posix_spawn_file_actions_destroy(&fa);
+  }
+  ~ChildProcess() {
+    if (pid_ > 0) {
+      ::kill(pid_, SIGTERM);
+      Wait(std::chrono::seconds(60));
+      if (pid_ > 0) {
+        ::kill(pid_, SIGKILL);
+        ::waitpid(pid_, nullptr, 0);
+      }
+    }
+  }
+  ChildProcess(const ChildProcess&) = delete;
+  ChildProcess& operator=(const ChildProcess&) = delete;
+
+  bool running() {
+    if (pid_ <= 0) return false;
+    if (const std::optional<int> code = TryReap(pid_)) {
+      pid_ = -1;
+      exit_code_ = *code;
+      return false;
+    }
+    return true;
+  }
+  // Waits up to `budget` for the exit; returns the exit code, or -1 if still running.
+  int Wait(std::chrono::seconds budget) {
+    if (pid_ > 0) {
+      if (const std::optional<int> code =
+              WaitForExit(pid_, budget, std::chrono::milliseconds(50))) {
+        pid_ = -1;
+        exit_code_ = *code;
+      }
+    }
+    return pid_ > 0 ? -1 : exit_code_;
+  }
+  int pid() const { return pid_; }
+
+ private:
+  pid_t pid_ = -1;
+  int exit_code_ = -1;
+};
+
+// Writes `episodes` heuristic-expert LunarLander demonstrations (seeds 0, 1,
+// ...) to `path`: enough expert data for a short run.
+inline Status WriteHeuristicDemos(const std::string& path, int episodes) {
+  COL_ASSIGN_OR_RETURN(auto env, envsim::MakeEnvironment("lunar-lander-continuous"));
+  COL_ASSIGN_OR_RETURN(auto expert, envsim::MakeExpert("lunar-lander-continuous", "heuristic"));
+  std::vector<DemoEpisode> recorded;
+  for (uint64_t seed = 0; seed < static_cast<uint64_t>(episodes); ++seed) {
+    COL_ASSIGN_OR_RETURN(DemoEpisode ep, envsim::RecordEpisode(*env, *expert, seed));
+    recorded.push_back(std::move(ep));
+  }
+  DemoFileHeader header;
+  *header.mutable_env() = env->spec().ToProto();
+  header.set_source(DEMO_SOURCE_SCRIPTED);
+  header.set_expert("heuristic");
+  return envsim::WriteDemoFile(path, header, recorded);
+}
+
+}  // namespace col::integration
