@@ -140,11 +140,19 @@ Status Learner::ObserveEpisode(const EpisodeSummary& e) {
       "evaluation of learner step {} at env step {}: mean return {:.1f} +- {:.1f} over {} "
       "episodes",
       e.learner_step(), options_.env_steps(), m.mean, m.stderr_of_mean, config_.eval_episodes);
-  return WriteRow(m.mean, m.stderr_of_mean);
+  if (!options_.eval_with_next_row) return WriteRow(m.mean, m.stderr_of_mean);
+  if (pending_eval_) COL_RETURN_IF_ERROR(WriteRow());
+  pending_eval_ = m;
+  return Status::Ok();
 }
 
 Status Learner::WriteRow(std::optional<double> eval_mean, std::optional<double> eval_stderr) {
   COL_CHECK(writer_ != nullptr);
+  if (!eval_mean && pending_eval_) {
+    eval_mean = pending_eval_->mean;
+    eval_stderr = pending_eval_->stderr_of_mean;
+    pending_eval_.reset();
+  }
   const auto now = Clock::now();
   MetricsRow row;
   row.env_steps = options_.env_steps();
@@ -170,7 +178,7 @@ Status Learner::WriteRow(std::optional<double> eval_mean, std::optional<double> 
 }
 
 Status Learner::Finish() {
-  if (row_written_ && row_env_steps_ == options_.env_steps() &&
+  if (!pending_eval_ && row_written_ && row_env_steps_ == options_.env_steps() &&
       row_updates_ == algorithm_->learner_step()) {
     return Status::Ok();
   }

@@ -43,6 +43,12 @@ struct LearnerOptions {
   // A Step without a batch is an error (col-train: the schedule only asks when
   // the replay can serve); otherwise Step returns Ok(false) and is asked again.
   bool batch_required = false;
+  // A finished evaluation waits for the next metrics row (WriteRow or Finish)
+  // instead of making a row of its own. For col-learner, whose evaluator reports
+  // at any moment: every row then closes a log interval, as col-train's rows do
+  // (its evaluation row is that interval's row), so the rates and loss means are
+  // over comparable intervals rather than the few milliseconds since the last row.
+  bool eval_with_next_row = false;
 };
 
 class Learner : public VariableSource {
@@ -81,12 +87,15 @@ class Learner : public VariableSource {
   // An episode from any actor: written to episodes.csv; a training episode's
   // return goes into the next row's train_return_mean; evaluation episodes are
   // grouped by the learner step they evaluated and make one evaluation row when
-  // eval_episodes of them arrived.
+  // eval_episodes of them arrived (with options.eval_with_next_row: fill the
+  // next row; a second one finished before that row writes the first's).
   Status ObserveEpisode(const EpisodeSummary& episode);
-  // A metrics row now (interval means since the last row).
+  // A metrics row now (interval means since the last row), carrying the
+  // evaluation waiting for it, if any, when `eval_mean` is not given.
   Status WriteRow(std::optional<double> eval_mean = std::nullopt,
                   std::optional<double> eval_stderr = std::nullopt);
-  // The row at the end of a run, unless the last row already is at this point.
+  // The row at the end of a run, unless the last row already is at this point
+  // and no evaluation waits for a row.
   Status Finish();
 
   // The learner's part of a checkpoint: algorithm state, env, env steps,
@@ -137,6 +146,7 @@ class Learner : public VariableSource {
   int train_returns_ = 0;
   std::map<uint64_t, std::vector<double>> eval_returns_;  // learner step -> returns
   std::optional<double> last_eval_;
+  std::optional<MeanStderr> pending_eval_;  // finished, waiting for the next row
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   double wall_offset_ = 0;  // wall seconds of the run before a resume
   // The last row: where the rates of the next one start.

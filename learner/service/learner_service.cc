@@ -92,6 +92,8 @@ Status LearnerProcess::Open(const std::string& config_text) {
   lo.publish = [this](const WeightSnapshot& snapshot) { return weights_->Write(snapshot); };
   lo.publish_every = c_.publish_every;
   lo.sample_timeout = std::chrono::milliseconds(100);
+  // The evaluator reports at any moment: its results fill the next log row.
+  lo.eval_with_next_row = t_.log_every > 0;
   COL_ASSIGN_OR_RETURN(learner_, Learner::Create(t_, spec, replay_.get(), lo));
 
   std::error_code ec;
@@ -131,7 +133,9 @@ Status LearnerProcess::DrainEpisodes() {
   COL_ASSIGN_OR_RETURN(auto episodes, episodes_->Take());
   for (const EpisodeSummary& e : episodes) COL_RETURN_IF_ERROR(learner_->ObserveEpisode(e));
   const uint64_t steps = replay_->inserts_total();
-  if (t_.log_every > 0 && steps - last_log_steps_ >= static_cast<uint64_t>(t_.log_every)) {
+  // The row at the budget is Finish's, once the last evaluations are in.
+  if (t_.log_every > 0 && steps < static_cast<uint64_t>(t_.env_steps) &&
+      steps - last_log_steps_ >= static_cast<uint64_t>(t_.log_every)) {
     last_log_steps_ = steps;
     COL_RETURN_IF_ERROR(learner_->WriteRow());
   }
