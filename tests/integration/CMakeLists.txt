@@ -4,4 +4,11 @@ target_compile_definitions(topology_test PRIVATE
   COL_LAUNCH_BIN="$<TARGET_FILE:col-launch>"
   COL_CONFIG_DIR="${CMAKE_SOURCE_DIR}/deploy/configs")
 add_dependencies(topology_test col-launch col-replay col-learner col-actor)
+# col-train and col-launch on one config: the same metrics.csv (docs/operations.md).
+col_test(parity_test SOURCES parity_test.cc LIBS col_envsim col_base col_proto)
+target_compile_definitions(parity_test PRIVATE
+  COL_LAUNCH_BIN="$<TARGET_FILE:col-launch>"
+  COL_TRAIN_BIN="$<TARGET_FILE:col-train>"
+  COL_CONFIG_DIR="${CMAKE_SOURCE_DIR}/deploy/configs")
+add_dependencies(parity_test col-train col-launch col-replay col-learner col-actor)
 include(${CMAKE_CURRENT_SOURCE_DIR}/netns_tests.cmake)
