@@ -21,8 +21,11 @@ if(COL_NATIVE_ARCH)
   # With -march=native GCC 12 reports false positives: (maybe-)uninitialized inside
   # its own AVX-512 intrinsics (_mm512_undefined_ps, GCC PR105593), and restrict in
   # std::string concatenation (GCC PR105651).
-  target_compile_options(col_learner PUBLIC
-    -march=native -Wno-uninitialized -Wno-maybe-uninitialized -Wno-restrict)
+  target_compile_options(col_learner PUBLIC -march=native)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(col_learner PUBLIC
+      -Wno-uninitialized -Wno-maybe-uninitialized -Wno-restrict)
+  endif()
 endif()
 # Eigen's matrix products take their packing buffers from the stack up to this
 # size instead of malloc/free per product (which trimmed and regrew the heap on
