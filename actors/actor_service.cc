@@ -15,9 +15,12 @@
 #include "envsim/environment.h"
 #include "idl/base/clock.h"
 #include "idl/base/log.h"
+#include "idl/dds/control.h"
 #include "idl/dds/dds_replay_client.h"
 #include "idl/dds/dds_variable_client.h"
+#include "idl/dds/endpoints.h"
 #include "idl/dds/reader.h"
+#include "idl/dds/stats_publisher.h"
 #include "idl/dds/topics.h"
 #include "idl/dds/writer.h"
 #include "idl/proto/control.pb.h"
@@ -58,6 +61,8 @@ class ActorProcess {
   Status RunTraining();
   Status RunEvaluator();
   bool Stopping() const { return stop_.load() || shutdown_; }
+  // On col/control: "col-actor/<id>" (evaluators too: they have ids of their own).
+  std::string Address() const { return fmt::format("col-actor/{}", c_.actor_id); }
   std::string Name() const {
     return fmt::format("col-actor/{}{}", c_.actor_id, c_.evaluator ? " (evaluator)" : "");
   }
@@ -69,7 +74,7 @@ class ActorProcess {
   std::unique_ptr<dds::DdsReplayClient> replay_;  // training actors: col/transitions
   std::unique_ptr<dds::DdsVariableClient> variables_;
   std::optional<dds::Writer<EpisodeSummary>> episodes_;
-  std::optional<dds::Writer<Stats>> stats_;
+  std::optional<dds::StatsPublisher> stats_;
   std::optional<dds::Reader<Control>> control_;
   std::optional<dds::Reader<InsertCredit>> credit_;  // training actors with pace_by_credit
   CreditGate gate_;
@@ -86,8 +91,7 @@ class ActorProcess {
   std::unique_ptr<EnvironmentLoop> loop_;
   double last_latency_ms_ = 0;
   std::vector<double> latencies_ms_;
-  Clock::time_point stats_t0_ = Clock::now();
-  uint64_t stats_steps0_ = 0;
+  uint64_t stats_steps0_ = 0;  // env steps at the previous stats report
   uint64_t backpressure_waits_ = 0;
   EveryPeriod backpressure_log_{std::chrono::seconds(30)};
 };
@@ -102,17 +106,14 @@ Status ActorProcess::Open() {
     // no writer: the replay counts matched writers as actors sharing its credit.
     COL_ASSIGN_OR_RETURN(replay_, dds::DdsReplayClient::Create(*participant_, {.insert = true}));
   }
-  COL_ASSIGN_OR_RETURN(auto ep, dds::Writer<EpisodeSummary>::Create(*participant_, dds::kEpisodes));
-  episodes_.emplace(std::move(ep));
-  COL_ASSIGN_OR_RETURN(auto st, dds::Writer<Stats>::Create(*participant_, dds::kStats));
-  stats_.emplace(std::move(st));
+  COL_RETURN_IF_ERROR(dds::Open(*participant_, dds::kEpisodes, &episodes_));
+  COL_ASSIGN_OR_RETURN(auto stats,
+                       dds::StatsPublisher::Create(*participant_, Name(), c_.stats_seconds));
+  stats_.emplace(std::move(stats));
   COL_ASSIGN_OR_RETURN(variables_, dds::DdsVariableClient::Create(*participant_));
-  COL_ASSIGN_OR_RETURN(auto k, dds::Reader<Control>::Create(*participant_, dds::kControl));
-  control_.emplace(std::move(k));
+  COL_RETURN_IF_ERROR(dds::Open(*participant_, dds::kControl, &control_));
   if (!c_.evaluator && c_.pace_by_credit) {
-    COL_ASSIGN_OR_RETURN(auto cr,
-                         dds::Reader<InsertCredit>::Create(*participant_, dds::kInsertCredit));
-    credit_.emplace(std::move(cr));
+    COL_RETURN_IF_ERROR(dds::Open(*participant_, dds::kInsertCredit, &credit_));
   }
 
   std::vector<std::unique_ptr<envsim::Environment>> envs;
@@ -173,8 +174,7 @@ Result<bool> ActorProcess::PollWeights() {
 Status ActorProcess::PollControl() {
   COL_ASSIGN_OR_RETURN(auto commands, control_->Take());
   for (const Control& k : commands) {
-    if (k.command() == CONTROL_SHUTDOWN &&
-        (k.target().empty() || k.target() == Name() || k.target() == "col-actor")) {
+    if (dds::IsShutdownFor(k, Address())) {
       spdlog::info("shutdown requested by {}", k.sender());
       shutdown_ = true;
     }
@@ -183,37 +183,33 @@ Status ActorProcess::PollControl() {
 }
 
 Status ActorProcess::PublishStats() {
-  const auto now = Clock::now();
-  const double dt = ToSeconds(now - stats_t0_);
-  if (dt < c_.stats_seconds) return Status::Ok();
-  Stats s;
-  s.set_source(Name());
-  s.set_wall_time(UnixSeconds());
-  ActorStats* a = s.mutable_actor();
-  a->set_actor_id(c_.actor_id);
-  a->set_env_steps(loop_->env_steps());
-  a->set_episodes(loop_->episodes());
-  a->set_policy_version(actor_->policy_version());
-  a->set_policy_lag(actor_->newest_version() -
-                    std::min(actor_->newest_version(), actor_->policy_version()));
-  a->set_env_steps_per_s(static_cast<double>(loop_->env_steps() - stats_steps0_) / dt);
-  a->set_chunks_sent(adder_ ? adder_->chunks_sent() : 0);
-  a->set_evaluator(c_.evaluator);
-  a->set_weights_received(actor_->weights_received());
-  a->set_weights_latency_ms(last_latency_ms_);
-  if (!latencies_ms_.empty()) {
-    a->set_weights_latency_p50_ms(Percentile(latencies_ms_, 0.5));
-    a->set_weights_latency_p90_ms(Percentile(latencies_ms_, 0.9));
-  }
-  a->set_write_retries(backpressure_waits_);
-  if (!c_.evaluator) {
-    a->set_pacing(std::string(PacingName(credit_ ? gate_.pacing(now) : Pacing::kNone)));
-    a->set_credit_pauses(credit_pauses_);
-    a->set_credit_wait_s(credit_wait_s_ + (paused_since_ ? ToSeconds(now - *paused_since_) : 0.0));
-  }
-  stats_t0_ = now;
-  stats_steps0_ = loop_->env_steps();
-  return stats_->Write(s);
+  return stats_->MaybePublish([this](Stats& s, double interval_s) {
+    const auto now = Clock::now();
+    ActorStats* a = s.mutable_actor();
+    a->set_actor_id(c_.actor_id);
+    a->set_env_steps(loop_->env_steps());
+    a->set_episodes(loop_->episodes());
+    a->set_policy_version(actor_->policy_version());
+    a->set_policy_lag(actor_->newest_version() -
+                      std::min(actor_->newest_version(), actor_->policy_version()));
+    a->set_env_steps_per_s(static_cast<double>(loop_->env_steps() - stats_steps0_) / interval_s);
+    a->set_chunks_sent(adder_ ? adder_->chunks_sent() : 0);
+    a->set_evaluator(c_.evaluator);
+    a->set_weights_received(actor_->weights_received());
+    a->set_weights_latency_ms(last_latency_ms_);
+    if (!latencies_ms_.empty()) {
+      a->set_weights_latency_p50_ms(Percentile(latencies_ms_, 0.5));
+      a->set_weights_latency_p90_ms(Percentile(latencies_ms_, 0.9));
+    }
+    a->set_write_retries(backpressure_waits_);
+    if (!c_.evaluator) {
+      a->set_pacing(std::string(PacingName(credit_ ? gate_.pacing(now) : Pacing::kNone)));
+      a->set_credit_pauses(credit_pauses_);
+      a->set_credit_wait_s(credit_wait_s_ +
+                           (paused_since_ ? ToSeconds(now - *paused_since_) : 0.0));
+    }
+    stats_steps0_ = loop_->env_steps();
+  });
 }
 
 void ActorProcess::LogPacing(Pacing p) {
@@ -377,6 +373,7 @@ Status RunActor(const ActorServiceConfig& config, const std::atomic<bool>& stop)
   if (config.num_envs < 1) return InvalidArgument("num_envs: must be >= 1");
   COL_RETURN_IF_ERROR(ValidateNoiseConfig(config.noise));
   if (config.eval_episodes < 1) return InvalidArgument("eval_episodes: must be >= 1");
+  if (config.stats_seconds <= 0) return InvalidArgument("stats_seconds: must be positive");
   ActorProcess p(config, stop);
   return p.Run();
 }

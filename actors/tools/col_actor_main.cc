@@ -1,11 +1,10 @@
 // col-actor: a rollout actor (or, with --eval, an evaluator) of a distributed
-// col run. See docs/operations.md.
-#include <spdlog/spdlog.h>
-
+// col run. See docs/operations.md; exit codes as idl/base/main_runner.h.
 #include <CLI/CLI.hpp>
 
 #include "actors/actor_service.h"
 #include "idl/base/log.h"
+#include "idl/base/main_runner.h"
 #include "idl/base/signals.h"
 #include "idl/dds/flags.h"
 
@@ -65,21 +64,13 @@ int main(int argc, char** argv) {
   app.add_option("--log-level", log_level, std::string("Log level: ") + col::LogLevelNames())
       ->capture_default_str();
   col::dds::AddDdsFlags(app, &c.dds);
-  CLI11_PARSE(app, argc, argv);
-  c.adder.chunk_steps = chunk_steps;
-  c.adder.flush_period = std::chrono::milliseconds(flush_ms);
-  c.pace_by_credit = !no_credit_pacing;
-  c.credit.stale_after = std::chrono::milliseconds(credit_stale_ms);
-
-  if (auto s = col::SetupLogging("col-actor/" + std::to_string(c.actor_id), log_level); !s.ok()) {
-    std::fprintf(stderr, "col-actor: %s\n", s.ToString().c_str());
-    return 2;
-  }
-  const std::atomic<bool>& stop = col::InstallStopSignals();
-  const col::Status s = col::actors::RunActor(c, stop);
-  if (!s.ok()) {
-    spdlog::error("{}", s.ToString());
-    return 1;
-  }
-  return 0;
+  return col::RunMain("col-actor", app, argc, argv, [&]() -> col::Status {
+    c.adder.chunk_steps = chunk_steps;
+    c.adder.flush_period = std::chrono::milliseconds(flush_ms);
+    c.pace_by_credit = !no_credit_pacing;
+    c.credit.stale_after = std::chrono::milliseconds(credit_stale_ms);
+    COL_RETURN_IF_ERROR(col::SetupLogging("col-actor/" + std::to_string(c.actor_id), log_level));
+    const std::atomic<bool>& stop = col::InstallStopSignals();
+    return col::actors::RunActor(c, stop);
+  });
 }

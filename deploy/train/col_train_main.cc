@@ -9,6 +9,7 @@
 
 #include "deploy/train/trainer.h"
 #include "idl/base/log.h"
+#include "idl/base/main_runner.h"
 #include "idl/base/signals.h"
 #include "learner/tools/bench_update.h"
 #include "learner/train/train_command.h"
@@ -28,45 +29,29 @@ void RegisterBenchUpdate(CLI::App& app, col::learner::BenchUpdateOptions* o) {
   sub->add_option("--warmup", o->warmup, "Untimed updates first")->capture_default_str();
 }
 
-int BenchUpdateCommand(const col::learner::BenchUpdateOptions& o) {
-  const auto r = col::learner::RunBenchUpdate(o);
-  if (!r.ok()) {
-    std::fprintf(stderr, "col-train bench-update: %s\n", r.status().ToString().c_str());
-    return 1;
-  }
+col::Status BenchUpdateCommand(const col::learner::BenchUpdateOptions& o) {
+  COL_ASSIGN_OR_RETURN(const auto r, col::learner::RunBenchUpdate(o));
   std::printf(
       "col_update batch=%d hidden=%d layers=%d threads=%d updates=%d seconds=%.3f "
       "cpu_updates_per_s=%.1f\n",
-      o.batch, o.hidden, o.layers, o.threads, o.updates, r->seconds, r->cpu_updates_per_s);
-  std::printf("updates_per_s=%.1f\n", r->updates_per_s);
-  return 0;
+      o.batch, o.hidden, o.layers, o.threads, o.updates, r.seconds, r.cpu_updates_per_s);
+  std::printf("updates_per_s=%.1f\n", r.updates_per_s);
+  return col::Status::Ok();
+}
+
+col::Status TrainCommand(col::learner::TrainFlags& flags, const col::learner::TrainConfig& config) {
+  COL_RETURN_IF_ERROR(col::SetupLogging("col-train", flags.log_level()));
+  if (auto s = flags.Resolve(); !s.ok()) {
+    return col::InvalidArgument("config refused: " + s.message());
+  }
+  const std::atomic<bool>& stop = col::InstallStopSignals();
+  COL_RETURN_IF_ERROR(col::train::RunTraining(config, flags.ToToml(), &stop));
+  spdlog::info("done: {}/metrics.csv, {}/episodes.csv, {}/checkpoints/", config.out, config.out,
+               config.out);
+  return col::Status::Ok();
 }
 
 }  // namespace
-
-int TrainCommand(col::learner::TrainFlags& flags, const col::learner::TrainConfig& config) {
-  if (auto s = col::SetupLogging("col-train", flags.log_level()); !s.ok()) {
-    std::fprintf(stderr, "col-train: %s\n", s.ToString().c_str());
-    return 2;
-  }
-  if (auto s = flags.Resolve(); !s.ok()) {
-    std::fprintf(stderr, "col-train: config refused: %s\n", s.ToString().c_str());
-    return 2;
-  }
-  const std::atomic<bool>& stop = col::InstallStopSignals();
-  const col::Status s = col::train::RunTraining(config, flags.ToToml(), &stop);
-  if (s.code() == col::StatusCode::kCancelled) {
-    spdlog::warn("{}", s.message());
-    return 130;
-  }
-  if (!s.ok()) {
-    spdlog::error("{}", s.ToString());
-    return 1;
-  }
-  spdlog::info("done: {}/metrics.csv, {}/episodes.csv, {}/checkpoints/", config.out, config.out,
-               config.out);
-  return 0;
-}
 
 int main(int argc, char** argv) {
   CLI::App app{"col-train: trains CoL (or a baseline) in one process; subcommands are tools"};
@@ -74,7 +59,8 @@ int main(int argc, char** argv) {
   col::learner::TrainFlags flags(&app, &train);
   col::learner::BenchUpdateOptions bench;
   RegisterBenchUpdate(app, &bench);
-  CLI11_PARSE(app, argc, argv);
-  if (app.got_subcommand("bench-update")) return BenchUpdateCommand(bench);
-  return TrainCommand(flags, train);
+  return col::RunMain("col-train", app, argc, argv, [&]() -> col::Status {
+    if (app.got_subcommand("bench-update")) return BenchUpdateCommand(bench);
+    return TrainCommand(flags, train);
+  });
 }

@@ -8,12 +8,16 @@
 #include <fstream>
 #include <memory>
 #include <optional>
+#include <string_view>
 #include <thread>
 
 #include "envsim/environment.h"
 #include "idl/base/clock.h"
+#include "idl/dds/control.h"
 #include "idl/dds/dds_replay_client.h"
+#include "idl/dds/endpoints.h"
 #include "idl/dds/reader.h"
+#include "idl/dds/stats_publisher.h"
 #include "idl/dds/topics.h"
 #include "idl/dds/writer.h"
 #include "idl/proto/control.pb.h"
@@ -26,6 +30,8 @@ namespace col::learner {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+constexpr std::string_view kName = "col-learner";  // role and address on col/control, col/stats
 
 class LearnerProcess {
  public:
@@ -55,13 +61,12 @@ class LearnerProcess {
   std::unique_ptr<Learner> learner_;
   std::unique_ptr<ProgressLine> progress_;
   std::optional<dds::Writer<WeightSnapshot>> weights_;
-  std::optional<dds::Writer<Stats>> stats_;
+  std::optional<dds::StatsPublisher> stats_;
   std::optional<dds::Writer<Control>> control_out_;
   std::optional<dds::Reader<EpisodeSummary>> episodes_;
   std::optional<dds::Reader<Control>> control_;
   uint64_t last_log_steps_ = 0, last_ckpt_steps_ = 0;
-  Clock::time_point stats_t0_ = Clock::now();
-  uint64_t stats_updates0_ = 0;
+  uint64_t stats_updates0_ = 0;  // learner step at the previous stats report
 };
 
 Status LearnerProcess::Open(const std::string& config_text) {
@@ -69,23 +74,20 @@ Status LearnerProcess::Open(const std::string& config_text) {
   const EnvironmentSpec spec = probe->spec();
 
   dds::ParticipantConfig pc = c_.dds;
-  pc.name = "col-learner";
+  pc.name = std::string(kName);
   COL_ASSIGN_OR_RETURN(participant_, dds::Participant::Create(pc));
   COL_ASSIGN_OR_RETURN(replay_, dds::DdsReplayClient::Create(
                                     *participant_, {.sample = true,
                                                     .learner_id = c_.learner_id,
                                                     .max_in_flight = c_.max_in_flight,
                                                     .request_timeout_ms = c_.request_timeout_ms}));
-  COL_ASSIGN_OR_RETURN(auto w, dds::Writer<WeightSnapshot>::Create(*participant_, dds::kWeights));
-  weights_.emplace(std::move(w));
-  COL_ASSIGN_OR_RETURN(auto s, dds::Writer<Stats>::Create(*participant_, dds::kStats));
-  stats_.emplace(std::move(s));
-  COL_ASSIGN_OR_RETURN(auto ko, dds::Writer<Control>::Create(*participant_, dds::kControl));
-  control_out_.emplace(std::move(ko));
-  COL_ASSIGN_OR_RETURN(auto e, dds::Reader<EpisodeSummary>::Create(*participant_, dds::kEpisodes));
-  episodes_.emplace(std::move(e));
-  COL_ASSIGN_OR_RETURN(auto k, dds::Reader<Control>::Create(*participant_, dds::kControl));
-  control_.emplace(std::move(k));
+  COL_RETURN_IF_ERROR(dds::Open(*participant_, dds::kWeights, &weights_));
+  COL_ASSIGN_OR_RETURN(
+      auto stats, dds::StatsPublisher::Create(*participant_, std::string(kName), c_.stats_seconds));
+  stats_.emplace(std::move(stats));
+  COL_RETURN_IF_ERROR(dds::Open(*participant_, dds::kControl, &control_out_));
+  COL_RETURN_IF_ERROR(dds::Open(*participant_, dds::kEpisodes, &episodes_));
+  COL_RETURN_IF_ERROR(dds::Open(*participant_, dds::kControl, &control_));
 
   LearnerOptions lo;
   lo.env_steps = [this] { return replay_->inserts_total(); };
@@ -143,35 +145,28 @@ Status LearnerProcess::DrainEpisodes() {
 }
 
 Status LearnerProcess::PublishStats() {
-  const double dt = ToSeconds(Clock::now() - stats_t0_);
-  if (dt < c_.stats_seconds) return Status::Ok();
-  const UpdateStats& u = learner_->last_stats();
-  Stats s;
-  s.set_source("col-learner");
-  s.set_wall_time(UnixSeconds());
-  LearnerStats* l = s.mutable_learner();
-  l->set_step(learner_->learner_step());
-  l->set_phase(learner_->phase_name());
-  l->set_weights_version(learner_->weights_version());
-  l->set_updates_per_s(static_cast<double>(learner_->learner_step() - stats_updates0_) / dt);
-  l->set_loss_q(static_cast<float>(u.loss_q));
-  l->set_loss_actor(static_cast<float>(u.loss_actor));
-  l->set_loss_bc(static_cast<float>(u.loss_bc));
-  l->set_q_mean(static_cast<float>(u.q_mean));
-  l->set_batches_received(replay_->batches_received());
-  l->set_requests_in_flight(static_cast<uint32_t>(replay_->requests_in_flight()));
-  stats_t0_ = Clock::now();
-  stats_updates0_ = learner_->learner_step();
-  return stats_->Write(s);
+  return stats_->MaybePublish([this](Stats& s, double interval_s) {
+    const UpdateStats& u = learner_->last_stats();
+    LearnerStats* l = s.mutable_learner();
+    l->set_step(learner_->learner_step());
+    l->set_phase(learner_->phase_name());
+    l->set_weights_version(learner_->weights_version());
+    l->set_updates_per_s(static_cast<double>(learner_->learner_step() - stats_updates0_) /
+                         interval_s);
+    l->set_loss_q(static_cast<float>(u.loss_q));
+    l->set_loss_actor(static_cast<float>(u.loss_actor));
+    l->set_loss_bc(static_cast<float>(u.loss_bc));
+    l->set_q_mean(static_cast<float>(u.q_mean));
+    l->set_batches_received(replay_->batches_received());
+    l->set_requests_in_flight(static_cast<uint32_t>(replay_->requests_in_flight()));
+    stats_updates0_ = learner_->learner_step();
+  });
 }
 
 Status LearnerProcess::PollControl() {
   COL_ASSIGN_OR_RETURN(auto commands, control_->Take());
   for (const Control& k : commands) {
-    if (k.command() == CONTROL_SHUTDOWN && k.sender() != "col-learner" &&
-        (k.target().empty() || k.target() == "col-learner")) {
-      shutdown_ = true;
-    }
+    if (dds::IsShutdownFor(k, kName)) shutdown_ = true;
   }
   return Status::Ok();
 }
@@ -233,7 +228,7 @@ Status LearnerProcess::Run(const std::string& config_text) {
   if (!stop_.load() && c_.shutdown_at_end) {
     Control k;
     k.set_command(CONTROL_SHUTDOWN);
-    k.set_sender("col-learner");
+    k.set_sender(std::string(kName));
     k.set_sequence(1);
     COL_RETURN_IF_ERROR(control_out_->Write(k));
     (void)control_out_->WaitForAcknowledgments(std::chrono::seconds(2));
@@ -249,6 +244,7 @@ Status RunLearner(const LearnerServiceConfig& config, const std::string& resolve
   COL_RETURN_IF_ERROR(ValidateTrainConfig(config.train));
   if (config.max_in_flight < 1) return InvalidArgument("max_in_flight: must be >= 1");
   if (config.publish_every < 1) return InvalidArgument("publish_every: must be >= 1");
+  if (config.stats_seconds <= 0) return InvalidArgument("stats_seconds: must be positive");
   LearnerProcess p(config, stop);
   return p.Run(resolved_config_text);
 }

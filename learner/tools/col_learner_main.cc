@@ -1,11 +1,10 @@
 // col-learner: the learner process of a distributed col run. Takes the same
 // config file and training flags as col-train, plus the distributed ones. See
-// docs/operations.md.
-#include <spdlog/spdlog.h>
-
+// docs/operations.md. Exit codes as idl/base/main_runner.h.
 #include <CLI/CLI.hpp>
 
 #include "idl/base/log.h"
+#include "idl/base/main_runner.h"
 #include "idl/base/signals.h"
 #include "idl/dds/flags.h"
 #include "learner/service/learner_service.h"
@@ -33,22 +32,13 @@ int main(int argc, char** argv) {
   app.add_flag("--no-shutdown-at-end", keep_running,
                "Do not send CONTROL_SHUTDOWN when the env-step budget is reached");
   col::dds::AddDdsFlags(app, &c.dds);
-  CLI11_PARSE(app, argc, argv);
-  c.shutdown_at_end = !keep_running;
-
-  if (auto s = col::SetupLogging("col-learner", flags.log_level()); !s.ok()) {
-    std::fprintf(stderr, "col-learner: %s\n", s.ToString().c_str());
-    return 2;
-  }
-  if (auto s = flags.Resolve(); !s.ok()) {
-    std::fprintf(stderr, "col-learner: config refused: %s\n", s.ToString().c_str());
-    return 2;
-  }
-  const std::atomic<bool>& stop = col::InstallStopSignals();
-  const col::Status s = col::learner::RunLearner(c, flags.ToToml(), stop);
-  if (!s.ok()) {
-    spdlog::error("{}", s.ToString());
-    return 1;
-  }
-  return 0;
+  return col::RunMain("col-learner", app, argc, argv, [&]() -> col::Status {
+    c.shutdown_at_end = !keep_running;
+    COL_RETURN_IF_ERROR(col::SetupLogging("col-learner", flags.log_level()));
+    if (auto s = flags.Resolve(); !s.ok()) {
+      return col::InvalidArgument("config refused: " + s.message());
+    }
+    const std::atomic<bool>& stop = col::InstallStopSignals();
+    return col::learner::RunLearner(c, flags.ToToml(), stop);
+  });
 }

@@ -1,0 +1,125 @@
+// actors::Actor and the in-process VariableClient: the actor acts with the newest
+// weights its client offers, swaps them only between steps, keeps the old ones
+// when a snapshot does not fit, and observes steps into its adder; EnvironmentLoop
+// stamps episodes with the actor's policy version and learner step.
+#include "actors/actor.h"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "actors/environment_loop.h"
+#include "envsim/environment.h"
+#include "idl/core/variable_client.h"
+#include "learner/col/col_learner.h"
+
+namespace col::actors {
+namespace {
+
+// A VariableSource whose weights come from a real CoL actor network.
+class Source : public VariableSource {
+ public:
+  explicit Source(int obs_dim, int action_dim) {
+    learner::CoLConfig c;
+    c.actor_hidden = {8};
+    c.critic_hidden = {8};
+    auto l = learner::CoLLearner::Create(c, obs_dim, action_dim);
+    EXPECT_TRUE(l.ok());
+    learner_ = std::move(l).value();
+  }
+  uint64_t variables_version() const override { return version; }
+  WeightSnapshot Variables() const override {
+    WeightSnapshot w = learner_->ActorSnapshot();
+    w.set_version(version);
+    w.set_learner_step(version * 10);
+    if (broken) w.set_architecture("mlp 3-3 elu tanh");
+    return w;
+  }
+  uint64_t version = 1;
+  bool broken = false;
+
+ private:
+  std::unique_ptr<learner::CoLLearner> learner_;
+};
+
+TEST(LocalVariableClientTest, PollReturnsASnapshotOnlyWhenTheVersionMoved) {
+  Source source(8, 2);
+  LocalVariableClient client(&source);
+  auto first = client.Poll();
+  ASSERT_TRUE(first.ok() && first->has_value());
+  EXPECT_EQ((*first)->version(), 1u);
+  auto again = client.Poll();
+  ASSERT_TRUE(again.ok());
+  EXPECT_FALSE(again->has_value());
+  source.version = 2;
+  EXPECT_EQ(client.newest_version(), 2u);
+  auto second = client.Poll();
+  ASSERT_TRUE(second.ok() && second->has_value());
+  EXPECT_EQ((*second)->version(), 2u);
+}
+
+TEST(ActorTest, UpdatesBetweenStepsAndKeepsOldWeightsWhenASnapshotDoesNotFit) {
+  Source source(8, 2);
+  LocalVariableClient client(&source);
+  Actor actor(&client, nullptr);
+  std::vector<float> obs(8, 0.3f), action(2, 7.0f);
+  actor.SelectAction(obs, action);
+  EXPECT_EQ(action, std::vector<float>(2, 0.0f)) << "no weights yet: zeros";
+  EXPECT_FALSE(actor.has_weights());
+
+  auto updated = actor.Update();
+  ASSERT_TRUE(updated.ok() && *updated);
+  EXPECT_EQ(actor.policy_version(), 1u);
+  EXPECT_EQ(actor.learner_step(), 10u);
+  actor.SelectAction(obs, action);
+  const std::vector<float> acted = action;
+  EXPECT_NE(acted, std::vector<float>(2, 0.0f));
+
+  auto nothing_new = actor.Update();
+  ASSERT_TRUE(nothing_new.ok());
+  EXPECT_FALSE(*nothing_new);
+
+  source.version = 2;
+  source.broken = true;
+  auto refused = actor.Update();
+  ASSERT_TRUE(refused.ok());
+  EXPECT_FALSE(*refused);
+  EXPECT_EQ(actor.weights_refused(), 1u);
+  EXPECT_EQ(actor.policy_version(), 1u);
+  actor.SelectAction(obs, action);
+  EXPECT_EQ(action, acted) << "the old weights stay in use";
+}
+
+TEST(ActorTest, TheLoopStampsEpisodesAndTheAdderReceivesEverySteps) {
+  auto env = envsim::MakeEnvironment("lunar-lander-continuous");
+  ASSERT_TRUE(env.ok());
+  const EnvironmentSpec spec = (*env)->spec();
+  Source source(spec.obs_dim, spec.action_dim);
+  source.version = 4;
+  LocalVariableClient client(&source);
+  uint64_t steps_sent = 0;
+  ChunkAdder adder(0, spec, 1, AdderConfig{.chunk_steps = 16}, [&](TransitionChunk&& chunk) {
+    steps_sent += static_cast<uint64_t>(chunk.num_steps());
+    EXPECT_EQ(chunk.policy_version(), 4u);
+    return Status::Ok();
+  });
+  Actor actor(&client, &adder);
+  ASSERT_TRUE(actor.Update().ok());
+  std::vector<EpisodeSummary> episodes;
+  std::vector<std::unique_ptr<envsim::Environment>> envs;
+  envs.push_back(std::move(env).value());
+  EnvironmentLoop loop(std::move(envs), &actor, LoopConfig{.actor_id = 0, .seed = 1},
+                       [&](const EpisodeSummary& e) { episodes.push_back(e); });
+  while (episodes.empty()) ASSERT_TRUE(loop.StepAll().ok());
+  ASSERT_TRUE(loop.AbortEpisodes().ok());
+  EXPECT_EQ(steps_sent, loop.env_steps());
+  EXPECT_EQ(episodes[0].policy_version(), 4u);
+  EXPECT_EQ(episodes[0].learner_step(), 40u);
+  const auto evals = loop.Evaluate(std::vector<uint64_t>{7});
+  ASSERT_EQ(evals.size(), 1u);
+  EXPECT_TRUE(evals[0].evaluation());
+  EXPECT_EQ(steps_sent, loop.env_steps()) << "evaluation steps are not observed";
+}
+
+}  // namespace
+}  // namespace col::actors

@@ -1,0 +1,255 @@
+// learner::Learner, the one learner role of col-train and col-learner, tested in
+// one process against a fake ReplayClient (the seam): one batch per Step, PER
+// priorities sent once without epsilon, the pre-training budget exactly,
+// metrics rows with interval means and evaluation rows, the final row.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "learner/learner.h"
+#include "tests/learner/test_util.h"
+
+namespace col::learner {
+namespace {
+
+constexpr int kObs = 4;
+constexpr int kAct = 2;
+
+// Serves synthetic batches (n_expert = all for expert-only requests) and records
+// what the learner sends back.
+class FakeReplay : public ReplayClient {
+ public:
+  Status Insert(const TransitionChunk&) override { return Status::Ok(); }
+  Result<bool> Sample(const SampleSpec& spec, Batch* out) override {
+    ++samples;
+    if (spec.expert_only) ++expert_only_samples;
+    if (empty) return false;
+    *out = testing::MakeBatch(spec.batch_size, kObs, kAct,
+                              spec.expert_only ? spec.batch_size : spec.batch_size / 4, samples);
+    for (int i = 0; i < out->size; ++i) out->item_id[static_cast<size_t>(i)] = 1000 + i;
+    return true;
+  }
+  Status UpdatePriorities(std::span<const uint64_t> ids, std::span<const float> abs_td) override {
+    priority_ids.assign(ids.begin(), ids.end());
+    priorities.assign(abs_td.begin(), abs_td.end());
+    return Status::Ok();
+  }
+  uint64_t inserts_total() const override { return 0; }
+
+  bool empty = false;
+  uint64_t samples = 0, expert_only_samples = 0;
+  std::vector<uint64_t> priority_ids;
+  std::vector<float> priorities;
+};
+
+class LearnerRoleTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("col-learner-role." + std::to_string(::getpid()) + "." +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+    config_.out = dir_.string();
+    config_.seed = 3;
+    config_.log_every = 3;
+    config_.eval_episodes = 2;
+    config_.learner.actor_hidden = {16, 16};
+    config_.learner.critic_hidden = {16, 16};
+    config_.learner.batch_size = 16;
+    config_.learner.pretrain_steps = 7;
+    spec_.name = "test";
+    spec_.obs_dim = kObs;
+    spec_.action_dim = kAct;
+    spec_.action_low = {-1, -1};
+    spec_.action_high = {1, 1};
+  }
+  void TearDown() override {
+    if (!HasFailure()) std::filesystem::remove_all(dir_);
+  }
+
+  std::unique_ptr<Learner> Make(LearnerOptions o = {}) {
+    o.env_steps = [this] { return env_steps_; };
+    auto r = Learner::Create(config_, spec_, &replay_, o);
+    EXPECT_TRUE(r.ok()) << r.status().ToString();
+    auto learner = std::move(r).value();
+    EXPECT_TRUE(learner->OpenRunFiles(false).ok());
+    return learner;
+  }
+
+  // metrics.csv rows (header dropped), each split at commas.
+  std::vector<std::vector<std::string>> Rows() const {
+    std::ifstream in(dir_ / "metrics.csv");
+    std::string line;
+    std::vector<std::vector<std::string>> rows;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      std::vector<std::string> cells;
+      std::stringstream s(line);
+      std::string cell;
+      while (std::getline(s, cell, ',')) cells.push_back(cell);
+      if (line.back() == ',') cells.push_back("");
+      rows.push_back(cells);
+    }
+    return rows;
+  }
+
+  std::filesystem::path dir_;
+  TrainConfig config_;
+  EnvironmentSpec spec_;
+  FakeReplay replay_;
+  uint64_t env_steps_ = 0;
+};
+
+// Column indices of RunWriter::kMetricsHeader.
+constexpr size_t kEnvSteps = 0, kUpdates = 1, kPhase = 2, kEvalMean = 5, kLossQ = 7,
+                 kUpdatesPerS = 11;
+
+TEST_F(LearnerRoleTest, PretrainTakesExactlyTheBudgetOnExpertBatches) {
+  auto learner = Make();
+  int between = 0;
+  ASSERT_TRUE(learner
+                  ->Pretrain(nullptr,
+                             [&] {
+                               ++between;
+                               return Status::Ok();
+                             })
+                  .ok());
+  EXPECT_EQ(learner->learner_step(), 7u);
+  EXPECT_EQ(learner->algorithm().pretrain_steps_done(), 7u);
+  EXPECT_EQ(replay_.samples, 7u);
+  EXPECT_EQ(replay_.expert_only_samples, 7u);
+  EXPECT_EQ(between, 7);
+  const auto rows = Rows();
+  ASSERT_EQ(rows.size(), 2u);  // at 3 and 6 updates
+  EXPECT_EQ(rows[0][kUpdates], "3");
+  EXPECT_EQ(rows[1][kUpdates], "6");
+  EXPECT_EQ(rows[1][kPhase], "pretrain");
+}
+
+TEST_F(LearnerRoleTest, StoppingEndsPretrainingEarlyAndWithoutError) {
+  auto learner = Make();
+  ASSERT_TRUE(learner->Pretrain([&] { return learner->learner_step() >= 2; }, nullptr).ok());
+  EXPECT_EQ(learner->learner_step(), 2u);
+}
+
+TEST_F(LearnerRoleTest, PrioritizedVariantSendsAbsoluteTdErrorsWithoutEpsilon) {
+  config_.learner.prioritized_replay = true;
+  config_.per_epsilon = 0.5f;  // large: an added epsilon could not hide in rounding
+  auto learner = Make();
+  UpdateStats stats;
+  ASSERT_TRUE(learner->Step(Phase::kTrain, &stats).ok());
+  ASSERT_EQ(stats.td_error.size(), 16u);
+  ASSERT_EQ(replay_.priorities.size(), 16u);
+  for (size_t i = 0; i < stats.td_error.size(); ++i) {
+    EXPECT_EQ(replay_.priorities[i], std::fabs(stats.td_error[i])) << i;
+  }
+  EXPECT_EQ(replay_.priority_ids.front(), 1000u);
+}
+
+TEST_F(LearnerRoleTest, NoPrioritiesForUniformVariants) {
+  auto learner = Make();
+  ASSERT_TRUE(learner->Step(Phase::kTrain).ok());
+  EXPECT_TRUE(replay_.priorities.empty());
+}
+
+TEST_F(LearnerRoleTest, RowsHoldIntervalMeansOfTheLossesAndRates) {
+  auto learner = Make();
+  learner->StartRl();
+  double sum_q = 0;
+  for (int i = 0; i < 4; ++i) {
+    UpdateStats s;
+    ASSERT_TRUE(learner->Step(Phase::kTrain, &s).ok());
+    sum_q += s.loss_q;
+  }
+  env_steps_ = 100;
+  ASSERT_TRUE(learner->WriteRow().ok());
+  UpdateStats last;
+  ASSERT_TRUE(learner->Step(Phase::kTrain, &last).ok());
+  env_steps_ = 150;
+  ASSERT_TRUE(learner->WriteRow().ok());
+  const auto rows = Rows();
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0][kEnvSteps], "100");
+  EXPECT_EQ(rows[0][kPhase], "train");
+  EXPECT_NEAR(std::stod(rows[0][kLossQ]), sum_q / 4, 1e-5 * std::fabs(sum_q / 4) + 1e-9);
+  EXPECT_GT(std::stod(rows[0][kUpdatesPerS]), 0.0);
+  EXPECT_GT(std::stod(rows[0][kUpdatesPerS + 1]), 0.0);
+  // The second interval holds only the fifth update.
+  EXPECT_NEAR(std::stod(rows[1][kLossQ]), last.loss_q, 1e-5 * std::fabs(last.loss_q) + 1e-9);
+}
+
+TEST_F(LearnerRoleTest, EvaluationRowWhenEveryEpisodeOfAStepIsIn) {
+  auto learner = Make();
+  EpisodeSummary e;
+  e.set_evaluation(true);
+  e.set_learner_step(0);
+  e.set_episode_return(10);
+  ASSERT_TRUE(learner->ObserveEpisode(e).ok());
+  EXPECT_TRUE(Rows().empty());
+  e.set_episode_return(20);
+  ASSERT_TRUE(learner->ObserveEpisode(e).ok());
+  const auto rows = Rows();
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(std::stod(rows[0][kEvalMean]), 15.0);
+  ASSERT_TRUE(learner->last_eval().has_value());
+  EXPECT_EQ(*learner->last_eval(), 15.0);
+}
+
+TEST_F(LearnerRoleTest, FinishWritesTheFinalRowOnlyWhenTheRunMoved) {
+  auto learner = Make();
+  learner->StartRl();
+  ASSERT_TRUE(learner->Step(Phase::kTrain).ok());
+  env_steps_ = 10;
+  ASSERT_TRUE(learner->WriteRow().ok());
+  ASSERT_TRUE(learner->Finish().ok());
+  EXPECT_EQ(Rows().size(), 1u);
+  env_steps_ = 20;
+  ASSERT_TRUE(learner->Finish().ok());
+  const auto rows = Rows();
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[1][kEnvSteps], "20");
+}
+
+TEST_F(LearnerRoleTest, AStepWithoutABatchIsOkFalseOrAnErrorWhenRequired) {
+  replay_.empty = true;
+  auto learner = Make();
+  auto r = learner->Step(Phase::kTrain);
+  ASSERT_TRUE(r.ok());
+  EXPECT_FALSE(*r);
+  EXPECT_EQ(learner->learner_step(), 0u);
+  LearnerOptions required;
+  required.batch_required = true;
+  auto strict = Make(required);
+  EXPECT_EQ(strict->Step(Phase::kTrain).status().code(), StatusCode::kUnavailable);
+}
+
+TEST_F(LearnerRoleTest, PublishesEveryNRlUpdatesAndNotInPretraining) {
+  std::vector<WeightSnapshot> published;
+  LearnerOptions o;
+  o.publish = [&](const WeightSnapshot& w) {
+    published.push_back(w);
+    return Status::Ok();
+  };
+  o.publish_every = 2;
+  auto learner = Make(o);
+  ASSERT_TRUE(learner->Pretrain(nullptr, nullptr).ok());
+  EXPECT_TRUE(published.empty());
+  learner->StartRl();
+  for (int i = 0; i < 5; ++i) ASSERT_TRUE(learner->Step(Phase::kTrain).ok());
+  ASSERT_EQ(published.size(), 2u);
+  EXPECT_EQ(published[0].version(), 1u);
+  EXPECT_EQ(published[1].version(), 2u);
+  EXPECT_EQ(published[1].learner_step(), 11u);
+  EXPECT_EQ(published[1].phase(), "train");
+  // The in-process view is versioned by the learner step.
+  EXPECT_EQ(learner->variables_version(), 12u);
+  EXPECT_EQ(learner->Variables().version(), 12u);
+}
+
+}  // namespace
+}  // namespace col::learner
