@@ -33,7 +33,7 @@ struct TrainConfig {
   int64_t min_replay_size = 1000;   // agent transitions before the first RL update
   float per_alpha = 0.3f;           // PER priority exponent
   float per_beta = 1.0f;            // PER importance-weight exponent
-  float per_epsilon = 1e-6f;        // added to |TD error| for the priority
+  float per_epsilon = 1e-6f;        // the selector adds it to |TD error| for the priority (once)
 
   // Evaluation and logging.
   int64_t eval_every = 5000;         // env steps between evaluations (and one after pre-training)

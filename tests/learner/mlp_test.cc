@@ -140,7 +140,11 @@ TEST(MlpTest, SideInputSingleSampleMatchesBatched) {
   }
 }
 
-TEST(MlpTest, InitialisationFollowsThePaperCode) {
+// col's initialisation is DDPG's (Lillicrap et al.): fan-in uniform weights and
+// biases in the hidden layers, not the authors' Glorot-uniform kernels with zero
+// biases (docs/learner.md says which): the hidden bounds exceed Glorot's
+// (sqrt(6 / (8 + 128)) = 0.21 for the first layer) and the biases are not zero.
+TEST(MlpTest, InitialisationIsDdpgFanInUniform) {
   MlpSpec spec{8, {128, 64}, 2, Activation::kElu, Activation::kTanh, 2, 1};
   Mlp mlp(spec);
   std::mt19937_64 rng(1);
@@ -152,6 +156,10 @@ TEST(MlpTest, InitialisationFollowsThePaperCode) {
   EXPECT_GT(p.w[0].cwiseAbs().maxCoeff(), 0.9f * b0);
   EXPECT_LE(p.w[1].cwiseAbs().maxCoeff(), b1);
   EXPECT_GT(p.w[1].cwiseAbs().maxCoeff(), 0.9f * b1);
+  EXPECT_LE(p.b[0].cwiseAbs().maxCoeff(), b0);
+  EXPECT_GT(p.b[0].cwiseAbs().maxCoeff(), 0.5f * b0);
+  EXPECT_LE(p.b[1].cwiseAbs().maxCoeff(), b1);
+  EXPECT_GT(p.b[1].cwiseAbs().maxCoeff(), 0.5f * b1);
   EXPECT_LE(p.w[2].cwiseAbs().maxCoeff(), 3e-3f);
   EXPECT_LE(p.b[2].cwiseAbs().maxCoeff(), 3e-3f);
   EXPECT_GT(p.w[2].cwiseAbs().maxCoeff(), 1e-3f);
