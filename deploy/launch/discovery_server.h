@@ -2,7 +2,7 @@
 // ADDR[:PORT]): the fast-discovery-server binary of fastdds-tools, with the UDP-only
 // server profile of deploy/fastdds/discovery-server.xml, and that file rendered by
 // deploy/netns/dds-profile.sh so that every col process is its client. Free
-// functions, no state.
+// functions, no state: safe from any thread.
 #pragma once
 
 #include <string>

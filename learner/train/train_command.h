@@ -1,7 +1,8 @@
 // Binds col-train's flags and TOML config file onto TrainConfig (CLI11), with
 // the variant's defaults for every learner field the user did not set, and
 // writes the resolved config back as TOML. One binding per field is the single
-// source of its flag, config key, help text and resolved value.
+// source of its flag, config key, help text and resolved value. A TrainFlags is
+// not thread-safe: one owner (main), which parses and then resolves once.
 #pragma once
 
 #include <functional>

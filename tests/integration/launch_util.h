@@ -32,6 +32,14 @@ extern char** environ;
 
 namespace col::integration {
 
+// The ASan+UBSan build (COL_SANITIZED) runs about 10x slower: end-to-end tests
+// give their runs smaller budgets there.
+#ifdef COL_SANITIZED
+inline constexpr bool kSanitized = true;
+#else
+inline constexpr bool kSanitized = false;
+#endif
+
 inline std::string ReadFile(const std::string& path) {
   std::ifstream in(path);
   std::stringstream s;

@@ -29,11 +29,7 @@ using integration::ChildProcess;
 using integration::ReadFile;
 using std::chrono::seconds;
 
-#ifdef COL_SANITIZED
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
+using integration::kSanitized;
 constexpr int kPretrainSteps = kSanitized ? 200 : 400;
 // Pre-training rows every kLogEvery updates, so the last one is at kPretrainSteps.
 constexpr int kLogEvery = kPretrainSteps / 2;

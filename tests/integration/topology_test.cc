@@ -43,11 +43,7 @@ using Clock = std::chrono::steady_clock;
 using std::chrono::milliseconds;
 using std::chrono::seconds;
 
-#ifdef COL_SANITIZED
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
+using integration::kSanitized;
 // Transitions per gradient step; a quarter of every RL batch is expert data.
 constexpr int kBatchSize = kSanitized ? 128 : 512;
 constexpr int kExpertPerBatch = kBatchSize / 4;

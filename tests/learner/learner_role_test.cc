@@ -200,6 +200,34 @@ TEST_F(LearnerRoleTest, EvaluationRowWhenEveryEpisodeOfAStepIsIn) {
   EXPECT_EQ(*learner->last_eval(), 15.0);
 }
 
+// col-learner's evaluator reports at any moment: the evaluation waits for the
+// next log row (or the final one) so every row closes a log interval.
+TEST_F(LearnerRoleTest, WithEvalWithNextRowAnEvaluationFillsTheNextRow) {
+  LearnerOptions o;
+  o.eval_with_next_row = true;
+  auto learner = Make(o);
+  EpisodeSummary e;
+  e.set_evaluation(true);
+  e.set_episode_return(4);
+  ASSERT_TRUE(learner->ObserveEpisode(e).ok());
+  ASSERT_TRUE(learner->ObserveEpisode(e).ok());
+  EXPECT_TRUE(Rows().empty());
+  env_steps_ = 50;
+  ASSERT_TRUE(learner->WriteRow().ok());
+  ASSERT_TRUE(learner->WriteRow().ok());
+  auto rows = Rows();
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(std::stod(rows[0][kEvalMean]), 4.0);
+  EXPECT_EQ(rows[1][kEvalMean], "") << "the evaluation fills one row only";
+  // One still waiting at the end makes the final row even when nothing moved.
+  ASSERT_TRUE(learner->ObserveEpisode(e).ok());
+  ASSERT_TRUE(learner->ObserveEpisode(e).ok());
+  ASSERT_TRUE(learner->Finish().ok());
+  rows = Rows();
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(std::stod(rows[2][kEvalMean]), 4.0);
+}
+
 TEST_F(LearnerRoleTest, FinishWritesTheFinalRowOnlyWhenTheRunMoved) {
   auto learner = Make();
   learner->StartRl();
