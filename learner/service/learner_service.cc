@@ -32,6 +32,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 constexpr std::string_view kName = "col-learner";  // role and address on col/control, col/stats
+constexpr auto kHousekeepingPeriod = std::chrono::milliseconds(5);
 
 class LearnerProcess {
  public:
@@ -42,8 +43,10 @@ class LearnerProcess {
  private:
   Status Open(const std::string& config_text);
   Status WaitForReplay();
-  // Everything between two updates: episodes, stats, control, checkpoints, progress.
-  Status Between();
+  // Everything between updates: episodes (RL phase), stats, control, progress. At
+  // most every kHousekeepingPeriod while batches keep coming (each DDS take costs
+  // a little; the updates come first), and whenever a Step found no batch.
+  Status Housekeeping(bool rl, bool force);
   Status DrainEpisodes();
   Status PublishStats();
   Status PollControl();
@@ -67,6 +70,7 @@ class LearnerProcess {
   std::optional<dds::Reader<Control>> control_;
   uint64_t last_log_steps_ = 0, last_ckpt_steps_ = 0;
   uint64_t stats_updates0_ = 0;  // learner step at the previous stats report
+  Clock::time_point next_housekeeping_ = Clock::now();
 };
 
 Status LearnerProcess::Open(const std::string& config_text) {
@@ -175,7 +179,11 @@ void LearnerProcess::Progress(bool force) {
   progress_->Update(learner_->Progress(static_cast<uint64_t>(t_.env_steps)), force);
 }
 
-Status LearnerProcess::Between() {
+Status LearnerProcess::Housekeeping(bool rl, bool force) {
+  const auto now = Clock::now();
+  if (!force && now < next_housekeeping_) return Status::Ok();
+  next_housekeeping_ = now + kHousekeepingPeriod;
+  if (rl) COL_RETURN_IF_ERROR(DrainEpisodes());
   COL_RETURN_IF_ERROR(PublishStats());
   COL_RETURN_IF_ERROR(PollControl());
   Progress(false);
@@ -195,7 +203,8 @@ Status LearnerProcess::Run(const std::string& config_text) {
                t_.learner.variant, t_.env, participant_->domain_id(), c_.max_in_flight);
   COL_RETURN_IF_ERROR(WaitForReplay());
   COL_RETURN_IF_ERROR(
-      learner_->Pretrain([this] { return Stopping(); }, [this] { return Between(); }));
+      learner_->Pretrain([this] { return Stopping(); },
+                         [this] { return Housekeeping(/*rl=*/false, /*force=*/false); }));
   learner_->StartRl();
   if (!Stopping()) {
     COL_RETURN_IF_ERROR(learner_->Publish());
@@ -204,13 +213,13 @@ Status LearnerProcess::Run(const std::string& config_text) {
   }
   const bool learns = t_.learner.train_loss != PhaseLoss::kNone;
   while (!Stopping() && replay_->inserts_total() < static_cast<uint64_t>(t_.env_steps)) {
+    bool stepped = false;
     if (learns) {
-      COL_RETURN_IF_ERROR(learner_->Step(Phase::kTrain).status());
+      COL_ASSIGN_OR_RETURN(stepped, learner_->Step(Phase::kTrain));
     } else {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
-    COL_RETURN_IF_ERROR(DrainEpisodes());
-    COL_RETURN_IF_ERROR(Between());
+    COL_RETURN_IF_ERROR(Housekeeping(/*rl=*/true, /*force=*/!stepped));
     if (t_.checkpoint_every > 0 &&
         replay_->inserts_total() - last_ckpt_steps_ >= static_cast<uint64_t>(t_.checkpoint_every)) {
       COL_RETURN_IF_ERROR(Checkpoint());
