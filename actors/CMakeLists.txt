@@ -10,7 +10,7 @@ target_link_libraries(col_actors PUBLIC col_envsim col_actors_noise col_base col
   PRIVATE col_learner)
 col_warnings(col_actors)
 
-add_library(col_actor_service STATIC actor_service.cc)
+add_library(col_actor_service STATIC actor_service.cc credit_pacer.cc)
 target_link_libraries(col_actor_service PUBLIC col_actors col_dds_clients)
 col_warnings(col_actor_service)
 

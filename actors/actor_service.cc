@@ -11,7 +11,9 @@
 #include <vector>
 
 #include "actors/actor.h"
+#include "actors/credit_pacer.h"
 #include "actors/environment_loop.h"
+#include "actors/evaluation_schedule.h"
 #include "envsim/environment.h"
 #include "idl/base/clock.h"
 #include "idl/base/log.h"
@@ -41,8 +43,7 @@ double Percentile(std::vector<double> v, double p) {
 
 class ActorProcess {
  public:
-  ActorProcess(const ActorServiceConfig& c, const std::atomic<bool>& stop)
-      : c_(c), stop_(stop), gate_(c.actor_id, c.credit) {}
+  ActorProcess(const ActorServiceConfig& c, const std::atomic<bool>& stop) : c_(c), stop_(stop) {}
   Status Run();
 
  private:
@@ -52,12 +53,8 @@ class ActorProcess {
   // Applies CONTROL_SHUTDOWN.
   Status PollControl();
   Status PublishStats();
-  // Pacing by credit: true when the actor may step now. Otherwise it has sent its
-  // partial chunks and waited (at most 1 ms) for new credit; the caller polls
-  // weights and control and asks again.
+  // True when the actor may step now (always, without pacing by credit).
   Result<bool> MayStep();
-  void TakeCredit(const InsertCredit& credit, Clock::time_point now);
-  void LogPacing(Pacing p);
   Status RunTraining();
   Status RunEvaluator();
   bool Stopping() const { return stop_.load() || shutdown_; }
@@ -76,15 +73,7 @@ class ActorProcess {
   std::optional<dds::Writer<EpisodeSummary>> episodes_;
   std::optional<dds::StatsPublisher> stats_;
   std::optional<dds::Reader<Control>> control_;
-  std::optional<dds::Reader<InsertCredit>> credit_;  // training actors with pace_by_credit
-  CreditGate gate_;
-  std::optional<Pacing> logged_pacing_;
-  Clock::time_point pacing_since_ =
-      Clock::now();  // when stepping began (grace before "no credit" is logged)
-  std::optional<Clock::time_point> paused_since_;
-  std::optional<std::pair<Clock::time_point, uint64_t>> last_credit_;  // receipt time, sequence
-  uint64_t credit_pauses_ = 0;
-  double credit_wait_s_ = 0;
+  std::unique_ptr<CreditPacer> pacer_;  // training actors with pace_by_credit
   int num_envs_ = 1;
   std::unique_ptr<ChunkAdder> adder_;
   std::unique_ptr<Actor> actor_;
@@ -113,7 +102,7 @@ Status ActorProcess::Open() {
   COL_ASSIGN_OR_RETURN(variables_, dds::DdsVariableClient::Create(*participant_));
   COL_RETURN_IF_ERROR(dds::Open(*participant_, dds::kControl, &control_));
   if (!c_.evaluator && c_.pace_by_credit) {
-    COL_RETURN_IF_ERROR(dds::Open(*participant_, dds::kInsertCredit, &credit_));
+    COL_ASSIGN_OR_RETURN(pacer_, CreditPacer::Create(*participant_, c_.actor_id, c_.credit));
   }
 
   std::vector<std::unique_ptr<envsim::Environment>> envs;
@@ -203,87 +192,19 @@ Status ActorProcess::PublishStats() {
     }
     a->set_write_retries(backpressure_waits_);
     if (!c_.evaluator) {
-      a->set_pacing(std::string(PacingName(credit_ ? gate_.pacing(now) : Pacing::kNone)));
-      a->set_credit_pauses(credit_pauses_);
-      a->set_credit_wait_s(credit_wait_s_ +
-                           (paused_since_ ? ToSeconds(now - *paused_since_) : 0.0));
+      a->set_pacing(std::string(PacingName(pacer_ ? pacer_->pacing(now) : Pacing::kNone)));
+      a->set_credit_pauses(pacer_ ? pacer_->pauses() : 0);
+      a->set_credit_wait_s(pacer_ ? pacer_->wait_s(now) : 0.0);
     }
     stats_steps0_ = loop_->env_steps();
   });
 }
 
-void ActorProcess::LogPacing(Pacing p) {
-  if (logged_pacing_ == p) return;
-  // Right after start the first credit may still be on its way.
-  if (p == Pacing::kNone && !logged_pacing_ &&
-      Clock::now() - pacing_since_ < c_.credit.stale_after) {
-    return;
-  }
-  logged_pacing_ = p;
-  switch (p) {
-    case Pacing::kNone:
-      spdlog::warn(
-          "no insert credit from col-replay on {} for {} ms (an older col-replay, or "
-          "not discovered yet): stepping unpaced; chunks the replay holds back are "
-          "retried",
-          dds::kInsertCredit.spec.name, c_.credit.stale_after.count());
-      break;
-    case Pacing::kUnlimited:
-      spdlog::info("col-replay does not limit inserts: stepping unpaced");
-      break;
-    case Pacing::kCredit:
-      spdlog::info(
-          "pacing by insert credit from col-replay: {} active actors share up to {} "
-          "transitions",
-          gate_.active_actors(), gate_.capacity_steps());
-      break;
-  }
-}
-
-void ActorProcess::TakeCredit(const InsertCredit& credit, Clock::time_point now) {
-  // The replay republishes every 250 ms: a longer gap is worth a debug line.
-  if (last_credit_ && now - last_credit_->first > std::chrono::milliseconds(500)) {
-    spdlog::debug("insert credit {} arrived {:.0f} ms after credit {} (published {:.1f} ms ago)",
-                  credit.sequence(), ToSeconds(now - last_credit_->first) * 1e3,
-                  last_credit_->second, (UnixSeconds() - credit.wall_time()) * 1e3);
-  }
-  last_credit_ = {now, credit.sequence()};
-  gate_.Update(credit, now);
-}
-
 Result<bool> ActorProcess::MayStep() {
-  if (!credit_) return true;
-  COL_ASSIGN_OR_RETURN(auto credits, credit_->Take());
-  auto now = Clock::now();
-  if (!credits.empty()) TakeCredit(credits.back(), now);
-  if (!last_credit_ && credit_->matched_writers() > 0 &&
-      now - pacing_since_ < c_.credit.stale_after) {
-    // The replay publishes credit (a writer is matched) but none has arrived yet
-    // (at most its 250 ms heartbeat after discovery): wait for it rather than
-    // step unpaced into what the other actors were granted.
-    COL_ASSIGN_OR_RETURN(credits, credit_->WaitTake(std::chrono::milliseconds(1)));
-    if (!credits.empty()) TakeCredit(credits.back(), Clock::now());
-    return false;
-  }
-  LogPacing(gate_.pacing(now));
-  const uint64_t added = adder_->steps_added();
-  if (gate_.MayStep(added, num_envs_, now)) {
-    if (paused_since_) {
-      credit_wait_s_ += ToSeconds(now - *paused_since_);
-      paused_since_.reset();
-    }
-    return true;
-  }
-  if (!paused_since_) {
-    // Granted steps waiting in open chunks go out now, not after the flush period.
-    paused_since_ = now;
-    ++credit_pauses_;
-    COL_RETURN_IF_ERROR(adder_->Flush());
-  }
-  COL_RETURN_IF_ERROR(PublishStats());
-  COL_ASSIGN_OR_RETURN(credits, credit_->WaitTake(std::chrono::milliseconds(1)));
-  if (!credits.empty()) TakeCredit(credits.back(), Clock::now());
-  return false;
+  if (!pacer_) return true;
+  return pacer_->MayStep(
+      adder_->steps_added(), num_envs_, [this] { return adder_->Flush(); },
+      [this] { return PublishStats(); });
 }
 
 Status ActorProcess::RunTraining() {
@@ -301,7 +222,7 @@ Status ActorProcess::RunTraining() {
         last_wait_log = Clock::now();
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
-      pacing_since_ = Clock::now();
+      if (pacer_) pacer_->Restart();
       continue;
     }
     COL_ASSIGN_OR_RETURN(const bool may_step, MayStep());
@@ -317,8 +238,7 @@ Status ActorProcess::RunTraining() {
 }
 
 Status ActorProcess::RunEvaluator() {
-  std::optional<uint64_t> last_eval_step;
-  auto last_eval_time = Clock::now();
+  EvaluationSchedule schedule(c_.eval_every_updates, c_.eval_every_seconds, Clock::now());
   auto last_wait_log = Clock::now() - std::chrono::hours(1);
   std::vector<uint64_t> seeds;
   for (int i = 0; i < c_.eval_episodes; ++i) seeds.push_back(c_.eval_seed + i);
@@ -335,18 +255,11 @@ Status ActorProcess::RunEvaluator() {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
       continue;
     }
-    const bool due_updates =
-        !last_eval_step || (c_.eval_every_updates > 0 &&
-                            actor_->learner_step() >= *last_eval_step + c_.eval_every_updates);
-    const bool due_time = c_.eval_every_seconds > 0 &&
-                          ToSeconds(Clock::now() - last_eval_time) >= c_.eval_every_seconds &&
-                          actor_->learner_step() != *last_eval_step;
-    if (!due_updates && !due_time) {
+    if (!schedule.Due(actor_->learner_step(), Clock::now())) {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
       continue;
     }
-    last_eval_step = actor_->learner_step();
-    last_eval_time = Clock::now();
+    schedule.Started(actor_->learner_step(), Clock::now());
     const auto episodes = loop_->Evaluate(seeds);
     double sum = 0;
     for (const auto& e : episodes) sum += e.episode_return();

@@ -167,8 +167,11 @@ Status Learner::WriteRow(std::optional<double> eval_mean, std::optional<double> 
   losses_.FillAndReset(&row);
   const double dt = ToSeconds(now - row_t0_);
   if (dt > 0) {
-    row.updates_per_s = static_cast<double>(row.updates - row_updates_) / dt;
-    row.env_steps_per_s = static_cast<double>(row.env_steps - row_env_steps_) / dt;
+    // As doubles: a replay restored to fewer inserts than the learner saw must
+    // not wrap around to a rate of 1e19.
+    row.updates_per_s = (static_cast<double>(row.updates) - static_cast<double>(row_updates_)) / dt;
+    row.env_steps_per_s =
+        (static_cast<double>(row.env_steps) - static_cast<double>(row_env_steps_)) / dt;
   }
   row_t0_ = now;
   row_updates_ = row.updates;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "actors/environment_loop.h"
+#include "actors/evaluation_schedule.h"
 #include "envsim/environment.h"
 #include "idl/core/variable_client.h"
 #include "learner/col/col_learner.h"
@@ -119,6 +120,24 @@ TEST(ActorTest, TheLoopStampsEpisodesAndTheAdderReceivesEverySteps) {
   ASSERT_EQ(evals.size(), 1u);
   EXPECT_TRUE(evals[0].evaluation());
   EXPECT_EQ(steps_sent, loop.env_steps()) << "evaluation steps are not observed";
+}
+
+TEST(EvaluationScheduleTest, FirstAtOnceThenEveryNUpdatesOrAfterSecondsWithNewWeights) {
+  using Clock = EvaluationSchedule::Clock;
+  const Clock::time_point t0 = Clock::now();
+  EvaluationSchedule by_updates(1000, 0, t0);
+  EXPECT_TRUE(by_updates.Due(0, t0)) << "the first evaluation as soon as there are weights";
+  by_updates.Started(20000, t0);
+  EXPECT_FALSE(by_updates.Due(20000, t0 + std::chrono::hours(1)));
+  EXPECT_FALSE(by_updates.Due(20999, t0));
+  EXPECT_TRUE(by_updates.Due(21000, t0));
+
+  EvaluationSchedule by_time(0, 5.0, t0);
+  by_time.Started(10, t0);
+  EXPECT_FALSE(by_time.Due(11, t0 + std::chrono::seconds(4)));
+  EXPECT_TRUE(by_time.Due(11, t0 + std::chrono::seconds(5)));
+  EXPECT_FALSE(by_time.Due(10, t0 + std::chrono::seconds(50))) << "same weights: nothing new";
+  EXPECT_FALSE(by_time.Due(1000000, t0 + std::chrono::seconds(1))) << "updates not counted";
 }
 
 }  // namespace
