@@ -5,12 +5,13 @@ col_warnings(col_actors_noise)
 
 # col_actors: the actor side: adder, rollout loop, the policy backed by the
 # learner's network, and the actor service.
-add_library(col_actors STATIC actor.cc adder.cc credit_gate.cc environment_loop.cc network_policy.cc noise_factory.cc)
+add_library(col_actors STATIC actor.cc adder.cc credit_gate.cc environment_loop.cc
+  intervention_adder.cc network_policy.cc noise_factory.cc takeover.cc)
 target_link_libraries(col_actors PUBLIC col_envsim col_actors_noise col_base col_core col_proto
   PRIVATE col_learner)
 col_warnings(col_actors)
 
-add_library(col_actor_service STATIC actor_service.cc credit_pacer.cc)
+add_library(col_actor_service STATIC actor_service.cc credit_pacer.cc pilot_seat.cc)
 target_link_libraries(col_actor_service PUBLIC col_actors col_dds_clients)
 col_warnings(col_actor_service)
 

@@ -20,4 +20,13 @@ Result<bool> Actor::Update() {
   return true;
 }
 
+Status Actor::ObserveIntervention(int slot, uint64_t episode_id, const Step& step,
+                                 const std::string& pilot) {
+  COL_CHECK(adder_ != nullptr && interventions_ != nullptr);
+  uint32_t index = 0;
+  const Status skipped = adder_->Skip(slot, episode_id, &index);
+  const Status added = interventions_->Add(episode_id, index, step, pilot);
+  return skipped.ok() ? added : skipped;
+}
+
 }  // namespace col::actors

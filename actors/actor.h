@@ -3,13 +3,17 @@
 // NetworkPolicy built from the learner's snapshots), observes every step into
 // its adder (which sends chunks through a ReplayClient), and updates its policy
 // from a VariableClient between steps. Exploration noise is the loop's, seeded
-// per episode. Not thread-safe: one owner (the stepping thread).
+// per episode. A step a pilot drove (a human intervention) goes to its
+// intervention adder instead, for the expert buffer, and the chunk adder skips
+// it. Not thread-safe: one owner (the stepping thread).
 #pragma once
 
 #include <cstdint>
 #include <span>
+#include <string>
 
 #include "actors/adder.h"
+#include "actors/intervention_adder.h"
 #include "actors/network_policy.h"
 #include "idl/base/status.h"
 #include "idl/core/variable_client.h"
@@ -18,9 +22,10 @@ namespace col::actors {
 
 class Actor {
  public:
-  // `variables` and `adder` outlive the actor; `adder` may be null (an actor
-  // that only evaluates).
-  Actor(VariableClient* variables, ChunkAdder* adder) : variables_(variables), adder_(adder) {}
+  // `variables`, `adder` and `interventions` outlive the actor; `adder` may be
+  // null (an actor that only evaluates), `interventions` too (no pilot flies it).
+  Actor(VariableClient* variables, ChunkAdder* adder, InterventionAdder* interventions = nullptr)
+      : variables_(variables), adder_(adder), interventions_(interventions) {}
   Actor(const Actor&) = delete;
   Actor& operator=(const Actor&) = delete;
 
@@ -32,8 +37,20 @@ class Actor {
   Status Observe(int slot, uint64_t episode_id, const Step& step) {
     return adder_ != nullptr ? adder_->Add(slot, episode_id, step) : Status::Ok();
   }
-  // Sends partial chunks (before evaluation, a checkpoint, shutdown).
-  Status Flush() { return adder_ != nullptr ? adder_->Flush() : Status::Ok(); }
+  // Records a step of env slot `slot` that pilot `pilot` drove: the chunk adder
+  // skips it (the episode's other steps keep their indices) and the
+  // intervention adder takes it. REQUIRES: both adders.
+  Status ObserveIntervention(int slot, uint64_t episode_id, const Step& step,
+                             const std::string& pilot);
+  // Sends the open intervention segment (control went back to the policy).
+  Status FlushInterventions() {
+    return interventions_ != nullptr ? interventions_->Flush() : Status::Ok();
+  }
+  // Sends partial chunks and segments (before evaluation, a checkpoint, shutdown).
+  Status Flush() {
+    COL_RETURN_IF_ERROR(FlushInterventions());
+    return adder_ != nullptr ? adder_->Flush() : Status::Ok();
+  }
 
   // Swaps in the newest weights the variable client has. Ok(true) when new
   // weights are in use; a snapshot that does not fit is refused (logged,
@@ -51,10 +68,12 @@ class Actor {
   uint64_t weights_received() const { return weights_received_; }
   uint64_t weights_refused() const { return weights_refused_; }
   ChunkAdder* adder() const { return adder_; }
+  InterventionAdder* interventions() const { return interventions_; }
 
  private:
   VariableClient* variables_;
   ChunkAdder* adder_;
+  InterventionAdder* interventions_;
   NetworkPolicy policy_;
   uint64_t learner_step_ = 0;
   double publish_time_ = 0;

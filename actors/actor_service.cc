@@ -27,6 +27,7 @@
 #include "idl/dds/writer.h"
 #include "idl/proto/control.pb.h"
 #include "idl/proto/credit.pb.h"
+#include "idl/proto/replay.pb.h"
 #include "idl/proto/stats.pb.h"
 
 namespace col::actors {
@@ -74,13 +75,17 @@ class ActorProcess {
   std::optional<dds::StatsPublisher> stats_;
   std::optional<dds::Reader<Control>> control_;
   std::unique_ptr<CreditPacer> pacer_;  // training actors with pace_by_credit
+  std::optional<dds::Writer<Demonstration>> demonstrations_;  // with a pilot seat
+  std::unique_ptr<PilotSeat> seat_;  // training actors with pilot_seat
   int num_envs_ = 1;
   std::unique_ptr<ChunkAdder> adder_;
+  std::unique_ptr<InterventionAdder> interventions_;
   std::unique_ptr<Actor> actor_;
   std::unique_ptr<EnvironmentLoop> loop_;
   double last_latency_ms_ = 0;
   std::vector<double> latencies_ms_;
   uint64_t stats_steps0_ = 0;  // env steps at the previous stats report
+  uint64_t incarnation_ = 0;  // this process's nonce (chunks and intervention segments)
   uint64_t backpressure_waits_ = 0;
   EveryPeriod backpressure_log_{std::chrono::seconds(30)};
 };
@@ -118,6 +123,7 @@ Status ActorProcess::Open() {
     // chunk is then retried until it is accepted or the actor stops, never dropped.
     AdderConfig adder = c_.adder;
     adder.incarnation = NewIncarnation();  // a restart after a crash is new data, not a retransmit
+    incarnation_ = adder.incarnation;
     adder_ =
         std::make_unique<ChunkAdder>(c_.actor_id, spec, n, adder, [this](TransitionChunk&& chunk) {
           for (;;) {
@@ -137,14 +143,30 @@ Status ActorProcess::Open() {
           }
         });
   }
+  if (!c_.evaluator && c_.pilot_seat) {
+    COL_RETURN_IF_ERROR(dds::Open(*participant_, dds::kDemonstrations, &demonstrations_));
+    COL_ASSIGN_OR_RETURN(seat_, PilotSeat::Create(*participant_, c_.actor_id, spec, c_.pilot));
+    InterventionAdderConfig ic = c_.interventions;
+    ic.incarnation = incarnation_;
+    interventions_ = std::make_unique<InterventionAdder>(
+        c_.actor_id, spec, ic, [this](Demonstration&& demo) {
+          // Reliable KeepAll: a write that times out (the replay's reader full) is retried.
+          for (;;) {
+            Status s = demonstrations_->Write(demo);
+            if (s.code() != StatusCode::kDeadlineExceeded || Stopping()) return s;
+            COL_RETURN_IF_ERROR(PollControl());
+          }
+        });
+  }
   auto on_episode = [this](const EpisodeSummary& e) {
     Status s = episodes_->Write(e);
     if (!s.ok()) spdlog::warn("episode summary not sent: {}", s.ToString());
   };
   LoopConfig lc{.actor_id = c_.actor_id, .seed = c_.seed, .noise = c_.noise};
   if (c_.evaluator) lc.noise.kind = "none";
-  actor_ = std::make_unique<Actor>(variables_.get(), adder_.get());
+  actor_ = std::make_unique<Actor>(variables_.get(), adder_.get(), interventions_.get());
   loop_ = std::make_unique<EnvironmentLoop>(std::move(envs), actor_.get(), lc, on_episode);
+  loop_->set_cockpit(seat_.get());
   return Status::Ok();
 }
 
@@ -195,6 +217,15 @@ Status ActorProcess::PublishStats() {
       a->set_pacing(std::string(PacingName(pacer_ ? pacer_->pacing(now) : Pacing::kNone)));
       a->set_credit_pauses(pacer_ ? pacer_->pauses() : 0);
       a->set_credit_wait_s(pacer_ ? pacer_->wait_s(now) : 0.0);
+      a->set_agent_steps_sent(adder_->steps_sent());
+      a->set_interventions(loop_->interventions());
+      a->set_intervention_steps(loop_->intervention_steps());
+    }
+    if (seat_) {
+      a->set_pilotable(true);
+      a->set_intervention_steps_sent(interventions_->steps_sent());
+      a->set_pilot_watchers(static_cast<uint32_t>(seat_->takeover().watchers().size()));
+      a->set_pilot_holder(seat_->takeover().holder());
     }
     stats_steps0_ = loop_->env_steps();
   });
@@ -212,6 +243,7 @@ Status ActorProcess::RunTraining() {
   while (!Stopping()) {
     COL_RETURN_IF_ERROR(PollControl());
     COL_RETURN_IF_ERROR(PollWeights().status());
+    if (seat_) COL_RETURN_IF_ERROR(seat_->Poll());
     const bool no_replay = !replay_->connected();
     if (!actor_->has_weights() || no_replay) {
       if (ToSeconds(Clock::now() - last_wait_log) >= c_.wait_log_seconds) {
@@ -227,13 +259,17 @@ Status ActorProcess::RunTraining() {
     }
     COL_ASSIGN_OR_RETURN(const bool may_step, MayStep());
     if (!may_step) continue;
+    if (seat_) COL_RETURN_IF_ERROR(seat_->WaitForStep());
     Status s = loop_->StepAll();
     if (!s.ok()) spdlog::warn("transitions not delivered: {}", s.ToString());
     COL_RETURN_IF_ERROR(adder_->FlushIfDue());
     COL_RETURN_IF_ERROR(PublishStats());
     if (c_.max_env_steps > 0 && loop_->env_steps() >= c_.max_env_steps) break;
   }
-  COL_RETURN_IF_ERROR(adder_->Flush());
+  COL_RETURN_IF_ERROR(actor_->Flush());
+  if (demonstrations_) {
+    COL_RETURN_IF_ERROR(demonstrations_->WaitForAcknowledgments(std::chrono::seconds(5)));
+  }
   return replay_->WaitForAcknowledgments(std::chrono::seconds(5));
 }
 
@@ -277,6 +313,18 @@ Status ActorProcess::Run() {
   Status s = c_.evaluator ? RunEvaluator() : RunTraining();
   spdlog::info("{} stopping after {} env steps, {} episodes", Name(), loop_->env_steps(),
                loop_->episodes());
+  if (adder_) {
+    spdlog::info(
+        "{} sent {} steps to the agent buffer and {} pilot steps to the expert buffer ({} "
+        "interventions, {} pilot steps taken)",
+        Name(), adder_->steps_sent(), interventions_ ? interventions_->steps_sent() : 0,
+        loop_->interventions(), loop_->intervention_steps());
+  }
+  if (seat_ && !seat_->latencies_ms().empty()) {
+    const auto& l = seat_->latencies_ms();
+    spdlog::info("pilot actions applied: {}, send-to-apply latency p50 {:.2f} ms, p99 {:.2f} ms",
+                 l.size(), Percentile(l, 0.5), Percentile(l, 0.99));
+  }
   return s;
 }
 
@@ -287,6 +335,9 @@ Status RunActor(const ActorServiceConfig& config, const std::atomic<bool>& stop)
   COL_RETURN_IF_ERROR(ValidateNoiseConfig(config.noise));
   if (config.eval_episodes < 1) return InvalidArgument("eval_episodes: must be >= 1");
   if (config.stats_seconds <= 0) return InvalidArgument("stats_seconds: must be positive");
+  if (config.interventions.segment_steps < 1) {
+    return InvalidArgument("interventions.segment_steps: must be >= 1");
+  }
   ActorProcess p(config, stop);
   return p.Run();
 }

@@ -1,7 +1,10 @@
 // The col-actor process body: K environments acting with the newest weights
 // from col/weights plus exploration noise, streaming TransitionChunks to
 // col/transitions and an EpisodeSummary per episode to col/episodes; or, as an
-// evaluator, the deterministic policy on fixed seeds every N learner steps.
+// evaluator, the deterministic policy on fixed seeds every N learner steps. A
+// training actor also has a pilot seat (col-pilot intervene): watched, it
+// streams its env slot 0 on col/actor_live and steps in real time; flown, the
+// pilot's steps go to the expert buffer on col/demonstrations.
 // RunActor has one owner thread; `stop` may be set from a signal handler.
 #pragma once
 
@@ -11,7 +14,9 @@
 
 #include "actors/adder.h"
 #include "actors/credit_gate.h"
+#include "actors/intervention_adder.h"
 #include "actors/noise_factory.h"
+#include "actors/pilot_seat.h"
 #include "idl/base/status.h"
 #include "idl/dds/participant.h"
 
@@ -36,6 +41,11 @@ struct ActorServiceConfig {
   // blocking in a chunk write. Off: always step (the replay's back-pressure applies).
   bool pace_by_credit = true;
   CreditGateConfig credit;  // staleness and resume threshold of the pacing
+
+  // Let pilots watch and fly this actor (training actors only; evaluators never).
+  bool pilot_seat = true;
+  PilotSeatConfig pilot;                  // pilot timeout, real-time pace
+  InterventionAdderConfig interventions;  // segment size of the pilot's steps
 
   uint64_t max_env_steps = 0;     // stop after this many env steps (0: run until shutdown)
   double stats_seconds = 2.0;     // period of ActorStats on col/stats

@@ -70,6 +70,19 @@ Status ChunkAdder::Add(int slot, uint64_t episode_id, const Step& step) {
   return Status::Ok();
 }
 
+Status ChunkAdder::Skip(int slot, uint64_t episode_id, uint32_t* index) {
+  COL_CHECK(slot >= 0 && slot < static_cast<int>(open_.size()));
+  Open& o = open_[static_cast<size_t>(slot)];
+  // A chunk of an earlier episode, or this episode's steps before the skipped one.
+  Status s = o.active ? Send(o) : Status::Ok();
+  if (o.episode_id != episode_id) {
+    o.episode_id = episode_id;
+    o.next_step = 0;
+  }
+  *index = o.next_step++;
+  return s;
+}
+
 Status ChunkAdder::Send(Open& o) {
   o.active = false;
   if (o.chunk.num_steps() == 0) return Status::Ok();

@@ -55,6 +55,14 @@ class ChunkAdder {
   // (step_policy_version), never silently merged. Returns the sink's error.
   Status Add(int slot, uint64_t episode_id, const Step& step);
 
+  // A step of episode `episode_id` in `slot` that goes elsewhere (a pilot's
+  // step, to the expert buffer): sends the open chunk (its steps precede this
+  // one) and advances the episode's step index past it, so the next chunk's
+  // first_step is the true index in the episode and no chunk spans the gap.
+  // `*index` gets the skipped step's index in its episode (also on an error,
+  // which is the sink's).
+  Status Skip(int slot, uint64_t episode_id, uint32_t* index);
+
   // Sends every partial chunk older than flush_period.
   Status FlushIfDue(std::chrono::steady_clock::time_point now = std::chrono::steady_clock::now());
   // Sends every partial chunk (shutdown, before a checkpoint).

@@ -55,6 +55,9 @@ void EnvironmentLoop::StartEpisode(size_t i) {
   s.seed = EpisodeSeed(config_.seed, config_.actor_id, s.episode_id);
   s.length = 0;
   s.episode_return = 0.0;
+  s.interventions = 0;
+  s.intervention_steps = 0;
+  s.last_by_pilot = false;
   envs_[i]->Reset(s.seed, s.obs);
   s.noise = MakeNoise(config_.noise, spec().action_dim, SplitMix64(s.seed ^ 0x5bd1e995ULL));
   s.running = true;
@@ -74,6 +77,8 @@ EpisodeSummary EnvironmentLoop::Summary(const Slot& s, EndReason end, bool evalu
   e.set_actor_env_steps(env_steps_);
   e.set_wall_time(UnixSeconds());
   e.set_learner_step(actor_->learner_step());
+  e.set_interventions(s.interventions);
+  e.set_intervention_steps(s.intervention_steps);
   return e;
 }
 
@@ -82,11 +87,14 @@ Status EnvironmentLoop::StepAll() {
   for (size_t i = 0; i < envs_.size(); ++i) {
     Slot& s = slots_[i];
     if (!s.running) StartEpisode(i);
-    actor_->SelectAction(s.obs, s.action);
-    if (s.noise != nullptr) {
-      s.noise->Sample(s.noise_sample);
-      for (size_t k = 0; k < s.action.size(); ++k) s.action[k] += s.noise_sample[k];
-      Clip(s.action, spec());
+    const bool by_pilot = i == 0 && cockpit_ != nullptr && cockpit_->PilotAction(s.obs, s.action);
+    if (!by_pilot) {
+      actor_->SelectAction(s.obs, s.action);
+      if (s.noise != nullptr) {
+        s.noise->Sample(s.noise_sample);
+        for (size_t k = 0; k < s.action.size(); ++k) s.action[k] += s.noise_sample[k];
+        Clip(s.action, spec());
+      }
     }
     const envsim::StepResult r = envs_[i]->Step(s.action, s.next_obs);
     ++env_steps_;
@@ -94,8 +102,29 @@ Status EnvironmentLoop::StepAll() {
     s.episode_return += r.reward;
     Step step{
         s.obs, s.action, r.reward, s.next_obs, r.terminated, r.truncated, actor_->policy_version()};
-    Status st = actor_->Observe(static_cast<int>(i), s.episode_id, step);
+    Status st;
+    if (by_pilot) {
+      if (!s.last_by_pilot) {
+        ++s.interventions;
+        ++interventions_;
+      }
+      ++s.intervention_steps;
+      ++intervention_steps_;
+      st = actor_->ObserveIntervention(static_cast<int>(i), s.episode_id, step, cockpit_->pilot());
+    } else {
+      if (s.last_by_pilot) st = actor_->FlushInterventions();
+      if (st.ok()) st = actor_->Observe(static_cast<int>(i), s.episode_id, step);
+    }
+    s.last_by_pilot = by_pilot;
     if (!st.ok() && first_error.ok()) first_error = st;
+    if (i == 0 && cockpit_ != nullptr) {
+      cockpit_->Stepped({.episode_id = s.episode_id,
+                         .seed = s.seed,
+                         .index = s.length - 1,
+                         .episode_return = s.episode_return,
+                         .by_pilot = by_pilot,
+                         .step = &step});
+    }
     std::swap(s.obs, s.next_obs);
     if (r.terminated || r.truncated) {
       s.running = false;

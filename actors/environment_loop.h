@@ -1,7 +1,9 @@
 // EnvironmentLoop (Acme's name) steps K environments with one policy plus
 // exploration noise, feeds every step to an adder and reports every finished
 // episode. The same loop serves col-train (in-process replay sink) and
-// col-actor (DDS sink), and evaluation (no noise, no adder, fixed seeds).
+// col-actor (DDS sink), and evaluation (no noise, no adder, fixed seeds). With a
+// Cockpit (col-actor), a pilot may drive env slot 0: its steps take the pilot's
+// action without noise and go to the actor's intervention adder.
 // Not thread-safe: one owner.
 #pragma once
 
@@ -13,6 +15,7 @@
 
 #include "actors/actor.h"
 #include "actors/adder.h"
+#include "actors/cockpit.h"
 #include "actors/noise_factory.h"
 #include "envsim/environment.h"
 #include "idl/proto/transitions.pb.h"
@@ -57,8 +60,15 @@ class EnvironmentLoop {
   // Ends every running episode without an end step (partial chunks are flushed).
   Status AbortEpisodes();
 
+  // Lets `cockpit` (outliving the loop; null: none) drive slot 0 and see its steps.
+  void set_cockpit(Cockpit* cockpit) { cockpit_ = cockpit; }
+
   const EnvironmentSpec& spec() const { return envs_.front()->spec(); }
   uint64_t env_steps() const { return env_steps_; }
+  // Human interventions since start: maximal runs of pilot-driven steps in one
+  // episode (the running episode's included), and the steps in them.
+  uint64_t interventions() const { return interventions_; }
+  uint64_t intervention_steps() const { return intervention_steps_; }
   uint64_t episodes() const { return episodes_; }
   // Continues counting from a checkpoint: the next episode gets index `episodes`,
   // so episode seeds continue the same stream.
@@ -74,6 +84,9 @@ class EnvironmentLoop {
     uint64_t seed = 0;
     uint32_t length = 0;
     double episode_return = 0.0;
+    uint32_t interventions = 0;       // runs of pilot steps in this episode
+    uint32_t intervention_steps = 0;  // pilot steps in this episode
+    bool last_by_pilot = false;       // the previous step of this episode was a pilot's
     std::vector<float> obs, next_obs, action, noise_sample;
     std::unique_ptr<ActionNoise> noise;  // this episode's noise (null: none)
   };
@@ -85,6 +98,9 @@ class EnvironmentLoop {
   const LoopConfig config_;
   EpisodeObserver on_episode_;
   std::vector<Slot> slots_;
+  Cockpit* cockpit_ = nullptr;
+  uint64_t interventions_ = 0;
+  uint64_t intervention_steps_ = 0;
   uint64_t env_steps_ = 0;
   uint64_t episodes_ = 0;  // started episodes (the next episode id)
 };

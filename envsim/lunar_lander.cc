@@ -49,6 +49,7 @@ EnvironmentSpec LanderSpec(const LunarLanderConfig& c) {
   s.action_low = {-1.0f, -1.0f};
   s.action_high = {1.0f, 1.0f};
   s.max_episode_steps = c.max_episode_steps;
+  s.steps_per_second = kFps;
   return s;
 }
 

@@ -96,6 +96,7 @@ QuadrotorLanding::QuadrotorLanding(const QuadrotorConfig& config) : config_(conf
   spec_.action_low.assign(kQuadrotorActionDim, -1.0f);
   spec_.action_high.assign(kQuadrotorActionDim, 1.0f);
   spec_.max_episode_steps = config_.max_episode_steps;
+  spec_.steps_per_second = 1.0 / config_.dt;
 
   velocity_alpha_ = std::exp(-config_.dt / config_.velocity_tau);
   velocity_beta_ = config_.velocity_tau * (1.0 - velocity_alpha_);

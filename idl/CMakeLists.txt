@@ -8,7 +8,7 @@ col_warnings(col_base)
 # col_proto: the generated protobuf messages of every topic and file format.
 # Imports are rooted at the repository ("idl/proto/spec.proto"), so the
 # generated headers are included as "idl/proto/spec.pb.h".
-set(COL_PROTOS spec transitions weights replay demos stats control checkpoint credit)
+set(COL_PROTOS spec transitions weights replay demos stats control checkpoint credit pilot)
 set(COL_PROTO_SRCS)
 foreach(name ${COL_PROTOS})
   set(src ${CMAKE_CURRENT_SOURCE_DIR}/proto/${name}.proto)

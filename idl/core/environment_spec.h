@@ -20,6 +20,10 @@ struct EnvironmentSpec {
   std::vector<float> action_low;   // per-dimension lower bound (action_dim values)
   std::vector<float> action_high;  // per-dimension upper bound (action_dim values)
   int max_episode_steps = 0;       // time limit: the step that reaches it is truncated
+  // Real-time control rate, steps per second: the pace at which a person watches
+  // or flies it (lander 50, quadrotor 10). 0 = not known (a spec read from the
+  // wire: EnvSpec does not carry it).
+  double steps_per_second = 0.0;
 
   EnvSpec ToProto() const;
   // Checks dims and bounds; InvalidArgument names the bad field.

@@ -22,6 +22,8 @@ class Demonstration;
 class Stats;
 class Control;
 class InsertCredit;
+class PilotCommand;
+class ActorLive;
 }  // namespace col
 
 namespace col::dds {
@@ -236,6 +238,45 @@ inline constexpr Topic<InsertCredit> kInsertCredit{{
             .max_blocking_ms = 100},
     .producers = "col-replay",
     .consumers = "col-actor",
+}};
+
+// Pilots -> actors: watch, take control, give back, the pilot's actions,
+// heartbeats (col-pilot intervene). Reliable, so a take-over or a release is
+// never lost; KeepLast 64 bounds what an actor that does not read holds (an
+// action is superseded by the next anyway); a short blocking time so a pilot's
+// input loop never stalls behind a slow actor.
+inline constexpr Topic<PilotCommand> kPilotCommands{{
+    .name = "col/pilot_commands",
+    .message_type = "col.PilotCommand",
+    .qos = {.reliability = Reliability::kReliable,
+            .durability = Durability::kVolatile,
+            .history = HistoryKind::kKeepLast,
+            .depth = 64,
+            .max_samples = 64,
+            .max_payload_bytes = 4u << 10,
+            .initial_payload_bytes = 128,
+            .max_blocking_ms = 20},
+    .producers = "col-pilot",
+    .consumers = "col-actor",
+}};
+
+// Watched actor -> pilots: a message per step of its env slot 0 while watched,
+// and its answers to commands. Reliable KeepLast 16: a refusal is not lost, yet
+// a pilot that falls behind loses old frames rather than stalling the actor.
+// Volatile: a state is only news for the moment it is sent.
+inline constexpr Topic<ActorLive> kActorLive{{
+    .name = "col/actor_live",
+    .message_type = "col.ActorLive",
+    .qos = {.reliability = Reliability::kReliable,
+            .durability = Durability::kVolatile,
+            .history = HistoryKind::kKeepLast,
+            .depth = 16,
+            .max_samples = 16,
+            .max_payload_bytes = 64u << 10,
+            .initial_payload_bytes = 512,
+            .max_blocking_ms = 5},
+    .producers = "col-actor",
+    .consumers = "col-pilot",
 }};
 
 // All of the above, for tools that list or check topics.

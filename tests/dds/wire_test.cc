@@ -19,6 +19,7 @@
 #include "idl/proto/control.pb.h"
 #include "idl/proto/credit.pb.h"
 #include "idl/proto/demos.pb.h"
+#include "idl/proto/pilot.pb.h"
 #include "idl/proto/replay.pb.h"
 #include "idl/proto/spec.pb.h"
 #include "idl/proto/stats.pb.h"
@@ -269,8 +270,10 @@ TEST(RejectCountsTest, TotalsAndNames) {
 }
 
 TEST(TopicsTest, TableIsConsistent) {
-  // Links credit.pb's descriptor into this binary (no other code here uses it).
+  // Links credit.pb's and pilot.pb's descriptors into this binary (no other code
+  // here uses them).
   ASSERT_NE(InsertCredit::descriptor(), nullptr);
+  ASSERT_NE(PilotCommand::descriptor(), nullptr);
   std::set<std::string_view> names;
   for (const TopicSpec& t : AllTopics()) {
     SCOPED_TRACE(std::string(t.name));
@@ -283,7 +286,7 @@ TEST(TopicsTest, TableIsConsistent) {
     EXPECT_GE(t.qos.max_samples, t.qos.depth);
     EXPECT_GT(t.qos.max_payload_bytes, 0u);
   }
-  EXPECT_EQ(names.size(), 10u);
+  EXPECT_EQ(names.size(), 12u);
   EXPECT_EQ(kWeights.spec.qos.durability, Durability::kTransientLocal);
   EXPECT_EQ(kWeights.spec.qos.depth, 1);
   EXPECT_EQ(kTransitions.spec.qos.history, HistoryKind::kKeepAll);
