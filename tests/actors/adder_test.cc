@@ -129,6 +129,38 @@ TEST(ChunkAdderTest, UniformVersionLeavesPerStepVersionsEmpty) {
   EXPECT_EQ(rec.chunks[0].step_policy_version_size(), 0);
 }
 
+TEST(ChunkAdderTest, SkippedStepsSendTheOpenChunkAndKeepTheEpisodesStepIndices) {
+  Recorder rec;
+  ChunkAdder adder(1, Spec(), 1, AdderConfig{.chunk_steps = 8}, rec.Sink());
+  ASSERT_TRUE(AddSteps(adder, 0, 5, 3, false).ok());
+  uint32_t index = 99;
+  ASSERT_TRUE(adder.Skip(0, 5, &index).ok());  // a pilot's step
+  EXPECT_EQ(index, 3u);
+  ASSERT_EQ(rec.chunks.size(), 1u) << "the steps before the skipped one went out";
+  EXPECT_EQ(rec.chunks[0].num_steps(), 3u);
+  ASSERT_TRUE(adder.Skip(0, 5, &index).ok());
+  EXPECT_EQ(index, 4u);
+  EXPECT_EQ(rec.chunks.size(), 1u) << "nothing open: nothing sent";
+  ASSERT_TRUE(AddSteps(adder, 0, 5, 2, true).ok());
+  ASSERT_EQ(rec.chunks.size(), 2u);
+  EXPECT_EQ(rec.chunks[1].first_step(), 5u) << "after the two skipped steps";
+  EXPECT_EQ(rec.chunks[1].sequence(), 1u) << "sequences stay contiguous";
+  // A new episode that starts with a skipped step, then one the policy drives.
+  ASSERT_TRUE(adder.Skip(0, 6, &index).ok());
+  EXPECT_EQ(index, 0u);
+  ASSERT_TRUE(AddSteps(adder, 0, 6, 1, true).ok());
+  ASSERT_EQ(rec.chunks.size(), 3u);
+  EXPECT_EQ(rec.chunks[2].episode_id(), 6u);
+  EXPECT_EQ(rec.chunks[2].first_step(), 1u);
+  // An episode that ends on a skipped step: the next episode counts from 0.
+  ASSERT_TRUE(adder.Skip(0, 7, &index).ok());
+  ASSERT_TRUE(AddSteps(adder, 0, 8, 1, false).ok());
+  ASSERT_TRUE(adder.Flush().ok());
+  EXPECT_EQ(rec.chunks.back().episode_id(), 8u);
+  EXPECT_EQ(rec.chunks.back().first_step(), 0u);
+  EXPECT_EQ(adder.steps_added(), 7u) << "skipped steps are not the agent buffer's";
+}
+
 TEST(ChunkAdderTest, SinkErrorsPropagate) {
   ChunkAdder adder(1, Spec(), 1, AdderConfig{.chunk_steps = 1},
                    [](TransitionChunk&&) { return Unavailable("replay not reachable"); });
