@@ -114,6 +114,7 @@ bool PilotSeat::PilotAction(std::span<const float> /*obs*/, std::span<float> act
 void PilotSeat::Stepped(const CockpitStep& s) {
   last_step_ = Clock::now();
   const uint32_t hold_steps = takeover_.hold_steps() + (s.by_pilot ? 1 : 0);
+  const std::string pilot = takeover_.holder();
   if (s.by_pilot) takeover_.PilotStepped();
   if (!takeover_.watched()) return;
   LiveStep step;
@@ -134,6 +135,7 @@ void PilotSeat::Stepped(const CockpitStep& s) {
     step.set_action_sequence(applied_sequence_);
     step.set_action_send_time_ns(applied_send_ns_);
     step.set_hold_steps(hold_steps);
+    step.set_pilot(pilot);
   }
   Publish(&step);
 }

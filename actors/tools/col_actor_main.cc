@@ -18,6 +18,8 @@ int main(int argc, char** argv) {
   int flush_ms = static_cast<int>(c.adder.flush_period.count());
   bool no_credit_pacing = false;
   int credit_stale_ms = static_cast<int>(c.credit.stale_after.count());
+  bool no_pilot_seat = false;
+  int pilot_timeout_ms = static_cast<int>(c.pilot.takeover.pilot_timeout.count());
   app.set_config("--config", "", "TOML file with these flags as keys");
   app.add_option("--env", c.env, "Environment (registry name or gym id)")->capture_default_str();
   app.add_option("--actor-id", c.actor_id, "Unique id of this actor")->capture_default_str();
@@ -48,6 +50,20 @@ int main(int argc, char** argv) {
                  "half its share)")
       ->check(CLI::Range(1, 1 << 20))
       ->capture_default_str();
+  app.add_flag("--no-pilot-seat", no_pilot_seat,
+               "Refuse pilots (col-pilot intervene): never stream or hand over control");
+  app.add_option("--pilot-timeout-ms", pilot_timeout_ms,
+                 "A pilot silent this long loses its watch, and control goes back to the policy")
+      ->check(CLI::Range(10, 60000))
+      ->capture_default_str();
+  app.add_option("--pilot-steps-per-second", c.pilot.steps_per_second,
+                 "Real-time pace while a pilot watches (0: the environment's own)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--intervention-segment-steps", c.interventions.segment_steps,
+                 "A pilot's steps go to the expert buffer in pieces of at most this many")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
   app.add_flag("--eval", c.evaluator, "Be an evaluator: deterministic policy on fixed seeds");
   app.add_option("--eval-episodes", c.eval_episodes, "Episodes per evaluation")
       ->capture_default_str();
@@ -69,6 +85,8 @@ int main(int argc, char** argv) {
     c.adder.flush_period = std::chrono::milliseconds(flush_ms);
     c.pace_by_credit = !no_credit_pacing;
     c.credit.stale_after = std::chrono::milliseconds(credit_stale_ms);
+    c.pilot_seat = !no_pilot_seat;
+    c.pilot.takeover.pilot_timeout = std::chrono::milliseconds(pilot_timeout_ms);
     COL_RETURN_IF_ERROR(col::SetupLogging("col-actor/" + std::to_string(c.actor_id), log_level));
     const std::atomic<bool>& stop = col::InstallStopSignals();
     return col::actors::RunActor(c, stop);
