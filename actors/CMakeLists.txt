@@ -21,10 +21,10 @@ col_warnings(col-actor)
 
 # col-pilot: a person at the controls (actors/pilot/): `intervene` takes over a
 # live actor over DDS.
-add_library(col_pilot STATIC pilot/intervene.cc pilot/scripted_input.cc)
-target_link_libraries(col_pilot PUBLIC col_envsim col_dds col_base col_proto PRIVATE CLI11::CLI11)
-col_warnings(col_pilot)
+add_library(col_pilot_intervene STATIC pilot/intervene.cc pilot/scripted_input.cc)
+target_link_libraries(col_pilot_intervene PUBLIC col_envsim col_dds col_base col_proto PRIVATE CLI11::CLI11)
+col_warnings(col_pilot_intervene)
 
 add_executable(col-pilot pilot/col_pilot_main.cc ${COL_ASAN_OPTIONS_SRC})
-target_link_libraries(col-pilot PRIVATE col_pilot CLI11::CLI11)
+target_link_libraries(col-pilot PRIVATE col_pilot_intervene CLI11::CLI11)
 col_warnings(col-pilot)

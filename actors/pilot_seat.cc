@@ -75,7 +75,6 @@ Status PilotSeat::Poll() {
 }
 
 Status PilotSeat::WaitForStep() {
-  COL_RETURN_IF_ERROR(Poll());
   for (;;) {
     if (!takeover_.watched()) return Status::Ok();
     const Takeover::Action* a = takeover_.action();

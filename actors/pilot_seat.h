@@ -58,7 +58,7 @@ class PilotSeat : public Cockpit {
   // Takes the commands waiting, expires silent pilots, sends the answers. Never blocks.
   Status Poll();
   // Returns when the next step is due (the pacing above), handling commands
-  // meanwhile; at once when nobody watches.
+  // meanwhile; at once when nobody watches (as of the last Poll).
   Status WaitForStep();
 
   // Cockpit.

@@ -125,6 +125,8 @@ WeightSnapshot Learner::Variables() const {
 Status Learner::ObserveEpisode(const EpisodeSummary& e) {
   COL_CHECK(writer_ != nullptr);
   COL_RETURN_IF_ERROR(writer_->WriteEpisode(e));
+  interventions_ += e.interventions();
+  intervention_steps_ += e.intervention_steps();
   if (!e.evaluation()) {
     train_return_sum_ += e.episode_return();
     ++train_returns_;
@@ -165,6 +167,8 @@ Status Learner::WriteRow(std::optional<double> eval_mean, std::optional<double> 
   row.eval_return_mean = eval_mean;
   row.eval_return_stderr = eval_stderr;
   losses_.FillAndReset(&row);
+  row.interventions = interventions_;
+  row.intervention_steps = intervention_steps_;
   const double dt = ToSeconds(now - row_t0_);
   if (dt > 0) {
     // As doubles: a replay restored to fewer inserts than the learner saw must
@@ -197,6 +201,8 @@ LearnerCheckpoint Learner::MakeCheckpoint() const {
   RunCounters& run = *ck.mutable_run();
   run.set_wall_s(wall_s());
   if (last_eval_) run.set_last_eval(*last_eval_);
+  run.set_interventions(interventions_);
+  run.set_intervention_steps(intervention_steps_);
   return ck;
 }
 
@@ -206,6 +212,8 @@ Status Learner::Restore(const LearnerCheckpoint& ck) {
   version_ = ck.weights_version();
   wall_offset_ = ck.run().wall_s();
   if (ck.run().has_last_eval()) last_eval_ = ck.run().last_eval();
+  interventions_ = ck.run().interventions();
+  intervention_steps_ = ck.run().intervention_steps();
   row_env_steps_ = ck.env_steps();
   row_updates_ = algorithm_->learner_step();
   row_t0_ = Clock::now();

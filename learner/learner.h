@@ -147,6 +147,8 @@ class Learner : public VariableSource {
   std::map<uint64_t, std::vector<double>> eval_returns_;  // learner step -> returns
   std::optional<double> last_eval_;
   std::optional<MeanStderr> pending_eval_;  // finished, waiting for the next row
+  // Human interventions and their steps in the episodes observed (metrics.csv).
+  uint64_t interventions_ = 0, intervention_steps_ = 0;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   double wall_offset_ = 0;  // wall seconds of the run before a resume
   // The last row: where the rates of the next one start.

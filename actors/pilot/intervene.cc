@@ -251,8 +251,14 @@ Status Pilot::Fly() {
           TakeLive(std::chrono::ceil<milliseconds>(next_frame - now)));
       continue;
     }
-    next_frame = std::max(next_frame + period, now);
     COL_RETURN_IF_ERROR(TakeLive(milliseconds(0)));
+    if (holding_ && newest_serial_ == acted_on && now < next_frame + period / 2) {
+      // The step answering the last action has not been shown yet: wait for it
+      // (a little) rather than let the frame pass without an action.
+      COL_RETURN_IF_ERROR(TakeLive(milliseconds(1)));
+      continue;
+    }
+    next_frame = std::max(next_frame + period, now);
     if (!refused_.ok()) return refused_;
     view_.live = &*newest_;
     view_.holding = holding_;

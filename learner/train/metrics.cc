@@ -14,7 +14,8 @@ namespace col::learner {
 
 const char* RunWriter::kMetricsHeader =
     "env_steps,updates,phase,wall_s,train_return_mean,eval_return_mean,eval_return_stderr,"
-    "loss_q,loss_actor,loss_bc,q_mean,updates_per_s,env_steps_per_s";
+    "loss_q,loss_actor,loss_bc,q_mean,updates_per_s,env_steps_per_s,interventions,"
+    "intervention_steps";
 const char* RunWriter::kEpisodesHeader =
     "wall_time,actor_id,episode_id,evaluation,seed,return,length,end,policy_version,"
     "learner_step,actor_env_steps";
@@ -83,10 +84,11 @@ std::string Opt(const std::optional<double>& v) {
 
 Status RunWriter::WriteMetrics(const MetricsRow& r) {
   return metrics_->WriteLine(
-      fmt::format("{},{},{},{:.3f},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.2f},{:.2f}", r.env_steps,
-                  r.updates, r.phase, r.wall_s, Opt(r.train_return_mean), Opt(r.eval_return_mean),
-                  Opt(r.eval_return_stderr), r.loss_q, r.loss_actor, r.loss_bc, r.q_mean,
-                  r.updates_per_s, r.env_steps_per_s));
+      fmt::format("{},{},{},{:.3f},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.2f},{:.2f},{},{}",
+                  r.env_steps, r.updates, r.phase, r.wall_s, Opt(r.train_return_mean),
+                  Opt(r.eval_return_mean), Opt(r.eval_return_stderr), r.loss_q, r.loss_actor,
+                  r.loss_bc, r.q_mean, r.updates_per_s, r.env_steps_per_s, r.interventions,
+                  r.intervention_steps));
 }
 
 Status RunWriter::WriteEpisode(const EpisodeSummary& e) {

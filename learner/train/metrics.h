@@ -31,6 +31,10 @@ struct MetricsRow {
   float q_mean = 0.0f;
   double updates_per_s = 0.0;
   double env_steps_per_s = 0.0;
+  // Human interventions (runs of pilot-driven steps) and their steps in the
+  // episodes reported so far, since the run started.
+  uint64_t interventions = 0;
+  uint64_t intervention_steps = 0;
 };
 
 class CsvFile {

@@ -133,8 +133,15 @@ TEST(GoldenTest, ShortCoLRunReproducesTheRecordedRunBitForBit) {
                           " --log-level warn > " + (dir / "log.txt").string() + " 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << ReadText((dir / "log.txt").string());
 
+  // The intervention columns came after the recording; col-train has no pilot,
+  // so they are 0 on every row (checked below) and left out of the pin.
   const std::string metrics =
-      DeterministicColumns(run + "/metrics.csv", {"wall_s", "updates_per_s", "env_steps_per_s"});
+      DeterministicColumns(run + "/metrics.csv", {"wall_s", "updates_per_s", "env_steps_per_s",
+                                                  "interventions", "intervention_steps"});
+  const std::string interventions = DeterministicColumns(
+      run + "/metrics.csv", {"env_steps", "updates", "phase", "wall_s", "train_return_mean",
+                             "eval_return_mean", "eval_return_stderr", "loss_q", "loss_actor",
+                             "loss_bc", "q_mean", "updates_per_s", "env_steps_per_s"});
   const std::string episodes_csv = DeterministicColumns(run + "/episodes.csv", {"wall_time"});
   const std::string digest = CheckpointDigest(run);
 
@@ -149,6 +156,18 @@ TEST(GoldenTest, ShortCoLRunReproducesTheRecordedRunBitForBit) {
   const std::string note = "recorded on CPU '" + recorded_on.substr(0, recorded_on.size() - 1) +
                            "', this is '" + CpuModel() + "'";
   EXPECT_EQ(ReadText(kData + "/metrics.csv"), metrics) << note;
+  {
+    std::istringstream rows(interventions);
+    std::string row;
+    std::getline(rows, row);
+    EXPECT_EQ(row, "interventions,intervention_steps");
+    int n = 0;
+    while (std::getline(rows, row)) {
+      EXPECT_EQ(row, "0,0") << "row " << n;
+      ++n;
+    }
+    EXPECT_GT(n, 0);
+  }
   EXPECT_EQ(ReadText(kData + "/episodes.csv"), episodes_csv) << note;
   EXPECT_EQ(ReadText(kData + "/digest.txt"), digest) << note;
   if (!HasFailure()) fs::remove_all(dir);
