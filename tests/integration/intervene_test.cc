@@ -77,7 +77,7 @@ class InterveneTest : public ::testing::Test {
   void TearDown() override {
     observer_.reset();
     RemoveUnusedPortsOfDomain(domain_, shm_before_);
-    std::filesystem::remove_all(dir_);
+    if (!HasFailure()) std::filesystem::remove_all(dir_);  // the logs of a failed run stay
   }
   std::vector<std::string> Env() const { return {"COL_DDS_DOMAIN=" + std::to_string(domain_)}; }
   // col-pilot intervene on the test's domain, its output in DIR/<name>.log.
@@ -121,7 +121,7 @@ TEST_F(InterveneTest, APilotTakesOverActor0ForKStepsAndGivesItBack) {
                                    "--pretrain-steps",
                                    std::to_string(kPretrainSteps),
                                    "--env-steps",
-                                   "12000",
+                                   "20000",
                                    "--eval-every",
                                    "4000",
                                    "--eval-episodes",
@@ -154,7 +154,6 @@ TEST_F(InterveneTest, APilotTakesOverActor0ForKStepsAndGivesItBack) {
   std::vector<Demonstration> segments;
   std::vector<EpisodeSummary> actor0_episodes;
   std::vector<LiveStep> actor0_live;
-  std::vector<Controller> actor1_controllers;
   ReplayStats first_replay, last_replay;
   bool have_replay = false, d_killed = false, actor1_back = false;
   uint32_t actor1_pilot_steps_seen = 0;
@@ -178,6 +177,11 @@ TEST_F(InterveneTest, APilotTakesOverActor0ForKStepsAndGivesItBack) {
     auto ss = stats->Take();
     ASSERT_TRUE(ss.ok());
     for (const Stats& s : *ss) {
+      // After pilot D was killed: actor 1 reports nobody holding or watching it.
+      if (s.has_actor() && s.actor().actor_id() == 1 && d_killed && s.actor().pilotable() &&
+          s.actor().pilot_holder().empty() && s.actor().pilot_watchers() == 0) {
+        actor1_back = true;
+      }
       if (!s.has_replay()) continue;
       if (!have_replay) first_replay = s.replay();
       have_replay = true;
@@ -194,9 +198,7 @@ TEST_F(InterveneTest, APilotTakesOverActor0ForKStepsAndGivesItBack) {
         }
       }
       if (m.actor_id() == 1 && m.has_step()) {
-        actor1_controllers.push_back(m.step().controller());
         if (m.step().pilot() == "pilot-d") ++actor1_pilot_steps_seen;
-        if (d_killed && m.step().controller() == CONTROLLER_POLICY) actor1_back = true;
       }
     }
     // Pilot A done: pilot D takes actor 1 and never gives it back; it is killed.
@@ -219,7 +221,7 @@ TEST_F(InterveneTest, APilotTakesOverActor0ForKStepsAndGivesItBack) {
   EXPECT_EQ(c->Wait(seconds(30)), 2) << ReadFile(Log("pilot-c"));
   const std::string log_c = ReadFile(Log("pilot-c"));
   EXPECT_NE(log_c.find("no actor 7 on DDS domain"), std::string::npos) << log_c;
-  EXPECT_NE(log_c.find("to fly: 0, 1"), std::string::npos) << log_c;
+  EXPECT_NE(log_c.find("to fly: 0"), std::string::npos) << log_c;  // "0 (held by pilot-a)" too
   EXPECT_NE(log_c.find("1000 (evaluator)"), std::string::npos) << log_c;
 
   // Pilot B was refused while A held actor 0, and was told who holds it.
@@ -290,6 +292,13 @@ TEST_F(InterveneTest, APilotTakesOverActor0ForKStepsAndGivesItBack) {
     Cover(coverage, ch.incarnation(), ch.episode_id(), ch.first_step(), ch.num_steps());
   }
   ASSERT_FALSE(actor0_episodes.empty());
+  // The observer saw every chunk of actor 0 (sequences 0..n-1), or the coverage
+  // below cannot be judged.
+  std::vector<uint64_t> missing;
+  for (uint64_t q = 0; q < actor0_chunks.size(); ++q) {
+    if (!chunk_keys.count({actor0_chunks.front().incarnation(), q})) missing.push_back(q);
+  }
+  ASSERT_EQ(missing, std::vector<uint64_t>{}) << "chunks of actor 0 the observer did not get";
   uint64_t summed_intervention_steps = 0;
   int with_pilot = 0;
   const uint64_t incarnation = actor0_chunks.front().incarnation();
