@@ -21,7 +21,7 @@ Result<bool> Actor::Update() {
 }
 
 Status Actor::ObserveIntervention(int slot, uint64_t episode_id, const Step& step,
-                                 const std::string& pilot) {
+                                  const std::string& pilot) {
   COL_CHECK(adder_ != nullptr && interventions_ != nullptr);
   uint32_t index = 0;
   const Status skipped = adder_->Skip(slot, episode_id, &index);

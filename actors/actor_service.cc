@@ -74,9 +74,9 @@ class ActorProcess {
   std::optional<dds::Writer<EpisodeSummary>> episodes_;
   std::optional<dds::StatsPublisher> stats_;
   std::optional<dds::Reader<Control>> control_;
-  std::unique_ptr<CreditPacer> pacer_;  // training actors with pace_by_credit
+  std::unique_ptr<CreditPacer> pacer_;                        // training actors with pace_by_credit
   std::optional<dds::Writer<Demonstration>> demonstrations_;  // with a pilot seat
-  std::unique_ptr<PilotSeat> seat_;  // training actors with pilot_seat
+  std::unique_ptr<PilotSeat> seat_;                           // training actors with pilot_seat
   int num_envs_ = 1;
   std::unique_ptr<ChunkAdder> adder_;
   std::unique_ptr<InterventionAdder> interventions_;
@@ -85,7 +85,7 @@ class ActorProcess {
   double last_latency_ms_ = 0;
   std::vector<double> latencies_ms_;
   uint64_t stats_steps0_ = 0;  // env steps at the previous stats report
-  uint64_t incarnation_ = 0;  // this process's nonce (chunks and intervention segments)
+  uint64_t incarnation_ = 0;   // this process's nonce (chunks and intervention segments)
   uint64_t backpressure_waits_ = 0;
   EveryPeriod backpressure_log_{std::chrono::seconds(30)};
 };
@@ -148,8 +148,8 @@ Status ActorProcess::Open() {
     COL_ASSIGN_OR_RETURN(seat_, PilotSeat::Create(*participant_, c_.actor_id, spec, c_.pilot));
     InterventionAdderConfig ic = c_.interventions;
     ic.incarnation = incarnation_;
-    interventions_ = std::make_unique<InterventionAdder>(
-        c_.actor_id, spec, ic, [this](Demonstration&& demo) {
+    interventions_ =
+        std::make_unique<InterventionAdder>(c_.actor_id, spec, ic, [this](Demonstration&& demo) {
           // Reliable KeepAll: a write that times out (the replay's reader full) is retried.
           for (;;) {
             Status s = demonstrations_->Write(demo);

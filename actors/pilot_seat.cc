@@ -20,8 +20,7 @@ double PaceOf(const EnvironmentSpec& spec, const PilotSeatConfig& c) {
 }  // namespace
 
 Result<std::unique_ptr<PilotSeat>> PilotSeat::Create(dds::Participant& participant,
-                                                     uint32_t actor_id,
-                                                     const EnvironmentSpec& spec,
+                                                     uint32_t actor_id, const EnvironmentSpec& spec,
                                                      const PilotSeatConfig& config) {
   if (config.takeover.pilot_timeout.count() <= 0) {
     return InvalidArgument("pilot_timeout: must be positive");
@@ -82,8 +81,8 @@ Status PilotSeat::WaitForStep() {
     if (a != nullptr && a->fresh) {
       due = last_step_ + period_ / 2;
     } else if (takeover_.held()) {
-      due = last_step_ + std::chrono::duration_cast<Clock::duration>(period_ *
-                                                                      config_.hold_wait_periods);
+      due = last_step_ +
+            std::chrono::duration_cast<Clock::duration>(period_ * config_.hold_wait_periods);
     } else {
       due = last_step_ + period_;
     }

@@ -49,8 +49,8 @@ class PilotSeat : public Cockpit {
 
   // Opens col/pilot_commands and col/actor_live on `participant` (which
   // outlives the seat) for the actor `actor_id` acting in `spec`.
-  static Result<std::unique_ptr<PilotSeat>> Create(dds::Participant& participant,
-                                                   uint32_t actor_id, const EnvironmentSpec& spec,
+  static Result<std::unique_ptr<PilotSeat>> Create(dds::Participant& participant, uint32_t actor_id,
+                                                   const EnvironmentSpec& spec,
                                                    const PilotSeatConfig& config);
   PilotSeat(const PilotSeat&) = delete;
   PilotSeat& operator=(const PilotSeat&) = delete;

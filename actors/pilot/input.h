@@ -14,12 +14,12 @@ namespace col::pilot {
 
 // What the pilot sees at one frame.
 struct PilotView {
-  const ActorLive* live = nullptr;  // the newest state with a step (never null in Frame)
-  bool holding = false;             // this pilot holds control (the actor said so)
-  uint64_t watched_steps = 0;       // steps seen since watching started
-  uint32_t hold_steps = 0;          // steps this pilot drove in its current hold
+  const ActorLive* live = nullptr;   // the newest state with a step (never null in Frame)
+  bool holding = false;              // this pilot holds control (the actor said so)
+  uint64_t watched_steps = 0;        // steps seen since watching started
+  uint32_t hold_steps = 0;           // steps this pilot drove in its current hold
   uint64_t steps_since_release = 0;  // steps seen since this pilot last gave control back
-  bool released = false;            // this pilot has held control and given it back
+  bool released = false;             // this pilot has held control and given it back
 };
 
 // What the pilot wants at this frame besides its action.

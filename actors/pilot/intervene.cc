@@ -51,7 +51,8 @@ std::string ListActors(const std::map<uint32_t, ActorStats>& actors) {
       other.push_back(fmt::format("{} ({})", id, a.evaluator() ? "evaluator" : "no pilot seat"));
     }
   }
-  std::string s = flyable.empty() ? "none to fly" : "to fly: " + fmt::format("{}", fmt::join(flyable, ", "));
+  std::string s =
+      flyable.empty() ? "none to fly" : "to fly: " + fmt::format("{}", fmt::join(flyable, ", "));
   if (!other.empty()) s += fmt::format("; not flyable: {}", fmt::join(other, ", "));
   return s;
 }
@@ -59,7 +60,9 @@ std::string ListActors(const std::map<uint32_t, ActorStats>& actors) {
 class Pilot {
  public:
   Pilot(const InterveneConfig& c, const std::atomic<bool>& stop)
-      : c_(c), stop_(stop), name_(c.name.empty() ? DefaultName() : c.name),
+      : c_(c),
+        stop_(stop),
+        name_(c.name.empty() ? DefaultName() : c.name),
         target_(fmt::format("col-actor/{}", c.actor_id)) {}
   Status Run();
 
@@ -91,7 +94,7 @@ class Pilot {
   bool watching_ = false;            // the actor confirmed the watch
   bool holding_ = false;             // the actor confirmed this pilot's hold
   bool released_ = false;
-  Status refused_;                   // a refused take-over
+  Status refused_;  // a refused take-over
   PilotView view_;
   uint64_t pilot_steps_ = 0, policy_steps_after_ = 0, late_actions_ = 0;
   uint64_t last_latency_sequence_ = 0;
@@ -113,14 +116,16 @@ Status Pilot::FindActor() {
   const auto start = Clock::now();
   const auto deadline = start + std::chrono::duration_cast<Clock::duration>(
                                     std::chrono::duration<double>(c_.wait_seconds));
-  // Every actor reports every 2 s: once the target is seen, or 3 s after the
-  // first actor showed up, the list is complete enough to judge the id.
+  // A stepping actor reports every 2 s (training actors only once they have
+  // weights; evaluators while they wait too): once the target is seen, or 3 s
+  // after the first flyable actor showed up, the list is complete enough to
+  // judge the id.
   std::optional<Clock::time_point> first_seen;
   while (!stop_.load()) {
     COL_ASSIGN_OR_RETURN(auto stats, stats_->WaitTake(milliseconds(100)));
     for (const Stats& s : stats) {
       if (!s.has_actor()) continue;
-      if (!first_seen) first_seen = Clock::now();
+      if (!first_seen && s.actor().pilotable()) first_seen = Clock::now();
       actors[s.actor().actor_id()] = s.actor();
     }
     const auto now = Clock::now();
@@ -237,8 +242,8 @@ Status Pilot::Fly() {
   COL_ASSIGN_OR_RETURN(input_,
                        FlagValueError(ScriptedInput::Create(newest_->env().name(), c_.scripted)));
   const double pace = newest_->steps_per_second() > 0 ? newest_->steps_per_second() : 50.0;
-  const auto period = std::chrono::duration_cast<Clock::duration>(
-      std::chrono::duration<double>(1.0 / pace));
+  const auto period =
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / pace));
   spdlog::info("watching {} ({}), {:.0f} steps/s", target_, newest_->env().name(), pace);
   std::vector<float> action(newest_->env().action_dim());
   uint64_t acted_on = 0;  // newest_serial_ of the state the last action answered
@@ -247,8 +252,7 @@ Status Pilot::Fly() {
   while (!stop_.load()) {
     const auto now = Clock::now();
     if (now < next_frame) {
-      COL_RETURN_IF_ERROR(
-          TakeLive(std::chrono::ceil<milliseconds>(next_frame - now)));
+      COL_RETURN_IF_ERROR(TakeLive(std::chrono::ceil<milliseconds>(next_frame - now)));
       continue;
     }
     COL_RETURN_IF_ERROR(TakeLive(milliseconds(0)));
@@ -303,16 +307,16 @@ Status Pilot::Run() {
   COL_RETURN_IF_ERROR(FindActor());
   Status s = Fly();
   Leave();
-  spdlog::info(
-      "{}: drove {} steps as {} ({} with a late action), then watched {} policy steps",
-      target_, pilot_steps_, input_ ? input_->device() : c_.input, late_actions_,
-      policy_steps_after_);
+  spdlog::info("{}: drove {} steps as {} ({} with a late action), then watched {} policy steps",
+               target_, pilot_steps_, input_ ? input_->device() : c_.input, late_actions_,
+               policy_steps_after_);
   if (!latencies_ms_.empty()) {
     spdlog::info(
         "send-to-apply latency over {} actions: p50 {:.3f} ms, p90 {:.3f} ms, p99 {:.3f} ms, max "
         "{:.3f} ms",
         latencies_ms_.size(), Percentile(latencies_ms_, 0.5), Percentile(latencies_ms_, 0.9),
-        Percentile(latencies_ms_, 0.99), *std::max_element(latencies_ms_.begin(), latencies_ms_.end()));
+        Percentile(latencies_ms_, 0.99),
+        *std::max_element(latencies_ms_.begin(), latencies_ms_.end()));
   }
   return s;
 }

@@ -24,13 +24,13 @@ class App;
 namespace col::pilot {
 
 struct InterveneConfig {
-  uint32_t actor_id = 0;             // the actor to watch and fly (col-actor/<id>)
-  std::string input = "scripted";    // where actions come from: "scripted" (more later)
-  ScriptedInputConfig scripted;      // --input scripted: expert, take/hold/watch steps
-  double wait_seconds = 30;          // longest wait for the actor to appear and stream
-  int heartbeat_ms = 100;            // heartbeat period (the actor's timeout is 500 ms)
-  std::string name;                  // pilot name; "": col-pilot/<host>/<pid>
-  dds::ParticipantConfig dds;        // profile, domain
+  uint32_t actor_id = 0;           // the actor to watch and fly (col-actor/<id>)
+  std::string input = "scripted";  // where actions come from: "scripted" (more later)
+  ScriptedInputConfig scripted;    // --input scripted: expert, take/hold/watch steps
+  double wait_seconds = 30;        // longest wait for the actor to appear and stream
+  int heartbeat_ms = 100;          // heartbeat period (the actor's timeout is 500 ms)
+  std::string name;                // pilot name; "": col-pilot/<host>/<pid>
+  dds::ParticipantConfig dds;      // profile, domain
 };
 
 // Adds the "intervene" subcommand and its flags to `app`, bound to `config`

@@ -83,12 +83,11 @@ std::string Opt(const std::optional<double>& v) {
 }  // namespace
 
 Status RunWriter::WriteMetrics(const MetricsRow& r) {
-  return metrics_->WriteLine(
-      fmt::format("{},{},{},{:.3f},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.2f},{:.2f},{},{}",
-                  r.env_steps, r.updates, r.phase, r.wall_s, Opt(r.train_return_mean),
-                  Opt(r.eval_return_mean), Opt(r.eval_return_stderr), r.loss_q, r.loss_actor,
-                  r.loss_bc, r.q_mean, r.updates_per_s, r.env_steps_per_s, r.interventions,
-                  r.intervention_steps));
+  return metrics_->WriteLine(fmt::format(
+      "{},{},{},{:.3f},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.2f},{:.2f},{},{}", r.env_steps,
+      r.updates, r.phase, r.wall_s, Opt(r.train_return_mean), Opt(r.eval_return_mean),
+      Opt(r.eval_return_stderr), r.loss_q, r.loss_actor, r.loss_bc, r.q_mean, r.updates_per_s,
+      r.env_steps_per_s, r.interventions, r.intervention_steps));
 }
 
 Status RunWriter::WriteEpisode(const EpisodeSummary& e) {

@@ -135,9 +135,9 @@ TEST(GoldenTest, ShortCoLRunReproducesTheRecordedRunBitForBit) {
 
   // The intervention columns came after the recording; col-train has no pilot,
   // so they are 0 on every row (checked below) and left out of the pin.
-  const std::string metrics =
-      DeterministicColumns(run + "/metrics.csv", {"wall_s", "updates_per_s", "env_steps_per_s",
-                                                  "interventions", "intervention_steps"});
+  const std::string metrics = DeterministicColumns(
+      run + "/metrics.csv",
+      {"wall_s", "updates_per_s", "env_steps_per_s", "interventions", "intervention_steps"});
   const std::string interventions = DeterministicColumns(
       run + "/metrics.csv", {"env_steps", "updates", "phase", "wall_s", "train_return_mean",
                              "eval_return_mean", "eval_return_stderr", "loss_q", "loss_actor",

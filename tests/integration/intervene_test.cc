@@ -59,8 +59,9 @@ class InterveneTest : public ::testing::Test {
  protected:
   void SetUp() override {
     domain_ = 100 + static_cast<int>((::getpid() * 11 + 57) % 120);
-    dir_ = (std::filesystem::temp_directory_path() / ("col-intervene." + std::to_string(::getpid())))
-               .string();
+    dir_ =
+        (std::filesystem::temp_directory_path() / ("col-intervene." + std::to_string(::getpid())))
+            .string();
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
     demos_ = dir_ + "/demos.pb";
@@ -82,8 +83,9 @@ class InterveneTest : public ::testing::Test {
   std::vector<std::string> Env() const { return {"COL_DDS_DOMAIN=" + std::to_string(domain_)}; }
   // col-pilot intervene on the test's domain, its output in DIR/<name>.log.
   std::unique_ptr<ChildProcess> Pilot(const std::string& name, std::vector<std::string> args) {
-    std::vector<std::string> a = {"intervene", "--name", name, "--dds-domain",
-                                  std::to_string(domain_), "--wait-seconds", "150"};
+    std::vector<std::string> a = {
+        "intervene",      "--name", name, "--dds-domain", std::to_string(domain_),
+        "--wait-seconds", "150"};
     a.insert(a.end(), args.begin(), args.end());
     return std::make_unique<ChildProcess>(COL_PILOT_BIN, a, Log(name), Env());
   }
