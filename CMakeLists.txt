@@ -38,6 +38,7 @@ find_package(Protobuf REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(box2d REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(tomlplusplus REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(Threads REQUIRED)
 

@@ -13,7 +13,8 @@ PACKAGES=(
   libeigen3-dev                                  # neural networks
   libbox2d-dev                                   # LunarLander physics
   libprotobuf-dev protobuf-compiler              # every schema on the wire and on disk
-  libcli11-dev                                   # flags and TOML configs
+  libcli11-dev                                   # flags
+  libtomlplusplus-dev                            # TOML configs, parsed strictly (toml++)
   libspdlog-dev                                  # the one logging facility
   libgtest-dev libgmock-dev googletest           # unit and integration tests
   libbenchmark-dev                               # benchmarks

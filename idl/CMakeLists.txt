@@ -1,8 +1,10 @@
 # col_base: the error type, logging and the main() runner every col library and
-# binary uses. CLI11 (header-only) is private: main_runner.h forward-declares CLI::App.
+# binary uses. CLI11 (header-only) is private: main_runner.h and toml_config.h forward-declare
+# CLI::App. toml++ is Debian's compiled library (its header is heavy: one .cc includes it).
 add_library(col_base STATIC base/status.cc base/log.cc base/signals.cc base/subprocess.cc
-                            base/main_runner.cc)
-target_link_libraries(col_base PUBLIC spdlog::spdlog Threads::Threads PRIVATE CLI11::CLI11)
+                            base/main_runner.cc base/toml_config.cc)
+target_link_libraries(col_base PUBLIC spdlog::spdlog Threads::Threads
+                               PRIVATE CLI11::CLI11 tomlplusplus::tomlplusplus)
 col_warnings(col_base)
 
 # col_proto: the generated protobuf messages of every topic and file format.

@@ -6,6 +6,7 @@
 #include "idl/base/log.h"
 #include "idl/base/main_runner.h"
 #include "idl/base/signals.h"
+#include "idl/base/toml_config.h"
 #include "idl/dds/flags.h"
 
 int main(int argc, char** argv) {
@@ -18,7 +19,7 @@ int main(int argc, char** argv) {
   int flush_ms = static_cast<int>(c.adder.flush_period.count());
   bool no_credit_pacing = false;
   int credit_stale_ms = static_cast<int>(c.credit.stale_after.count());
-  app.set_config("--config", "", "TOML file with these flags as keys");
+  col::SetTomlConfig(app, "--config", "TOML file with these flags as keys");
   app.add_option("--env", c.env, "Environment (registry name or gym id)")->capture_default_str();
   app.add_option("--actor-id", c.actor_id, "Unique id of this actor")->capture_default_str();
   app.add_option("--seed", c.seed, "Base of the episode-seed and noise streams")

@@ -7,6 +7,7 @@
 #include <type_traits>
 
 #include "idl/base/log.h"
+#include "idl/base/toml_config.h"
 
 namespace col::learner {
 
@@ -91,7 +92,7 @@ void TrainFlags::BindEnum(const std::string& key, std::string* target, const std
 }
 
 TrainFlags::TrainFlags(CLI::App* app, TrainConfig* c) : app_(app), config_(c) {
-  app_->set_config("--config", "", "TOML config file (keys are the long flag names)");
+  SetTomlConfig(*app_, "--config", "TOML config file (keys are the long flag names)");
   app_->allow_config_extras(CLI::config_extras_mode::error);
   app_->add_option("--log-level", log_level_, std::string("Log level: ") + LogLevelNames())
       ->capture_default_str();

@@ -13,6 +13,7 @@
 #include "idl/base/log.h"
 #include "idl/base/main_runner.h"
 #include "idl/base/signals.h"
+#include "idl/base/toml_config.h"
 #include "idl/dds/flags.h"
 #include "replay/service/replay_service.h"
 #include "replay/tools/bench.h"
@@ -129,7 +130,8 @@ int main(int argc, char** argv) {
   app.add_option("--log-level", log_level, "Log level")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
 
-  app.set_config("--config", "", "TOML file with the same options (serve options under [serve])");
+  col::SetTomlConfig(app, "--config",
+                     "TOML file with the same options (serve options under [serve])");
 
   col::replay::ReplayServiceConfig serve;
   RateFlags rate;
