@@ -17,6 +17,7 @@
 #include "envsim/environment.h"
 #include "idl/base/clock.h"
 #include "idl/base/log.h"
+#include "idl/base/main_runner.h"
 #include "idl/dds/control.h"
 #include "idl/dds/dds_replay_client.h"
 #include "idl/dds/dds_variable_client.h"
@@ -109,7 +110,7 @@ Status ActorProcess::Open() {
   const int n = c_.evaluator ? 1 : c_.num_envs;
   num_envs_ = n;
   for (int i = 0; i < n; ++i) {
-    COL_ASSIGN_OR_RETURN(auto env, envsim::MakeEnvironment(c_.env));
+    COL_ASSIGN_OR_RETURN(auto env, FlagValueError(envsim::MakeEnvironment(c_.env)));
     envs.push_back(std::move(env));
   }
   const EnvironmentSpec spec = envs.front()->spec();

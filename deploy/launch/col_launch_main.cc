@@ -75,8 +75,11 @@ col::Result<LaunchContext> Prepare(const col::learner::TrainConfig& train, Launc
   }
   COL_ASSIGN_OR_RETURN(dds.domain_id, col::dds::ResolveDomainId(dds));
   const std::string& out = train.out;
-  std::filesystem::create_directories(out + "/logs");
-  std::filesystem::create_directories(out + "/checkpoints");
+  for (const char* sub : {"/logs", "/checkpoints"}) {
+    std::error_code ec;
+    std::filesystem::create_directories(out + sub, ec);
+    if (ec) return col::InvalidArgument("--out: cannot create " + out + sub + ": " + ec.message());
+  }
   LaunchContext ctx;
   if (!o.discovery_server.empty()) {
     if (profile_flags_given) {
@@ -87,7 +90,9 @@ col::Result<LaunchContext> Prepare(const col::learner::TrainConfig& train, Launc
     COL_ASSIGN_OR_RETURN(auto addr, col::launch::ParseDiscoveryServerAddress(o.discovery_server));
     COL_ASSIGN_OR_RETURN(auto files,
                          col::launch::FindDiscoveryServerFiles(o.bin_dir, COL_SOURCE_DIR));
-    std::filesystem::create_directories(out + "/dds");
+    std::error_code ec;
+    std::filesystem::create_directories(out + "/dds", ec);
+    if (ec) return col::InvalidArgument("--out: cannot create " + out + "/dds: " + ec.message());
     const std::string profile_path = out + "/dds/discovery-server.xml";
     COL_RETURN_IF_ERROR(col::launch::RenderDiscoveryServerProfile(files, addr, profile_path));
     dds.profile = "discovery-server";
@@ -263,6 +268,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 8))
       ->capture_default_str();
   app.add_option("--max-seconds", o.max_seconds, "Stop in order after this long (0: never)")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app.add_option("--bin-dir", o.bin_dir, "Folder of the col binaries (default: col-launch's own)");
   app.add_option("--replay-checkpoint-seconds", o.replay_checkpoint_seconds,

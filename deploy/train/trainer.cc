@@ -16,6 +16,7 @@
 #include "actors/noise_factory.h"
 #include "envsim/demo_file.h"
 #include "envsim/environment.h"
+#include "idl/base/main_runner.h"
 #include "idl/core/variable_client.h"
 #include "learner/learner.h"
 #include "learner/train/metrics.h"
@@ -73,7 +74,7 @@ class Run {
 };
 
 Status Run::Setup(const std::string& config_text) {
-  COL_ASSIGN_OR_RETURN(auto probe, envsim::MakeEnvironment(c_.env));
+  COL_ASSIGN_OR_RETURN(auto probe, FlagValueError(envsim::MakeEnvironment(c_.env)));
   spec_ = probe->spec();
 
   std::vector<DemoEpisode> demos;

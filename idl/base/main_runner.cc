@@ -2,6 +2,8 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <exception>
+#include <new>
 #include <string>
 
 namespace col {
@@ -41,7 +43,16 @@ int RunMain(std::string_view program, CLI::App& app, int argc, char** argv,
     // CLI11 prints help on stdout (code 0) and errors on stderr (non-zero codes).
     return app.exit(e) == 0 ? kExitOk : kExitUsage;
   }
-  return ReportExit(program, body());
+  // The last line of defence: a body that throws (std::filesystem, a huge allocation) still
+  // ends with a message and an exit code, never an abort. Code should return a Status first.
+  try {
+    return ReportExit(program, body());
+  } catch (const std::bad_alloc&) {
+    return ReportExit(program, ResourceExhausted("out of memory (is a network, buffer or batch "
+                                                 "size too large for this machine?)"));
+  } catch (const std::exception& e) {
+    return ReportExit(program, Internal(std::string("unexpected error: ") + e.what()));
+  }
 }
 
 }  // namespace col

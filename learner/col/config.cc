@@ -83,6 +83,11 @@ Status ValidateConfig(const CoLConfig& c) {
        {std::pair{"actor_hidden", &c.actor_hidden}, {"critic_hidden", &c.critic_hidden}}) {
     for (int w : *widths) {
       if (w <= 0) return bad(name, "widths must be > 0");
+      // Refused before anything is allocated: two layers this wide are ~1e9 weights.
+      if (w > kMaxHiddenWidth) {
+        return bad(name, "widths must be <= " + std::to_string(kMaxHiddenWidth) + " (got " +
+                             std::to_string(w) + ")");
+      }
     }
   }
   if (c.critic_action_join == CriticActionJoin::kAfterFirstHidden && c.critic_hidden.empty()) {

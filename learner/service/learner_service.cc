@@ -13,6 +13,7 @@
 
 #include "envsim/environment.h"
 #include "idl/base/clock.h"
+#include "idl/base/main_runner.h"
 #include "idl/dds/control.h"
 #include "idl/dds/dds_replay_client.h"
 #include "idl/dds/endpoints.h"
@@ -74,7 +75,7 @@ class LearnerProcess {
 };
 
 Status LearnerProcess::Open(const std::string& config_text) {
-  COL_ASSIGN_OR_RETURN(auto probe, envsim::MakeEnvironment(t_.env));
+  COL_ASSIGN_OR_RETURN(auto probe, FlagValueError(envsim::MakeEnvironment(t_.env)));
   const EnvironmentSpec spec = probe->spec();
 
   dds::ParticipantConfig pc = c_.dds;

@@ -1,10 +1,14 @@
 #include "replay/service/replay_service.h"
 
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -95,11 +99,30 @@ class ReplayProcess {
   std::vector<std::jthread> workers_;
 };
 
+// A checkpoint that cannot be written is a config error found at start, not a stream of
+// errors an hour later: write and remove a probe file beside it.
+Status ProbeWritable(const std::string& path) {
+  const std::string probe = path + ".probe-" + std::to_string(::getpid());
+  {
+    std::ofstream f(probe, std::ios::binary | std::ios::trunc);
+    f << "probe";
+    f.flush();
+    if (!f) {
+      return InvalidArgument("--checkpoint " + path + ": cannot write there (" +
+                             std::strerror(errno) + ")");
+    }
+  }
+  std::error_code ec;
+  std::filesystem::remove(probe, ec);
+  return Status::Ok();
+}
+
 Status ReplayProcess::Setup() {
   // An unknown --env is a config error (exit 2), as in every col binary.
   COL_ASSIGN_OR_RETURN(auto env, FlagValueError(envsim::MakeEnvironment(c_.env)));
   const EnvironmentSpec spec = env->spec();
   COL_ASSIGN_OR_RETURN(table_, ReplayTable::Create(spec.ToProto(), c_.table));
+  if (!c_.checkpoint_path.empty()) COL_RETURN_IF_ERROR(ProbeWritable(c_.checkpoint_path));
   bool restored = false;
   if (c_.restore) {
     std::error_code ec;

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <CLI/CLI.hpp>
+#include <filesystem>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -102,6 +104,26 @@ TEST(RunMain, BodyStatusBecomesTheExitCodeAndIsPrinted) {
   testing::internal::CaptureStderr();
   EXPECT_EQ(Invoke({}, Status::Ok()).code, 0);
   EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+}
+
+TEST(RunMain, ABodyThatThrowsExitsOneWithAMessageInsteadOfAborting) {
+  CLI::App app{"test program"};
+  std::vector<char*> argv{const_cast<char*>("prog")};
+  testing::internal::CaptureStderr();
+  const int oom = RunMain("prog", app, 1, argv.data(), []() -> Status { throw std::bad_alloc(); });
+  std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(oom, 1);
+  EXPECT_NE(err.find("prog: out of memory"), std::string::npos) << err;
+
+  testing::internal::CaptureStderr();
+  const int fs = RunMain("prog", app, 1, argv.data(), []() -> Status {
+    throw std::filesystem::filesystem_error("cannot create directories", "/a/file/below",
+                                            std::make_error_code(std::errc::not_a_directory));
+  });
+  err = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(fs, 1);
+  EXPECT_NE(err.find("prog: unexpected error: "), std::string::npos) << err;
+  EXPECT_NE(err.find("/a/file/below"), std::string::npos) << err;
 }
 
 }  // namespace

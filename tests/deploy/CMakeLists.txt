@@ -18,3 +18,8 @@ endif()
 if(TARGET col_launch_topology)
   col_test(launch_topology_test SOURCES topology_test.cc LIBS col_launch_topology)
 endif()
+
+# Every binary given bad flags and bad files exits 1 or 2 with a message, never aborts.
+add_test(NAME bad_input_sweep
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input_sweep.sh --bin-dir ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(bad_input_sweep PROPERTIES TIMEOUT 300 LABELS "deploy")

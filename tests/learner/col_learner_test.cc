@@ -98,6 +98,18 @@ TEST(CoLConfigTest, ValidationNamesTheField) {
   EXPECT_FALSE(CoLLearner::Create(CoLConfig(), 0, kAct).ok());
 }
 
+TEST(CoLConfigTest, AHiddenLayerTooWideToAllocateIsRefusedBeforeAllocating) {
+  CoLConfig c;
+  c.actor_hidden = {100000, 100000};  // ~4e10 bytes of weights: was std::bad_alloc
+  Status s = ValidateConfig(c);
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(s.message().find("actor_hidden"), std::string::npos) << s.ToString();
+  EXPECT_NE(s.message().find("100000"), std::string::npos) << s.ToString();
+  EXPECT_FALSE(CoLLearner::Create(c, kObs, kAct).ok());
+  c.actor_hidden = {kMaxHiddenWidth};
+  EXPECT_TRUE(ValidateConfig(c).ok());
+}
+
 TEST(CoLLearnerTest, RejectsMalformedBatchesWithoutChangingState) {
   auto learner = MakeLearner(SmallConfig());
   UpdateStats stats;

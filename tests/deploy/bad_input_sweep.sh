@@ -1,0 +1,92 @@
+#!/usr/bin/env bash
+# Every binary, given bad flags and bad files, ends with a message and exit code 2 (usage or
+# config) or 1 (a runtime failure such as an unreadable file), never an abort, a signal, a
+# hang or exit 0 (issue 14: std::bad_alloc, filesystem_error and CLI11's INI reader used to
+# let some through). Each case fails before any DDS participant is created, so nothing is
+# sent anywhere.
+# Usage: bad_input_sweep.sh --bin-dir DIR
+set -uo pipefail
+
+bin=
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --bin-dir) bin=$2; shift 2 ;;
+    *) echo "bad_input_sweep: unknown argument '$1'" >&2; exit 2 ;;
+  esac
+done
+[[ -n $bin ]] || { echo "bad_input_sweep: --bin-dir is required" >&2; exit 2; }
+bin=$(cd "$bin" && pwd)
+
+work=$(mktemp -d /tmp/col-bad-input.XXXXXX)
+trap 'rm -rf "$work"' EXIT
+printf 'variant = "col"\nreward_scale = [0.01\n' > "$work/unclosed-array.toml"
+printf 'env = "lunar-lander-continuous\n' > "$work/unclosed-quote.toml"
+printf 'actor_hidden = [100000, 100000]\n' > "$work/huge-network.toml"
+printf 'no_such_key = 3\n' > "$work/unknown-key.toml"
+printf 'env_steps = "many"\n' > "$work/wrong-type.toml"
+head -c 4096 /dev/urandom > "$work/garbage.pb"
+touch "$work/a-file"
+
+failures=0 cases=0
+# expect CODE BINARY ARGS...: runs it (20 s at most) and checks the code and the message.
+expect() {
+  local want=$1; shift
+  local name=$1; shift
+  cases=$((cases + 1))
+  local err=$work/stderr
+  (cd "$work" && timeout 20 "$bin/$name" "$@" > "$work/stdout" 2> "$err")
+  local got=$?
+  local why=
+  if [[ $got -ne $want ]]; then why="exit $got, expected $want"; fi
+  if grep -qE "terminate called|Aborted|Segmentation|AddressSanitizer|runtime error" "$err"; then
+    why="${why:+$why; }crashed"
+  fi
+  if [[ ! -s $err ]]; then why="${why:+$why; }no message on stderr"; fi
+  if [[ -n $why ]]; then
+    failures=$((failures + 1))
+    echo "FAIL: $name $* -> $why"
+    sed 's/^/    /' "$err" | head -5
+  else
+    echo "ok:   $name $* -> $got: $(head -1 "$err" | cut -c1-110)"
+  fi
+}
+
+# col-train
+expect 2 col-train --config "$work/missing.toml" --out "$work/r1"
+expect 2 col-train --config "$work/unclosed-array.toml" --out "$work/r2"
+expect 2 col-train --config "$work/unclosed-quote.toml" --out "$work/r3"
+expect 2 col-train --config "$work/huge-network.toml" --out "$work/r4"
+expect 2 col-train --config "$work/unknown-key.toml" --out "$work/r5"
+expect 2 col-train --config "$work/wrong-type.toml" --out "$work/r6"
+expect 2 col-train --env nope --out "$work/r7"
+expect 2 col-train --env-steps -5 --out "$work/r8"
+expect 2 col-train --bogus-flag
+expect 1 col-train --demos "$work/garbage.pb" --out "$work/r9"
+expect 1 col-train --demos "$work/missing.pb" --out "$work/r10"
+# col-launch (all before any child starts)
+expect 2 col-launch --config "$work/unclosed-array.toml" --out "$work/l1"
+expect 2 col-launch --out "$work/a-file/run" --demos "$work/missing.pb"
+expect 2 col-launch --max-seconds -5 --out "$work/l2"
+expect 2 col-launch --actors 0 --out "$work/l3"
+expect 2 col-launch --config "$work/huge-network.toml" --out "$work/l4"
+# col-learner, col-actor
+expect 2 col-learner --config "$work/unclosed-quote.toml" --out "$work/n1"
+expect 2 col-learner --config "$work/huge-network.toml" --out "$work/n2"
+expect 2 col-learner --env nope --out "$work/n3"
+expect 2 col-actor --config "$work/unclosed-array.toml"
+expect 2 col-actor --env nope
+expect 2 col-actor --bogus-flag
+# col-replay
+expect 2 col-replay --config "$work/unclosed-quote.toml" serve
+expect 2 col-replay serve --env nope
+expect 2 col-replay serve --checkpoint "$work/a-file/replay.ckpt"
+expect 2 col-replay serve --agent-capacity -1
+# col-env
+expect 2 col-env record --env nope --expert heuristic --episodes 1 --out "$work/d.pb"
+expect 2 col-env rollout --env lunar-lander-continuous --policy nope
+expect 1 col-env inspect "$work/garbage.pb"
+expect 1 col-env inspect "$work/missing.pb"
+expect 2 col-env bogus-subcommand
+
+echo "bad_input_sweep: $cases cases, $failures failed"
+[[ $failures -eq 0 ]]
