@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "idl/base/clock.h"
+#include "learner/col/col_learner.h"
 
 namespace col::learner {
 
@@ -38,13 +39,14 @@ Result<std::unique_ptr<Learner>> Learner::Create(const TrainConfig& config,
   }
   CoLConfig lc = config.learner;
   lc.seed = config.seed;
-  COL_ASSIGN_OR_RETURN(auto algorithm, CoLLearner::Create(lc, spec.obs_dim, spec.action_dim));
+  COL_ASSIGN_OR_RETURN(std::unique_ptr<Algorithm> algorithm,
+                       CoLLearner::Create(lc, spec.obs_dim, spec.action_dim));
   return std::unique_ptr<Learner>(
       new Learner(config, spec, replay, std::move(options), std::move(algorithm)));
 }
 
 Learner::Learner(const TrainConfig& config, const EnvironmentSpec& spec, ReplayClient* replay,
-                 LearnerOptions options, std::unique_ptr<CoLLearner> algorithm)
+                 LearnerOptions options, std::unique_ptr<Algorithm> algorithm)
     : config_(config),
       spec_(spec),
       replay_(replay),
@@ -58,8 +60,10 @@ Status Learner::OpenRunFiles(bool append) {
   return Status::Ok();
 }
 
-Result<bool> Learner::Step(Phase phase, UpdateStats* stats) {
-  const SampleSpec spec{.batch_size = algorithm_->config().batch_size,
+Result<bool> Learner::Step(Phase phase, UpdateStats* stats, int batch_size) {
+  if (batch_size <= 0) batch_size = algorithm_->batch_size(phase);
+  COL_CHECK(batch_size > 0);
+  const SampleSpec spec{.batch_size = batch_size,
                         .expert_only = phase == Phase::kPretrain,
                         .timeout = options_.sample_timeout};
   COL_ASSIGN_OR_RETURN(const bool got, replay_->Sample(spec, &batch_));
@@ -71,7 +75,7 @@ Result<bool> Learner::Step(Phase phase, UpdateStats* stats) {
   COL_RETURN_IF_ERROR(algorithm_->Update(batch_, phase, &last_stats_));
   if (stats != nullptr) *stats = last_stats_;
   losses_.Add(last_stats_);
-  if (algorithm_->config().prioritized_replay && !last_stats_.td_error.empty()) {
+  if (algorithm_->prioritized() && !last_stats_.td_error.empty()) {
     // |TD error| only: the replay's selector adds its epsilon and exponent.
     priorities_.resize(last_stats_.td_error.size());
     for (size_t i = 0; i < priorities_.size(); ++i) {
@@ -88,12 +92,11 @@ Result<bool> Learner::Step(Phase phase, UpdateStats* stats) {
 
 Status Learner::Pretrain(const std::function<bool()>& stopping,
                          const std::function<Status()>& between) {
-  const CoLConfig& c = algorithm_->config();
-  const uint64_t total =
-      c.pretrain_loss == PhaseLoss::kNone ? 0 : static_cast<uint64_t>(c.pretrain_steps);
+  const uint64_t total = algorithm_->pretrain_steps_total();
   if (algorithm_->pretrain_steps_done() >= total) return Status::Ok();
   in_pretrain_ = true;
-  spdlog::info("pre-training: {} updates on all-expert batches of {}", total, c.batch_size);
+  spdlog::info("pre-training: {} updates on all-expert batches of {}", total,
+               algorithm_->batch_size(Phase::kPretrain));
   while (algorithm_->pretrain_steps_done() < total) {
     if (stopping && stopping()) return Status::Ok();
     COL_ASSIGN_OR_RETURN(const bool stepped, Step(Phase::kPretrain));

@@ -23,7 +23,7 @@
 #include "idl/core/replay_client.h"
 #include "idl/core/variable_client.h"
 #include "idl/proto/checkpoint.pb.h"
-#include "learner/col/col_learner.h"
+#include "learner/algorithm.h"
 #include "learner/train/metrics.h"
 #include "learner/train/progress.h"
 #include "learner/train/train_config.h"
@@ -53,7 +53,8 @@ struct LearnerOptions {
 
 class Learner : public VariableSource {
  public:
-  // Builds the algorithm from `config.learner` seeded by `config.seed`.
+  // Builds the variant's algorithm (learner::Algorithm: CoLLearner from
+  // `config.learner`) seeded by `config.seed`.
   // `replay` outlives the learner. The run files are opened by OpenRunFiles.
   static Result<std::unique_ptr<Learner>> Create(const TrainConfig& config,
                                                  const EnvironmentSpec& spec, ReplayClient* replay,
@@ -68,8 +69,9 @@ class Learner : public VariableSource {
   // One update: one batch (all expert in pre-training), one gradient step,
   // |TD error| back to the replay for prioritized variants, a pushed snapshot
   // every publish_every RL updates. Ok(false): no batch within sample_timeout.
-  // `stats`, when given, receives the update's statistics.
-  Result<bool> Step(Phase phase, UpdateStats* stats = nullptr);
+  // `stats`, when given, receives the update's statistics. `batch_size` > 0
+  // overrides the algorithm's batch size for the phase (required when that is 0).
+  Result<bool> Step(Phase phase, UpdateStats* stats = nullptr, int batch_size = 0);
 
   // The pre-training schedule, the same in every process: Steps until exactly
   // the configured pre-training updates are done (none when the pre-training
@@ -110,7 +112,7 @@ class Learner : public VariableSource {
   WeightSnapshot Variables() const override;
 
   ProgressState Progress(uint64_t env_steps_total) const;
-  const CoLLearner& algorithm() const { return *algorithm_; }
+  const Algorithm& algorithm() const { return *algorithm_; }
   uint64_t learner_step() const { return algorithm_->learner_step(); }
   uint64_t weights_version() const { return version_; }
   const UpdateStats& last_stats() const { return last_stats_; }
@@ -127,13 +129,13 @@ class Learner : public VariableSource {
   };
 
   Learner(const TrainConfig& config, const EnvironmentSpec& spec, ReplayClient* replay,
-          LearnerOptions options, std::unique_ptr<CoLLearner> algorithm);
+          LearnerOptions options, std::unique_ptr<Algorithm> algorithm);
 
   const TrainConfig config_;
   const EnvironmentSpec spec_;
   ReplayClient* replay_;
   const LearnerOptions options_;
-  std::unique_ptr<CoLLearner> algorithm_;
+  std::unique_ptr<Algorithm> algorithm_;
   std::unique_ptr<RunWriter> writer_;
   Batch batch_;
   UpdateStats last_stats_;

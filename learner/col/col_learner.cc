@@ -279,5 +279,11 @@ int CoLLearner::obs_dim() const { return state_->obs_dim; }
 int CoLLearner::action_dim() const { return state_->action_dim; }
 uint64_t CoLLearner::learner_step() const { return state_->learner_step; }
 uint64_t CoLLearner::pretrain_steps_done() const { return state_->pretrain_steps; }
+uint64_t CoLLearner::pretrain_steps_total() const {
+  const CoLConfig& c = state_->config;
+  return c.pretrain_loss == PhaseLoss::kNone ? 0 : static_cast<uint64_t>(c.pretrain_steps);
+}
+int CoLLearner::batch_size(Phase) const { return state_->config.batch_size; }
+bool CoLLearner::prioritized() const { return state_->config.prioritized_replay; }
 
 }  // namespace col::learner

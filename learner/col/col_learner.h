@@ -12,38 +12,18 @@
 #include "idl/core/batch.h"
 #include "idl/proto/checkpoint.pb.h"
 #include "idl/proto/weights.pb.h"
+#include "learner/algorithm.h"
 #include "learner/col/config.h"
 
 namespace col::learner {
 
-enum class Phase {
-  kPretrain,  // uses config.pretrain_loss (batches are all expert)
-  kTrain,     // uses config.train_loss
-};
-
-// What one Update measured, before its own gradient steps (except loss_actor,
-// which is measured with the just-updated critic, as it is optimised). Terms
-// are unweighted by their lambdas.
-struct UpdateStats {
-  double loss_q = 0;      // mean_i w_i (y_i - Q(s_i, a_i))^2
-  double loss_actor = 0;  // -mean_i Q(s_i, pi(s_i))
-  double loss_bc = 0;     // mean over BC samples and action dims of (pi(s) - a)^2
-  double loss_l2_q = 0;   // sum W^2 / 2 over critic weight matrices
-  double loss_l2_pi = 0;  // sum W^2 / 2 over actor weight matrices
-  double q_mean = 0;      // mean_i Q(s_i, a_i)
-  int expert_count = 0;   // expert rows in the batch
-  bool critic_updated = false;
-  bool actor_updated = false;
-  std::vector<float> td_error;  // per row: y_i - Q(s_i, a_i) (empty if the critic was not used)
-};
-
-class CoLLearner {
+class CoLLearner final : public Algorithm {
  public:
   // Builds and initialises the networks (seeded by config.seed; targets copy
   // the online networks). Sets Eigen's thread count to config.threads.
   static Result<std::unique_ptr<CoLLearner>> Create(const CoLConfig& config, int obs_dim,
                                                     int action_dim);
-  ~CoLLearner();
+  ~CoLLearner() override;
   CoLLearner(const CoLLearner&) = delete;
   CoLLearner& operator=(const CoLLearner&) = delete;
 
@@ -51,24 +31,29 @@ class CoLLearner {
   // of both targets. A batch with the wrong dims or inconsistent array sizes is
   // an InvalidArgument error naming the field; nothing changes then. A phase
   // whose loss is kNone does nothing (stats zeroed, steps not counted).
-  Status Update(const Batch& batch, Phase phase, UpdateStats* stats);
+  Status Update(const Batch& batch, Phase phase, UpdateStats* stats) override;
 
   // The actor's weights, named "actor/<layer>/{w,b}", with dims and step set.
-  WeightSnapshot ActorSnapshot() const;
+  WeightSnapshot ActorSnapshot() const override;
 
   // Networks, targets, Adam moments and step counters. The caller fills env and
   // config. Restoring it into a learner of the same config resumes bit-for-bit.
-  void SaveCheckpoint(LearnerCheckpoint* checkpoint) const;
+  void SaveCheckpoint(LearnerCheckpoint* checkpoint) const override;
   // All or nothing: on error (architecture or tensor mismatch) nothing changes.
-  Status LoadCheckpoint(const LearnerCheckpoint& checkpoint);
+  Status LoadCheckpoint(const LearnerCheckpoint& checkpoint) override;
 
   const CoLConfig& config() const;
   int obs_dim() const;
   int action_dim() const;
   // Gradient steps taken, all phases.
-  uint64_t learner_step() const;
+  uint64_t learner_step() const override;
   // Gradient steps taken in the pre-training phase.
-  uint64_t pretrain_steps_done() const;
+  uint64_t pretrain_steps_done() const override;
+  // config.pretrain_steps, or 0 when the pre-training loss is kNone.
+  uint64_t pretrain_steps_total() const override;
+  // config.batch_size in both phases.
+  int batch_size(Phase phase) const override;
+  bool prioritized() const override;
 
  private:
   struct State;

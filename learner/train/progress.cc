@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <utility>
 
-#include "learner/col/col_learner.h"
+#include "learner/algorithm.h"
 
 namespace col::learner {
 namespace {
@@ -21,14 +21,14 @@ std::string Duration(double s) {
 }  // namespace
 
 ProgressState MakeProgressState(std::string phase, uint64_t env_steps, uint64_t env_steps_total,
-                                const CoLLearner& learner, std::optional<double> last_eval) {
+                                const Algorithm& learner, std::optional<double> last_eval) {
   ProgressState p;
   p.phase = std::move(phase);
   p.env_steps = env_steps;
   p.env_steps_total = env_steps_total;
   p.updates = learner.learner_step();
   p.pretrain_done = learner.pretrain_steps_done();
-  p.pretrain_total = static_cast<uint64_t>(learner.config().pretrain_steps);
+  p.pretrain_total = learner.pretrain_steps_total();
   p.last_eval = last_eval;
   return p;
 }

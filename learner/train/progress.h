@@ -11,7 +11,7 @@
 
 namespace col::learner {
 
-class CoLLearner;
+class Algorithm;
 
 struct ProgressState {
   std::string phase;  // "pretrain" or "train"
@@ -27,7 +27,7 @@ struct ProgressState {
 // The state of a run of `learner`: its update counts and its config's pre-training
 // budget, with the caller's phase, env steps (of `env_steps_total`) and last evaluation.
 ProgressState MakeProgressState(std::string phase, uint64_t env_steps, uint64_t env_steps_total,
-                                const CoLLearner& learner, std::optional<double> last_eval);
+                                const Algorithm& learner, std::optional<double> last_eval);
 
 class ProgressLine {
  public:
