@@ -41,6 +41,8 @@ class Actor {
   Result<bool> Update();
 
   bool has_weights() const { return policy_.has_weights(); }
+  // The policy's own std per action dim (a Gaussian policy, DAPG), else empty.
+  std::span<const float> action_std() const { return policy_.action_std(); }
   uint64_t policy_version() const { return policy_.version(); }
   // Learner step of the weights in use (for episode summaries).
   uint64_t learner_step() const { return learner_step_; }

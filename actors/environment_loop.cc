@@ -34,7 +34,8 @@ EnvironmentLoop::EnvironmentLoop(std::vector<std::unique_ptr<envsim::Environment
       actor_(actor),
       config_(config),
       on_episode_(std::move(on_episode)),
-      slots_(envs_.size()) {
+      slots_(envs_.size()),
+      policy_noise_(config_.noise.kind == "policy") {
   COL_CHECK(!envs_.empty());
   COL_CHECK(actor_ != nullptr);
   COL_CHECK(ValidateNoiseConfig(config_.noise).ok());
@@ -83,7 +84,15 @@ Status EnvironmentLoop::StepAll() {
     Slot& s = slots_[i];
     if (!s.running) StartEpisode(i);
     actor_->SelectAction(s.obs, s.action);
-    if (s.noise != nullptr) {
+    if (s.noise != nullptr && policy_noise_) {
+      // The Gaussian policy's own sample, kept unclipped so the learner's
+      // log-likelihood is of the action drawn (the environment clips it).
+      s.noise->Sample(s.noise_sample);
+      const std::span<const float> std = actor_->action_std();
+      for (size_t k = 0; k < s.action.size() && k < std.size(); ++k) {
+        s.action[k] += std[k] * s.noise_sample[k];
+      }
+    } else if (s.noise != nullptr) {
       s.noise->Sample(s.noise_sample);
       for (size_t k = 0; k < s.action.size(); ++k) s.action[k] += s.noise_sample[k];
       Clip(s.action, spec());

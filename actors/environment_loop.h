@@ -23,7 +23,9 @@ struct LoopConfig {
   uint32_t actor_id = 0;  // tags transitions and episode summaries
   uint64_t seed = 0;      // base of this actor's episode seed stream
   // Exploration noise of training episodes, seeded per episode from its seed
-  // (kind "none": the deterministic policy). Evaluate never adds noise.
+  // (kind "none": the deterministic policy; "policy": the actor's Gaussian
+  // policy, std from its weights, actions left unclipped). Evaluate never adds
+  // noise (a Gaussian policy evaluates its mean).
   NoiseConfig noise{.kind = "none"};
 };
 
@@ -86,7 +88,8 @@ class EnvironmentLoop {
   EpisodeObserver on_episode_;
   std::vector<Slot> slots_;
   uint64_t env_steps_ = 0;
-  uint64_t episodes_ = 0;  // started episodes (the next episode id)
+  uint64_t episodes_ = 0;    // started episodes (the next episode id)
+  const bool policy_noise_;  // noise kind "policy"
 };
 
 }  // namespace col::actors

@@ -17,6 +17,10 @@ void NetworkPolicy::Act(std::span<const float> obs, std::span<float> action) {
   net_->Act(obs, action);
 }
 
+std::span<const float> NetworkPolicy::action_std() const {
+  return net_ != nullptr ? net_->action_std() : std::span<const float>();
+}
+
 Status NetworkPolicy::LoadWeights(const WeightSnapshot& snapshot) {
   if (net_ == nullptr) {
     COL_ASSIGN_OR_RETURN(net_, learner::nn::PolicyNetwork::FromSnapshot(snapshot));

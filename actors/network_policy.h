@@ -22,6 +22,8 @@ class NetworkPolicy : public Policy {
   Status LoadWeights(const WeightSnapshot& snapshot) override;
   uint64_t version() const override { return version_; }
   bool has_weights() const { return net_ != nullptr; }
+  // The Gaussian policy's std per action dim (DAPG); empty for a deterministic one.
+  std::span<const float> action_std() const;
 
  private:
   std::unique_ptr<learner::nn::PolicyNetwork> net_;

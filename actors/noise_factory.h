@@ -13,9 +13,11 @@
 namespace col::actors {
 
 struct NoiseConfig {
-  std::string kind = "gaussian";  // "gaussian", "ou" (Ornstein-Uhlenbeck) or "none"
-  float sigma = 0.25f;            // Gaussian std / OU sigma
-  float ou_theta = 0.15f;         // OU mean reversion
+  // "gaussian", "ou" (Ornstein-Uhlenbeck), "none", or "policy": N(0, 1) that
+  // the loop scales by the policy's own std (a Gaussian policy, DAPG).
+  std::string kind = "gaussian";
+  float sigma = 0.25f;     // Gaussian std / OU sigma
+  float ou_theta = 0.15f;  // OU mean reversion
 };
 
 // InvalidArgument naming the field.

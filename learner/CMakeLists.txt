@@ -1,5 +1,5 @@
-# col_learner: the neural-network library (learner/nn) and the CoL family of
-# actor-critic learners (learner/col). Eigen stays inside these sources and
+# col_learner: the neural-network library (learner/nn), the CoL family of
+# actor-critic learners (learner/col) and DAPG (learner/dapg). Eigen stays inside these sources and
 # learner/nn/{mlp,adam,snapshot}.h; actors include only learner/nn/policy.h.
 option(COL_NATIVE_ARCH "Compile the learner for the build machine's CPU (-march=native)" ON)
 find_package(OpenMP COMPONENTS CXX)
@@ -13,6 +13,14 @@ add_library(col_learner STATIC
   col/config.cc
   col/col_learner.cc
   col/losses.cc
+  dapg/config.cc
+  dapg/conjugate_gradient.cc
+  dapg/dapg_learner.cc
+  dapg/fisher_vector_product.cc
+  dapg/gae.cc
+  dapg/gaussian_policy.cc
+  dapg/npg.cc
+  dapg/value_baseline.cc
   tools/bench_update.cc)
 target_link_libraries(col_learner PUBLIC col_base col_proto col_core Eigen3::Eigen)
 # PUBLIC: every translation unit that includes Eigen through the learner's

@@ -7,6 +7,7 @@
 
 #include "idl/base/clock.h"
 #include "learner/col/col_learner.h"
+#include "learner/dapg/dapg_learner.h"
 
 namespace col::learner {
 
@@ -37,10 +38,17 @@ Result<std::unique_ptr<Learner>> Learner::Create(const TrainConfig& config,
   if (options.publish && options.publish_every < 1) {
     return InvalidArgument("publish_every: must be >= 1");
   }
-  CoLConfig lc = config.learner;
-  lc.seed = config.seed;
-  COL_ASSIGN_OR_RETURN(std::unique_ptr<Algorithm> algorithm,
-                       CoLLearner::Create(lc, spec.obs_dim, spec.action_dim));
+  std::unique_ptr<Algorithm> algorithm;
+  if (IsDapg(config)) {
+    DapgConfig dc = config.dapg;
+    dc.seed = config.seed;
+    COL_ASSIGN_OR_RETURN(
+        algorithm, DapgLearner::Create(dc, spec.obs_dim, spec.action_dim, options.demonstrations));
+  } else {
+    CoLConfig lc = config.learner;
+    lc.seed = config.seed;
+    COL_ASSIGN_OR_RETURN(algorithm, CoLLearner::Create(lc, spec.obs_dim, spec.action_dim));
+  }
   return std::unique_ptr<Learner>(
       new Learner(config, spec, replay, std::move(options), std::move(algorithm)));
 }

@@ -49,12 +49,16 @@ struct LearnerOptions {
   // (its evaluation row is that interval's row), so the rates and loss means are
   // over comparable intervals rather than the few milliseconds since the last row.
   bool eval_with_next_row = false;
+  // Every demonstration transition, for algorithms that use them all at once
+  // (DAPG's augmented gradient); CoL samples its expert rows from the replay.
+  Batch demonstrations;
 };
 
 class Learner : public VariableSource {
  public:
-  // Builds the variant's algorithm (learner::Algorithm: CoLLearner from
-  // `config.learner`) seeded by `config.seed`.
+  // Builds the variant's algorithm (learner::Algorithm: DapgLearner from
+  // `config.dapg` for variant dapg, else CoLLearner from `config.learner`)
+  // seeded by `config.seed`.
   // `replay` outlives the learner. The run files are opened by OpenRunFiles.
   static Result<std::unique_ptr<Learner>> Create(const TrainConfig& config,
                                                  const EnvironmentSpec& spec, ReplayClient* replay,

@@ -286,6 +286,11 @@ int main(int argc, char** argv) {
     o.plot = !no_plot;
     COL_RETURN_IF_ERROR(col::SetupLogging("col-launch", flags.log_level()));
     COL_RETURN_IF_ERROR(col::FlagValueError(flags.Resolve()).WithContext("config refused"));
+    if (col::learner::IsDapg(train)) {
+      return col::InvalidArgument(
+          "config refused: variant: dapg trains in col-train only (its distributed path is not "
+          "built)");
+    }
     const bool profile_flags =
         app.count("--dds-profile") > 0 || app.count("--dds-profile-file") > 0;
     COL_ASSIGN_OR_RETURN(LaunchContext ctx, Prepare(train, o, dds, profile_flags));

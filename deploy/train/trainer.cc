@@ -30,8 +30,20 @@ namespace {
 using learner::Phase;
 using learner::TrainConfig;
 
-bool UsesDemonstrations(const learner::CoLConfig& c) {
-  return c.pretrain_steps > 0 || c.expert_fraction > 0.0;
+// Every demonstration transition in one batch (obs and action; what DAPG's
+// augmented gradient uses each iteration).
+Batch DemonstrationBatch(const std::vector<DemoEpisode>& demos, const EnvironmentSpec& spec) {
+  int n = 0;
+  for (const DemoEpisode& e : demos) n += static_cast<int>(e.num_steps());
+  Batch b;
+  b.Resize(n, spec.obs_dim, spec.action_dim);
+  b.obs.clear();
+  b.action.clear();
+  for (const DemoEpisode& e : demos) {
+    b.obs.insert(b.obs.end(), e.obs().begin(), e.obs().end());
+    b.action.insert(b.action.end(), e.action().begin(), e.action().end());
+  }
+  return b;
 }
 
 // Everything one training run owns, in construction order.
@@ -46,6 +58,8 @@ class Run {
   bool Stopping() const { return stop_ != nullptr && stop_->load(); }
   std::string CheckpointDir() const { return c_.out + "/checkpoints"; }
   Status TrainRl();
+  Status TrainOnPolicy();
+  Status EndOfCycle();
   Status Evaluate();
   Status Checkpoint();
   Status Restore();
@@ -68,6 +82,7 @@ class Run {
   Status episode_error_;
   double update_fraction_ = 0;  // carried fractional updates per env step
   uint64_t checkpoints_ = 0;
+  uint64_t train_episodes_ = 0;      // training episodes finished (DAPG's iterations count them)
   bool pretrain_evaluated_ = false;  // the evaluation right after pre-training is done
   uint64_t last_log_steps_ = 0, last_eval_steps_ = 0, last_ckpt_steps_ = 0;
 };
@@ -82,11 +97,15 @@ Status Run::Setup(const std::string& config_text) {
     if (file.truncated) spdlog::warn("{}", file.warning);
     demos = std::move(file.episodes);
   }
-  if (UsesDemonstrations(c_.learner) && demos.empty()) {
+  if (learner::UsesDemonstrations(c_) && demos.empty()) {
     return InvalidArgument(fmt::format(
-        "variant '{}' trains on demonstrations (pretrain_steps {}, expert_fraction {}) but no "
-        "demos file was given: pass --demos FILE (record one with col-env record)",
-        c_.learner.variant, c_.learner.pretrain_steps, c_.learner.expert_fraction));
+        "variant '{}' trains on demonstrations ({}) but no demos file was given: pass --demos FILE "
+        "(record one with col-env record)",
+        c_.learner.variant,
+        learner::IsDapg(c_)
+            ? fmt::format("dapg_bc_epochs {}, dapg_lambda0 {}", c_.dapg.bc_epochs, c_.dapg.lambda0)
+            : fmt::format("pretrain_steps {}, expert_fraction {}", c_.learner.pretrain_steps,
+                          c_.learner.expert_fraction)));
   }
 
   replay::ReplayTableConfig rc;
@@ -97,7 +116,10 @@ Status Run::Setup(const std::string& config_text) {
   rc.selector.prioritized.beta = c_.per_beta;
   rc.selector.prioritized.beta_final = c_.per_beta;
   rc.selector.prioritized.epsilon = c_.per_epsilon;
-  rc.rate_limiter = replay::RateLimiterConfig::MinSize(c_.min_replay_size);
+  // On-policy (DAPG): an iteration's batch is exactly the transitions it
+  // stepped, however few, so no minimum fill.
+  rc.rate_limiter =
+      replay::RateLimiterConfig::MinSize(learner::IsDapg(c_) ? 1 : c_.min_replay_size);
   rc.seed = c_.seed * 7919 + 1;
   COL_ASSIGN_OR_RETURN(table_, replay::ReplayTable::Create(spec_.ToProto(), rc));
   if (!demos.empty()) {
@@ -108,6 +130,7 @@ Status Run::Setup(const std::string& config_text) {
   learner::LearnerOptions lo;
   lo.env_steps = [this] { return loop_->env_steps(); };
   lo.batch_required = true;  // the schedule asks only when the table can serve
+  if (learner::IsDapg(c_)) lo.demonstrations = DemonstrationBatch(demos, spec_);
   COL_ASSIGN_OR_RETURN(learner_, learner::Learner::Create(c_, spec_, replay_.get(), lo));
 
   std::error_code ec;
@@ -132,6 +155,7 @@ Status Run::Setup(const std::string& config_text) {
   variables_.emplace(learner_.get());
   actor_ = std::make_unique<actors::Actor>(&*variables_, adder_.get());
   auto on_episode = [this](const EpisodeSummary& e) {
+    if (!e.evaluation()) ++train_episodes_;
     Status s = learner_->ObserveEpisode(e);
     if (!s.ok() && episode_error_.ok()) episode_error_ = s;
   };
@@ -192,21 +216,55 @@ Status Run::TrainRl() {
         update_fraction_ -= 1.0;
       }
     }
-    const uint64_t steps = loop_->env_steps();
-    if (c_.eval_every > 0 && steps - last_eval_steps_ >= static_cast<uint64_t>(c_.eval_every)) {
-      last_eval_steps_ = steps - steps % static_cast<uint64_t>(c_.eval_every);
-      last_log_steps_ = steps;
-      COL_RETURN_IF_ERROR(Evaluate());
-    } else if (c_.log_every > 0 && steps - last_log_steps_ >= static_cast<uint64_t>(c_.log_every)) {
-      last_log_steps_ = steps;
-      COL_RETURN_IF_ERROR(learner_->WriteRow());
-    }
-    if (c_.checkpoint_every > 0 &&
-        steps - last_ckpt_steps_ >= static_cast<uint64_t>(c_.checkpoint_every)) {
-      COL_RETURN_IF_ERROR(Checkpoint());
-    }
-    Progress(false);
+    COL_RETURN_IF_ERROR(EndOfCycle());
   }
+  return Status::Ok();
+}
+
+// DAPG's on-policy schedule: N complete episodes with the current Gaussian
+// policy, then one iteration on exactly those transitions, in order, through
+// the replay's queue selector (every transition handed out once). The last
+// iteration finishes its episodes even past env_steps.
+Status Run::TrainOnPolicy() {
+  const uint64_t total = static_cast<uint64_t>(c_.env_steps);
+  const auto n = static_cast<uint64_t>(c_.dapg.trajectories_per_iteration);
+  while (loop_->env_steps() < total) {
+    if (Stopping()) return Checkpoint();
+    COL_RETURN_IF_ERROR(actor_->Update().status());
+    const uint64_t before = loop_->env_steps();
+    const uint64_t episodes_end = train_episodes_ + n;
+    while (train_episodes_ < episodes_end) COL_RETURN_IF_ERROR(loop_->StepAll());
+    COL_RETURN_IF_ERROR(TakeEpisodeError());
+    COL_RETURN_IF_ERROR(actor_->Flush());
+    const uint64_t stepped = loop_->env_steps() - before;
+    COL_RETURN_IF_ERROR(learner_->Step(Phase::kTrain, nullptr, static_cast<int>(stepped))
+                            .status()
+                            .WithContext(fmt::format(
+                                "DAPG iteration of {} transitions (agent_capacity {} must hold "
+                                "them all)",
+                                stepped, c_.agent_capacity)));
+    COL_RETURN_IF_ERROR(EndOfCycle());
+  }
+  return Status::Ok();
+}
+
+// After a cycle's updates: the evaluation or metrics row, checkpoint and
+// progress line that env_steps have come to.
+Status Run::EndOfCycle() {
+  const uint64_t steps = loop_->env_steps();
+  if (c_.eval_every > 0 && steps - last_eval_steps_ >= static_cast<uint64_t>(c_.eval_every)) {
+    last_eval_steps_ = steps - steps % static_cast<uint64_t>(c_.eval_every);
+    last_log_steps_ = steps;
+    COL_RETURN_IF_ERROR(Evaluate());
+  } else if (c_.log_every > 0 && steps - last_log_steps_ >= static_cast<uint64_t>(c_.log_every)) {
+    last_log_steps_ = steps;
+    COL_RETURN_IF_ERROR(learner_->WriteRow());
+  }
+  if (c_.checkpoint_every > 0 &&
+      steps - last_ckpt_steps_ >= static_cast<uint64_t>(c_.checkpoint_every)) {
+    COL_RETURN_IF_ERROR(Checkpoint());
+  }
+  Progress(false);
   return Status::Ok();
 }
 
@@ -226,7 +284,7 @@ Status Run::Execute() {
     COL_RETURN_IF_ERROR(Checkpoint());
   }
   learner_->StartRl();
-  COL_RETURN_IF_ERROR(TrainRl());
+  COL_RETURN_IF_ERROR(learner::IsDapg(c_) ? TrainOnPolicy() : TrainRl());
   if (Stopping()) return Cancelled("stopped; checkpoint written, continue with --resume");
   if (c_.env_steps > 0 && loop_->env_steps() != last_eval_steps_) {
     last_eval_steps_ = loop_->env_steps();

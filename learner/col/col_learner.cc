@@ -53,22 +53,6 @@ Status CheckSize(const char* field, size_t actual, size_t expected) {
                          " values, expected " + std::to_string(expected));
 }
 
-void SaveAdam(const nn::Adam& adam, std::string_view net, AdamState* out) {
-  out->set_t(adam.t());
-  nn::AppendTensors(adam.m(), net, out->mutable_m());
-  nn::AppendTensors(adam.v(), net, out->mutable_v());
-}
-
-Status LoadAdam(const AdamState& in, std::string_view net, const nn::MlpSpec& spec,
-                nn::Adam* adam) {
-  nn::MlpParams m = nn::MlpParams::Zeros(spec);
-  nn::MlpParams v = nn::MlpParams::Zeros(spec);
-  COL_RETURN_IF_ERROR(nn::ReadTensors(in.m(), net, &m).WithContext("adam m"));
-  COL_RETURN_IF_ERROR(nn::ReadTensors(in.v(), net, &v).WithContext("adam v"));
-  adam->Restore(in.t(), std::move(m), std::move(v));
-  return Status::Ok();
-}
-
 }  // namespace
 
 struct CoLLearner::State {
@@ -236,8 +220,8 @@ void CoLLearner::SaveCheckpoint(LearnerCheckpoint* ckpt) const {
   *ckpt->mutable_critic() = s.Snapshot(s.critic, kCritic);
   *ckpt->mutable_actor_target() = s.Snapshot(s.actor_target, kActorTarget);
   *ckpt->mutable_critic_target() = s.Snapshot(s.critic_target, kCriticTarget);
-  SaveAdam(s.actor_adam, kActor, ckpt->mutable_actor_adam());
-  SaveAdam(s.critic_adam, kCritic, ckpt->mutable_critic_adam());
+  nn::SaveAdam(s.actor_adam, kActor, ckpt->mutable_actor_adam());
+  nn::SaveAdam(s.critic_adam, kCritic, ckpt->mutable_critic_adam());
   (*ckpt->mutable_counters())[kPretrainCounter] = static_cast<double>(s.pretrain_steps);
   std::ostringstream rng;
   rng << s.init_rng;
@@ -256,10 +240,11 @@ Status CoLLearner::LoadCheckpoint(const LearnerCheckpoint& ckpt) {
                           .WithContext(ctx("actor_target")));
   COL_RETURN_IF_ERROR(nn::FromSnapshot(ckpt.critic_target(), kCriticTarget, &next->critic_target)
                           .WithContext(ctx("critic_target")));
-  COL_RETURN_IF_ERROR(LoadAdam(ckpt.actor_adam(), kActor, next->actor.spec(), &next->actor_adam)
+  COL_RETURN_IF_ERROR(nn::LoadAdam(ckpt.actor_adam(), kActor, next->actor.spec(), &next->actor_adam)
                           .WithContext(ctx("actor_adam")));
-  COL_RETURN_IF_ERROR(LoadAdam(ckpt.critic_adam(), kCritic, next->critic.spec(), &next->critic_adam)
-                          .WithContext(ctx("critic_adam")));
+  COL_RETURN_IF_ERROR(
+      nn::LoadAdam(ckpt.critic_adam(), kCritic, next->critic.spec(), &next->critic_adam)
+          .WithContext(ctx("critic_adam")));
   next->learner_step = ckpt.learner_step();
   const auto counter = ckpt.counters().find(kPretrainCounter);
   next->pretrain_steps =

@@ -45,8 +45,14 @@ Result<CoLConfig> VariantConfig(std::string_view variant) {
     c.train_loss = PhaseLoss::kNone;
     return c;
   }
+  if (variant == "dapg") {  // not of this family (learner/dapg): no CoL phase runs
+    c.pretrain_steps = 0;
+    c.pretrain_loss = PhaseLoss::kNone;
+    c.expert_fraction = 0.0;
+    return c;
+  }
   return InvalidArgument("unknown variant '" + std::string(variant) +
-                         "' (expected col, col-pt, col-bc, col-per, bc-ddpg, ddpg or bc)");
+                         "' (expected col, col-pt, col-bc, col-per, bc-ddpg, ddpg, bc or dapg)");
 }
 
 Status ValidateConfig(const CoLConfig& c) {

@@ -77,7 +77,9 @@ struct CoLConfig {
 };
 
 // The config of a named variant of Table 1 (and DDPG's own hyperparameters);
-// an unknown name is an InvalidArgument error listing the known ones.
+// an unknown name is an InvalidArgument error listing the known ones. "dapg"
+// is known too: its CoL fields are unused (no CoL pre-training, no expert
+// share), its settings are a DapgConfig (learner/dapg/config.h).
 Result<CoLConfig> VariantConfig(std::string_view variant);
 
 // Checks ranges and consistency; the error names the field.

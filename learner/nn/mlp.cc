@@ -178,6 +178,30 @@ void Mlp::Backward(MlpTape* tape, ConstMatrixRef d_out, MlpParams* grads, Matrix
   }
 }
 
+void Mlp::ForwardTangent(const MlpTape& tape, const MlpParams& direction, Matrix* d_out) const {
+  const int layers = spec_.num_layers();
+  COL_CHECK(static_cast<int>(tape.out.size()) == layers);
+  COL_CHECK(static_cast<int>(direction.w.size()) == layers);
+  Matrix tangent;  // d(input of layer k) along `direction`; none for layer 0
+  for (int k = 0; k < layers; ++k) {
+    const auto uk = static_cast<size_t>(k);
+    const auto& w = params_.w[uk];
+    const auto& dw = direction.w[uk];
+    COL_CHECK(dw.rows() == w.rows() && dw.cols() == w.cols());
+    const int main = spec_.MainInputWidth(k);
+    const Matrix& in = k == 0 ? tape.input : tape.out[uk - 1];
+    Matrix dz = dw.leftCols(main) * in;
+    dz.colwise() += direction.b[uk];
+    if (k > 0) dz.noalias() += w.leftCols(main) * tangent;
+    if (spec_.side_input_dim > 0 && k == spec_.side_input_layer) {
+      dz.noalias() += dw.rightCols(spec_.side_input_dim) * tape.side;
+    }
+    MultiplyByDerivative(spec_.LayerActivation(k), tape.out[uk], &dz);
+    tangent = std::move(dz);
+  }
+  *d_out = std::move(tangent);
+}
+
 int Mlp::ScratchSize() const {
   int widest = spec_.output_dim;
   for (int h : spec_.hidden) widest = std::max(widest, h);

@@ -93,6 +93,12 @@ class Mlp {
   void Backward(MlpTape* tape, ConstMatrixRef d_out, MlpParams* grads, Matrix* d_side,
                 Matrix* d_input) const;
 
+  // Forward-mode derivative of the forward recorded in `tape` (a Jacobian-vector
+  // product): d_out = d(output)/d(params) . direction, output_dim x n, for a
+  // parameter direction shaped like params(). With Backward it gives
+  // Gauss-Newton (Fisher) products without forming a matrix (learner/dapg).
+  void ForwardTangent(const MlpTape& tape, const MlpParams& direction, Matrix* d_out) const;
+
   // Single sample, allocation-free: x has input_dim floats, side side_input_dim
   // (or null), y receives output_dim floats; scratch holds ScratchSize() floats and
   // should be 64-byte aligned for results that do not depend on its address.

@@ -1,6 +1,7 @@
 #include "learner/nn/policy.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <sstream>
 #include <vector>
@@ -78,15 +79,21 @@ Result<std::unique_ptr<PolicyNetwork>> PolicyNetwork::FromSnapshot(const WeightS
                            "' has a side input: not a policy network");
   }
   auto mlp = std::make_unique<Mlp>(spec);
-  COL_RETURN_IF_ERROR(nn::FromSnapshot(snapshot, net, mlp.get()));
   auto policy = std::unique_ptr<PolicyNetwork>(new PolicyNetwork(std::move(mlp), std::string(net)));
-  policy->obs_clip_ = snapshot.obs_clip();
+  COL_RETURN_IF_ERROR(policy->Load(snapshot));
   return policy;
 }
 
 Status PolicyNetwork::Load(const WeightSnapshot& snapshot) {
+  const int stds = snapshot.action_log_std_size();
+  if (stds != 0 && stds != action_dim()) {
+    return InvalidArgument("snapshot: action_log_std has " + std::to_string(stds) +
+                           " values, expected 0 or " + std::to_string(action_dim()));
+  }
   COL_RETURN_IF_ERROR(nn::FromSnapshot(snapshot, net_, mlp_.get()));
   obs_clip_ = snapshot.obs_clip();
+  action_std_.clear();
+  for (float v : snapshot.action_log_std()) action_std_.push_back(std::exp(v));
   return Status::Ok();
 }
 

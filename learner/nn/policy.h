@@ -7,6 +7,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "idl/base/status.h"
 #include "idl/proto/weights.pb.h"
@@ -37,6 +38,9 @@ class PolicyNetwork {
   int obs_dim() const;
   int action_dim() const;
   const std::string& architecture() const { return architecture_; }
+  // exp(action_log_std) of the snapshot (a Gaussian policy's std per action
+  // dim); empty for a deterministic policy.
+  std::span<const float> action_std() const { return action_std_; }
 
  private:
   PolicyNetwork(std::unique_ptr<Mlp> mlp, std::string net);
@@ -45,6 +49,7 @@ class PolicyNetwork {
   std::string net_;
   std::string architecture_;
   float obs_clip_ = 0.0f;  // > 0: inputs clipped to [-obs_clip_, obs_clip_]
+  std::vector<float> action_std_;
   struct FreeDeleter {
     void operator()(float* p) const { std::free(p); }
   };

@@ -95,4 +95,19 @@ Status FromSnapshot(const WeightSnapshot& snapshot, std::string_view net, Mlp* m
   return ReadTensors(snapshot.tensors(), net, &mlp->mutable_params());
 }
 
+void SaveAdam(const Adam& adam, std::string_view net, AdamState* out) {
+  out->set_t(adam.t());
+  AppendTensors(adam.m(), net, out->mutable_m());
+  AppendTensors(adam.v(), net, out->mutable_v());
+}
+
+Status LoadAdam(const AdamState& in, std::string_view net, const MlpSpec& spec, Adam* adam) {
+  MlpParams m = MlpParams::Zeros(spec);
+  MlpParams v = MlpParams::Zeros(spec);
+  COL_RETURN_IF_ERROR(ReadTensors(in.m(), net, &m).WithContext("adam m"));
+  COL_RETURN_IF_ERROR(ReadTensors(in.v(), net, &v).WithContext("adam v"));
+  adam->Restore(in.t(), std::move(m), std::move(v));
+  return Status::Ok();
+}
+
 }  // namespace col::learner::nn

@@ -7,7 +7,9 @@
 #include <string_view>
 
 #include "idl/base/status.h"
+#include "idl/proto/checkpoint.pb.h"
 #include "idl/proto/weights.pb.h"
+#include "learner/nn/adam.h"
 #include "learner/nn/mlp.h"
 
 namespace col::learner::nn {
@@ -30,5 +32,11 @@ WeightSnapshot ToSnapshot(const Mlp& mlp, std::string_view net);
 // architecture string differs from mlp->spec().Architecture(); mlp is unchanged
 // on error.
 Status FromSnapshot(const WeightSnapshot& snapshot, std::string_view net, Mlp* mlp);
+
+// Adam's step count and moments, tensors named after `net`.
+void SaveAdam(const Adam& adam, std::string_view net, AdamState* out);
+// Restores what SaveAdam wrote into an Adam for `spec`; InvalidArgument names
+// the missing or misshapen tensor, and `adam` is unchanged then.
+Status LoadAdam(const AdamState& in, std::string_view net, const MlpSpec& spec, Adam* adam);
 
 }  // namespace col::learner::nn

@@ -251,6 +251,10 @@ Status LearnerProcess::Run(const std::string& config_text) {
 Status RunLearner(const LearnerServiceConfig& config, const std::string& resolved_config_text,
                   const std::atomic<bool>& stop) {
   COL_RETURN_IF_ERROR(ValidateTrainConfig(config.train));
+  if (IsDapg(config.train)) {
+    return InvalidArgument(
+        "variant: dapg trains in col-train only (its distributed path is not built)");
+  }
   if (config.max_in_flight < 1) return InvalidArgument("max_in_flight: must be >= 1");
   if (config.publish_every < 1) return InvalidArgument("publish_every: must be >= 1");
   if (config.stats_seconds <= 0) return InvalidArgument("stats_seconds: must be positive");

@@ -11,6 +11,9 @@
 namespace col::learner {
 
 struct TrainFlags::Binding {
+  // Which variants a key belongs to: every run, the CoL family, or DAPG.
+  enum class Family { kRun, kCoL, kDapg };
+  Family family = Family::kRun;
   std::string key;
   std::string help;
   CLI::Option* option = nullptr;
@@ -75,15 +78,23 @@ void TrainFlags::BindLearner(const std::string& key, T CoLConfig::*member,
                              const std::string& help) {
   T* target = &(config_->learner.*member);
   Bind(key, target, help);
+  bindings_.back()->family = Binding::Family::kCoL;
   CLI::Option* opt = bindings_.back()->option;
   bindings_.back()->fallback = [opt, target, member](const CoLConfig& variant) {
     if (opt->count() == 0) *target = variant.*member;
   };
 }
 
+template <typename T>
+void TrainFlags::BindDapg(const std::string& key, T DapgConfig::*member, const std::string& help) {
+  Bind("dapg_" + key, &(config_->dapg.*member), help);
+  bindings_.back()->family = Binding::Family::kDapg;
+}
+
 void TrainFlags::BindEnum(const std::string& key, std::string* target, const std::string& help,
                           std::function<std::string(const CoLConfig&)> from_variant) {
   Bind(key, target, help);
+  bindings_.back()->family = Binding::Family::kCoL;
   CLI::Option* opt = bindings_.back()->option;
   bindings_.back()->fallback = [opt, target, from_variant](const CoLConfig& variant) {
     if (opt->count() == 0) *target = from_variant(variant);
@@ -97,7 +108,8 @@ TrainFlags::TrainFlags(CLI::App* app, TrainConfig* c) : app_(app), config_(c) {
       ->capture_default_str();
   // The variant goes first: its defaults fill every learner field left unset.
   BindLearner("variant", &CoLConfig::variant,
-              "Algorithm: col, col-pt, col-bc, col-per, bc-ddpg, ddpg, bc");
+              "Algorithm: col, col-pt, col-bc, col-per, bc-ddpg, ddpg, bc, dapg");
+  bindings_.back()->family = Binding::Family::kRun;
   Bind("env", &c->env, "Environment (registry name or gym id)");
   Bind("demos", &c->demos, "Demonstration file (col-env record)");
   Bind("out", &c->out, "Run folder");
@@ -105,7 +117,7 @@ TrainFlags::TrainFlags(CLI::App* app, TrainConfig* c) : app_(app), config_(c) {
   Bind("env_steps", &c->env_steps, "Environment steps of the RL phase");
   Bind("resume", &c->resume, "Continue from OUT/checkpoints");
   Bind("num_envs", &c->num_envs, "Environments stepped together");
-  Bind("noise", &c->noise, "Exploration noise: gaussian, ou, none");
+  Bind("noise", &c->noise, "Exploration noise: gaussian, ou, none, policy (dapg)");
   Bind("noise_sigma", &c->noise_sigma, "Std of Gaussian noise / OU sigma");
   Bind("ou_theta", &c->ou_theta, "Ornstein-Uhlenbeck mean reversion");
   Bind("env_steps_per_cycle", &c->env_steps_per_cycle, "Env steps between blocks of updates");
@@ -156,6 +168,32 @@ TrainFlags::TrainFlags(CLI::App* app, TrainConfig* c) : app_(app), config_(c) {
   BindLearner("reward_scale", &CoLConfig::reward_scale, "Reward multiplier before the TD target");
   BindLearner("obs_clip", &CoLConfig::obs_clip, "Observation clip (0: off)");
   BindLearner("threads", &CoLConfig::threads, "Eigen threads");
+
+  BindDapg("policy_hidden", &DapgConfig::policy_hidden, "DAPG policy mean hidden widths (tanh)");
+  BindDapg("init_log_std", &DapgConfig::init_log_std, "DAPG initial log std");
+  BindDapg("min_log_std", &DapgConfig::min_log_std, "DAPG log std floor");
+  BindDapg("trajectories_per_iteration", &DapgConfig::trajectories_per_iteration,
+           "DAPG trajectories per NPG iteration");
+  BindDapg("delta", &DapgConfig::delta, "DAPG normalized step size (step KL ~ delta / 2)");
+  BindDapg("cg_iterations", &DapgConfig::cg_iterations, "DAPG conjugate-gradient iterations");
+  BindDapg("cg_damping", &DapgConfig::cg_damping, "DAPG damping added to the Fisher in CG");
+  BindDapg("gamma", &DapgConfig::gamma, "DAPG discount");
+  BindDapg("gae_lambda", &DapgConfig::gae_lambda, "DAPG GAE lambda");
+  BindDapg("lambda0", &DapgConfig::lambda0, "DAPG demonstration pseudo-advantage at iteration 0");
+  BindDapg("lambda1", &DapgConfig::lambda1, "DAPG decay of the pseudo-advantage per iteration");
+  BindDapg("bc_epochs", &DapgConfig::bc_epochs, "DAPG BC pre-training epochs (0: none)");
+  BindDapg("bc_batch_size", &DapgConfig::bc_batch_size, "DAPG BC minibatch size");
+  BindDapg("bc_lr", &DapgConfig::bc_lr, "DAPG BC Adam learning rate");
+  BindDapg("baseline_hidden", &DapgConfig::baseline_hidden, "DAPG value baseline hidden widths");
+  BindDapg("baseline_lr", &DapgConfig::baseline_lr, "DAPG value baseline Adam learning rate");
+  BindDapg("baseline_epochs", &DapgConfig::baseline_epochs, "DAPG value baseline epochs per fit");
+  BindDapg("baseline_batch_size", &DapgConfig::baseline_batch_size,
+           "DAPG value baseline minibatch size");
+}
+
+bool TrainFlags::Applies(const Binding& b) const {
+  const bool dapg = config_->learner.variant == "dapg";
+  return b.family == Binding::Family::kRun || (b.family == Binding::Family::kDapg) == dapg;
 }
 
 TrainFlags::~TrainFlags() = default;
@@ -163,7 +201,14 @@ TrainFlags::~TrainFlags() = default;
 Status TrainFlags::Resolve() {
   COL_ASSIGN_OR_RETURN(CoLConfig variant, VariantConfig(config_->learner.variant));
   for (auto& b : bindings_) {
+    if (!Applies(*b) && b->option->count() > 0) {
+      return InvalidArgument(
+          fmt::format("{}: not a setting of variant {}", b->key, config_->learner.variant));
+    }
     if (b->fallback) b->fallback(variant);
+    if (b->key == "noise" && config_->learner.variant == "dapg" && b->option->count() == 0) {
+      config_->noise = "policy";  // DAPG explores with its own Gaussian policy
+    }
   }
   COL_ASSIGN_OR_RETURN(config_->learner.pretrain_loss,
                        ParsePhaseLoss("pretrain_loss", pretrain_loss_));
@@ -179,6 +224,7 @@ std::string TrainFlags::ToToml() const {
   std::string out = "# col-train resolved config (loads back with --config)\n";
   for (const auto& b : bindings_) {
     if (b->key == "resume" || b->key == "out") continue;  // properties of one invocation
+    if (!Applies(*b)) continue;                           // another variant's setting
     out += fmt::format("{} = {}  # {}\n", b->key, b->value(), b->help);
   }
   return out;

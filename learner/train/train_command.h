@@ -43,6 +43,10 @@ class TrainFlags {
   void Bind(const std::string& key, T* target, const std::string& help);
   template <typename T>
   void BindLearner(const std::string& key, T CoLConfig::*member, const std::string& help);
+  template <typename T>
+  void BindDapg(const std::string& key, T DapgConfig::*member, const std::string& help);
+  // Whether `b` is a setting of the configured variant (run-wide keys always are).
+  bool Applies(const Binding& b) const;
   void BindEnum(const std::string& key, std::string* target, const std::string& help,
                 std::function<std::string(const CoLConfig&)> from_variant);
 

@@ -9,6 +9,7 @@
 
 #include "idl/base/status.h"
 #include "learner/col/config.h"
+#include "learner/dapg/config.h"
 
 namespace col::learner {
 
@@ -21,11 +22,13 @@ struct TrainConfig {
   bool resume = false;         // continue from out/checkpoints if present
 
   // Actors.
-  int num_envs = 1;                // environments stepped together
-  std::string noise = "gaussian";  // "gaussian", "ou" (Ornstein-Uhlenbeck) or "none"
-  float noise_sigma = 0.25f;       // std of Gaussian noise / OU sigma
-  float ou_theta = 0.15f;          // OU mean reversion
-  int env_steps_per_cycle = 100;   // env steps between blocks of updates (authors' code: 100)
+  int num_envs = 1;  // environments stepped together
+  // "gaussian", "ou" (Ornstein-Uhlenbeck), "none", or "policy" (DAPG: the
+  // policy's own Gaussian; the default, and the only choice, for variant dapg).
+  std::string noise = "gaussian";
+  float noise_sigma = 0.25f;      // std of Gaussian noise / OU sigma
+  float ou_theta = 0.15f;         // OU mean reversion
+  int env_steps_per_cycle = 100;  // env steps between blocks of updates (authors' code: 100)
 
   // Replay.
   std::string selector;             // "" = from the variant: fixed_ratio, uniform or prioritized
@@ -44,11 +47,18 @@ struct TrainConfig {
   double progress_seconds = 2.0;     // period of the progress line
 
   CoLConfig learner;  // the algorithm (variant, losses, networks, schedule)
+  DapgConfig dapg;    // DAPG's settings, used when learner.variant is "dapg"
 };
 
+// The variant is DAPG (learner/dapg), trained on-policy; otherwise CoL's family.
+bool IsDapg(const TrainConfig& config);
+// Whether the run needs a demonstration file: CoL variants that pre-train or
+// mix in expert samples, DAPG when it pre-trains or augments its gradient.
+bool UsesDemonstrations(const TrainConfig& config);
+
 // The replay selector a config trains with: `selector` when set, else
-// "prioritized" for PER variants, "fixed_ratio" when batches mix in demonstrations,
-// "uniform" otherwise.
+// "queue" for DAPG (every transition once, in order), "prioritized" for PER
+// variants, "fixed_ratio" when batches mix in demonstrations, "uniform" otherwise.
 std::string ReplaySelectorFor(const TrainConfig& config);
 
 // Checks the whole config before any work starts; the error names the field.

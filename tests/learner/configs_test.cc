@@ -48,7 +48,14 @@ TEST(ConfigsTest, EveryShippedConfigResolvesToItsVariant) {
     const std::string stem = entry.path().stem().string();
     EXPECT_EQ(stem.rfind(c.learner.variant + "-", 0), 0u)
         << stem << " has variant " << c.learner.variant;
-    if (c.learner.variant == "ddpg") {
+    if (c.learner.variant == "dapg") {
+      EXPECT_FALSE(c.demos.empty()) << stem;
+      EXPECT_EQ(c.noise, "policy") << stem;
+      EXPECT_EQ(c.dapg.trajectories_per_iteration, 200) << stem;
+      EXPECT_DOUBLE_EQ(c.dapg.delta, 0.05) << stem;
+      EXPECT_EQ(c.dapg.policy_hidden, (std::vector<int>{32, 32})) << stem;
+      EXPECT_EQ(ReplaySelectorFor(c), "queue") << stem;
+    } else if (c.learner.variant == "ddpg") {
       EXPECT_EQ(c.learner.batch_size, 64) << stem;
       EXPECT_EQ(c.learner.actor_hidden, (std::vector<int>{400, 300})) << stem;
       EXPECT_TRUE(c.demos.empty()) << stem;
@@ -57,7 +64,7 @@ TEST(ConfigsTest, EveryShippedConfigResolvesToItsVariant) {
       EXPECT_EQ(c.learner.batch_size, 512) << stem;
     }
   }
-  EXPECT_EQ(n, 21);  // 7 variants x 3 tasks
+  EXPECT_EQ(n, 24);  // 8 variants x 3 tasks
 }
 
 TEST(ConfigsTest, VariantDefaultsYieldToExplicitValues) {
