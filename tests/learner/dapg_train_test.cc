@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -13,6 +14,8 @@
 #include "envsim/demo_file.h"
 #include "envsim/environment.h"
 #include "envsim/expert.h"
+#include "idl/checkpoint_file.h"
+#include "idl/proto/checkpoint.pb.h"
 #include "learner/train/metrics.h"
 #include "learner/train/train_command.h"
 
@@ -183,6 +186,22 @@ TEST(DapgTrainTest, AShortColTrainRunWritesCoLsMetricsColumns) {
   const std::string& final_row_steps = rows.back()[column("env_steps")];
   EXPECT_GE(std::stoull(final_row_steps), 1500u);
   EXPECT_TRUE(std::filesystem::exists(dir / "run" / "checkpoints" / "learner.ckpt"));
+
+  // The actor acted with the Gaussian policy (std exp(0) = 1 at first), and the
+  // agent rows keep the sampled actions unclipped: many lie outside [-1, 1]; all
+  // were handed to the learner (the queue holds none).
+  auto payload =
+      ReadCheckpointFile((dir / "run" / "checkpoints" / "replay.ckpt").string(), "col.replay.v1");
+  ASSERT_TRUE(payload.ok()) << payload.status().ToString();
+  ReplayCheckpoint replay;
+  ASSERT_TRUE(replay.ParseFromString(*payload));
+  ASSERT_GE(replay.agent().size(), 1500u);
+  int outside = 0;
+  for (float a : replay.agent().action()) outside += std::fabs(a) > 1.0f;
+  EXPECT_GT(outside, replay.agent().action_size() / 10);
+  EXPECT_EQ(replay.selector(), "queue");
+  EXPECT_EQ(replay.priorities().queue_pending_item_id_size(), 0);
+  EXPECT_EQ(replay.priorities().queue_dropped(), 0u);
   std::filesystem::remove_all(dir);
 }
 
