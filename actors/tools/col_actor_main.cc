@@ -6,6 +6,7 @@
 #include "idl/base/log.h"
 #include "idl/base/main_runner.h"
 #include "idl/base/signals.h"
+#include "idl/base/toml_config.h"
 #include "idl/dds/flags.h"
 
 int main(int argc, char** argv) {
@@ -20,7 +21,7 @@ int main(int argc, char** argv) {
   int credit_stale_ms = static_cast<int>(c.credit.stale_after.count());
   bool no_pilot_seat = false;
   int pilot_timeout_ms = static_cast<int>(c.pilot.takeover.pilot_timeout.count());
-  app.set_config("--config", "", "TOML file with these flags as keys");
+  col::SetTomlConfig(app, "--config", "TOML file with these flags as keys");
   app.add_option("--env", c.env, "Environment (registry name or gym id)")->capture_default_str();
   app.add_option("--actor-id", c.actor_id, "Unique id of this actor")->capture_default_str();
   app.add_option("--seed", c.seed, "Base of the episode-seed and noise streams")

@@ -45,8 +45,14 @@ Result<CoLConfig> VariantConfig(std::string_view variant) {
     c.train_loss = PhaseLoss::kNone;
     return c;
   }
+  if (variant == "dapg") {  // not of this family (learner/dapg): no CoL phase runs
+    c.pretrain_steps = 0;
+    c.pretrain_loss = PhaseLoss::kNone;
+    c.expert_fraction = 0.0;
+    return c;
+  }
   return InvalidArgument("unknown variant '" + std::string(variant) +
-                         "' (expected col, col-pt, col-bc, col-per, bc-ddpg, ddpg or bc)");
+                         "' (expected col, col-pt, col-bc, col-per, bc-ddpg, ddpg, bc or dapg)");
 }
 
 Status ValidateConfig(const CoLConfig& c) {
@@ -83,6 +89,11 @@ Status ValidateConfig(const CoLConfig& c) {
        {std::pair{"actor_hidden", &c.actor_hidden}, {"critic_hidden", &c.critic_hidden}}) {
     for (int w : *widths) {
       if (w <= 0) return bad(name, "widths must be > 0");
+      // Refused before anything is allocated: two layers this wide are ~1e9 weights.
+      if (w > kMaxHiddenWidth) {
+        return bad(name, "widths must be <= " + std::to_string(kMaxHiddenWidth) + " (got " +
+                             std::to_string(w) + ")");
+      }
     }
   }
   if (c.critic_action_join == CriticActionJoin::kAfterFirstHidden && c.critic_hidden.empty()) {

@@ -77,8 +77,14 @@ struct CoLConfig {
 };
 
 // The config of a named variant of Table 1 (and DDPG's own hyperparameters);
-// an unknown name is an InvalidArgument error listing the known ones.
+// an unknown name is an InvalidArgument error listing the known ones. "dapg"
+// is known too: its CoL fields are unused (no CoL pre-training, no expert
+// share), its settings are a DapgConfig (learner/dapg/config.h).
 Result<CoLConfig> VariantConfig(std::string_view variant);
+
+// The widest hidden layer a config may ask for: wider ones are refused before any network is
+// allocated (a typo like 100000 would otherwise end in std::bad_alloc).
+inline constexpr int kMaxHiddenWidth = 8192;
 
 // Checks ranges and consistency; the error names the field.
 Status ValidateConfig(const CoLConfig& config);
