@@ -76,6 +76,13 @@ expect 2 col-learner --env nope --out "$work/n3"
 expect 2 col-actor --config "$work/unclosed-array.toml"
 expect 2 col-actor --env nope
 expect 2 col-actor --bogus-flag
+expect 2 col-actor --pilot-timeout-ms 0
+# col-pilot
+expect 2 col-pilot
+expect 2 col-pilot intervene
+expect 2 col-pilot intervene --actor 0 --input joystick
+expect 2 col-pilot intervene --actor 0 --heartbeat-ms 5
+expect 2 col-pilot intervene --actor -1
 # col-replay
 expect 2 col-replay --config "$work/unclosed-quote.toml" serve
 expect 2 col-replay serve --env nope
