@@ -67,6 +67,11 @@ void PilotSeat::HandleAll(const std::vector<PilotCommand>& commands) {
 }
 
 Status PilotSeat::Poll() {
+  // Unwatched, the actor steps at full speed: look for commands every few ms,
+  // not at every step.
+  const auto now = Clock::now();
+  if (!takeover_.watched() && now - last_poll_ < kIdlePollPeriod) return Status::Ok();
+  last_poll_ = now;
   COL_ASSIGN_OR_RETURN(auto commands, commands_->Take());
   HandleAll(commands);
   Publish(nullptr);

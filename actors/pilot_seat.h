@@ -46,6 +46,7 @@ struct PilotSeatConfig {
 class PilotSeat : public Cockpit {
  public:
   using Clock = std::chrono::steady_clock;
+  static constexpr std::chrono::milliseconds kIdlePollPeriod{5};
 
   // Opens col/pilot_commands and col/actor_live on `participant` (which
   // outlives the seat) for the actor `actor_id` acting in `spec`.
@@ -55,7 +56,8 @@ class PilotSeat : public Cockpit {
   PilotSeat(const PilotSeat&) = delete;
   PilotSeat& operator=(const PilotSeat&) = delete;
 
-  // Takes the commands waiting, expires silent pilots, sends the answers. Never blocks.
+  // Takes the commands waiting, expires silent pilots, sends the answers (while
+  // nobody watches, at most every kIdlePollPeriod). Never blocks.
   Status Poll();
   // Returns when the next step is due (the pacing above), handling commands
   // meanwhile; at once when nobody watches (as of the last Poll).
@@ -89,6 +91,7 @@ class PilotSeat : public Cockpit {
   const Clock::duration period_;
   Takeover takeover_;
   Clock::time_point last_step_;
+  Clock::time_point last_poll_;
   // The pilot action applied in the step being taken (PilotAction -> Stepped).
   uint64_t applied_sequence_ = 0, applied_send_ns_ = 0, applied_ns_ = 0;
   std::vector<double> latencies_ms_;
