@@ -3,6 +3,8 @@
 #include <cmath>
 #include <string>
 
+#include "learner/nn/limits.h"
+
 namespace col::learner {
 
 Result<CoLConfig> VariantConfig(std::string_view variant) {
@@ -90,8 +92,8 @@ Status ValidateConfig(const CoLConfig& c) {
     for (int w : *widths) {
       if (w <= 0) return bad(name, "widths must be > 0");
       // Refused before anything is allocated: two layers this wide are ~1e9 weights.
-      if (w > kMaxHiddenWidth) {
-        return bad(name, "widths must be <= " + std::to_string(kMaxHiddenWidth) + " (got " +
+      if (w > nn::kMaxHiddenWidth) {
+        return bad(name, "widths must be <= " + std::to_string(nn::kMaxHiddenWidth) + " (got " +
                              std::to_string(w) + ")");
       }
     }

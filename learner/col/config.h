@@ -82,10 +82,6 @@ struct CoLConfig {
 // share), its settings are a DapgConfig (learner/dapg/config.h).
 Result<CoLConfig> VariantConfig(std::string_view variant);
 
-// The widest hidden layer a config may ask for: wider ones are refused before any network is
-// allocated (a typo like 100000 would otherwise end in std::bad_alloc).
-inline constexpr int kMaxHiddenWidth = 8192;
-
 // Checks ranges and consistency; the error names the field.
 Status ValidateConfig(const CoLConfig& config);
 

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <string>
 
+#include "learner/nn/limits.h"
+
 namespace col::learner {
 
 Status ValidateDapgConfig(const DapgConfig& c) {
@@ -13,6 +15,10 @@ Status ValidateDapgConfig(const DapgConfig& c) {
        {std::pair{"policy_hidden", &c.policy_hidden}, {"baseline_hidden", &c.baseline_hidden}}) {
     for (int w : *widths) {
       if (w <= 0) return bad(name, "widths must be > 0");
+      if (w > nn::kMaxHiddenWidth) {
+        return bad(name, "widths must be <= " + std::to_string(nn::kMaxHiddenWidth) + " (got " +
+                             std::to_string(w) + ")");
+      }
     }
   }
   if (!std::isfinite(c.init_log_std)) return bad("init_log_std", "must be finite");

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <random>
 
+#include "learner/nn/limits.h"
 #include "learner/nn/policy.h"
 #include "tests/learner/test_util.h"
 
@@ -106,7 +107,7 @@ TEST(CoLConfigTest, AHiddenLayerTooWideToAllocateIsRefusedBeforeAllocating) {
   EXPECT_NE(s.message().find("actor_hidden"), std::string::npos) << s.ToString();
   EXPECT_NE(s.message().find("100000"), std::string::npos) << s.ToString();
   EXPECT_FALSE(CoLLearner::Create(c, kObs, kAct).ok());
-  c.actor_hidden = {kMaxHiddenWidth};
+  c.actor_hidden = {nn::kMaxHiddenWidth};
   EXPECT_TRUE(ValidateConfig(c).ok());
 }
 
