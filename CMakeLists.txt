@@ -40,6 +40,10 @@ find_package(box2d REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(Threads REQUIRED)
+# Pictures and the pilot's window (envsim/render, actors/pilot): Cairo, giflib, SDL2.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET GLOBAL cairo)
+find_package(GIF REQUIRED)
 
 # col_warnings(target): the warning set for col's own code (not generated code).
 function(col_warnings target)
@@ -69,6 +73,7 @@ add_subdirectory(learner)
 add_subdirectory(actors)
 add_subdirectory(deploy/train)
 add_subdirectory(deploy/launch)
+add_subdirectory(deploy/env)
 
 if(COL_BUILD_TESTS)
   enable_testing()

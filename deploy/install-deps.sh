@@ -17,6 +17,9 @@ PACKAGES=(
   libspdlog-dev                                  # the one logging facility
   libgtest-dev libgmock-dev googletest           # unit and integration tests
   libbenchmark-dev                               # benchmarks
+  libcairo2-dev libgif-dev fonts-dejavu-core     # col-env render: frames (Cairo), GIFs, the heads-up font
+  libsdl2-dev                                    # col-pilot: the window, keyboard and game controllers
+  xvfb xdotool                                   # tests/actors/pilot: a headless X display, real key events
   python3 python3-matplotlib                     # deploy/plot.py figures
   iproute2 procps                                # network namespaces for multi-host tests; pgrep/ps
   docker-compose                                 # tests/deploy: validates deploy/docker-compose.yml (no engine)

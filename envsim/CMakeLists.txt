@@ -6,6 +6,8 @@ add_library(col_envsim STATIC ${COL_ENVSIM_SRCS})
 target_link_libraries(col_envsim PUBLIC col_base col_proto col_core PRIVATE box2d::box2d)
 col_warnings(col_envsim)
 
+add_subdirectory(render)
+
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/CMakeLists.txt)
   add_subdirectory(tools)
 endif()

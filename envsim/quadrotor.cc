@@ -258,6 +258,22 @@ void QuadrotorLanding::WriteObs(std::span<float> obs) const {
   }
 }
 
+QuadrotorState QuadrotorLanding::state() const {
+  QuadrotorState s;
+  for (int i = 0; i < 3; ++i) {
+    s.pos[i] = pos_[i];
+    s.vel[i] = vel_[i];
+  }
+  s.roll = roll_;
+  s.pitch = pitch_;
+  s.yaw = yaw_;
+  s.roll_rate = roll_rate_;
+  s.pitch_rate = pitch_rate_;
+  s.yaw_rate = yaw_rate_;
+  s.steps = steps_;
+  return s;
+}
+
 std::unique_ptr<Environment> MakeQuadrotorLanding(const QuadrotorConfig& config) {
   return std::make_unique<QuadrotorLanding>(config);
 }

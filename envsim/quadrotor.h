@@ -101,6 +101,16 @@ struct QuadrotorGust {
   int64_t started = 0;             // gusts started since Reset
 };
 
+// The vehicle's state after the latest Reset or Step (what the observation
+// holds, in double), for renderers and tools.
+struct QuadrotorState {
+  double pos[3] = {0, 0, 0};            // x, y and the skids' height z above the pad, m
+  double vel[3] = {0, 0, 0};            // world frame, m/s
+  double roll = 0, pitch = 0, yaw = 0;  // rad
+  double roll_rate = 0, pitch_rate = 0, yaw_rate = 0;  // rad/s
+  int steps = 0;                                       // steps since Reset
+};
+
 class QuadrotorLanding final : public Environment {
  public:
   // REQUIRES: ValidateQuadrotorConfig(config).ok() (checked).
@@ -115,6 +125,7 @@ class QuadrotorLanding final : public Environment {
   const QuadrotorGust& gust() const { return gust_; }
   // Current altitude set-point, m (not observed by the agent).
   double altitude_setpoint() const { return z_sp_; }
+  QuadrotorState state() const;
 
  private:
   double Uniform();  // [0, 1)

@@ -9,15 +9,22 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "envsim/degraded_expert.h"
+#include "envsim/expert.h"
 #include "idl/base/status.h"
+#include "idl/core/environment_spec.h"
 
 namespace CLI {
 class App;
 }  // namespace CLI
+
+namespace col {
+class Policy;
+}  // namespace col
 
 namespace col::envsim {
 
@@ -35,6 +42,21 @@ Command AddBenchCommand(CLI::App& app);
 // `command_line` (the whole argv, set before run) is stored in the file's header note.
 Command AddRecordCommand(CLI::App& app, const std::string* command_line);
 Command AddInspectCommand(CLI::App& app);
+
+// Loads the actor network of a training run folder (RUN_DIR/checkpoints/learner.ckpt)
+// as a policy for `spec`. Given to render by the binary's main, which may see the
+// learner's network library (envsim may not).
+using CheckpointPolicyLoader = std::function<Result<std::unique_ptr<Policy>>(
+    const std::string& run_dir, const EnvironmentSpec& spec)>;
+Command AddRenderCommand(CLI::App& app, CheckpointPolicyLoader load_checkpoint);
+
+// The policies col-env runs that are not learned: "heuristic" (the env's scripted
+// expert), "random" (numpy.random.RandomState(seed) uniform actions, as gym's
+// reference), "zero" and "constant:A,B", degraded by `quality`. InvalidArgument
+// names the --policy value that is wrong.
+Result<std::unique_ptr<Expert>> MakeScriptedPolicy(const std::string& name,
+                                                   const EnvironmentSpec& spec,
+                                                   const ExpertQuality& quality);
 
 // Parses "0-199" / "3" / "0-9,20-29" into a seed list (InvalidArgument naming --seeds).
 Result<std::vector<uint64_t>> ParseSeeds(const std::string& text);

@@ -12,10 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "envsim/degraded_expert.h"
 #include "envsim/environment.h"
-#include "envsim/expert.h"
-#include "envsim/gym_rng.h"
 #include "envsim/tools/command.h"
 #include "idl/base/main_runner.h"
 
@@ -30,79 +27,6 @@ struct RolloutOptions {
   std::string out;                              // CSV path (seed,return,length,end); empty: none
 };
 
-// Policies for rollout that are not scripted experts.
-class ConstantPolicy final : public Expert {
- public:
-  explicit ConstantPolicy(std::vector<float> action) : action_(std::move(action)) {}
-  void Reset(uint64_t) override {}
-  void Act(std::span<const float>, std::span<float> action) override {
-    std::copy(action_.begin(), action_.end(), action.begin());
-  }
-
- private:
-  std::vector<float> action_;
-};
-
-// Uniform actions from numpy.random.RandomState(seed), as gym's reference
-// random_returns.csv was made.
-class RandomPolicy final : public Expert {
- public:
-  explicit RandomPolicy(const EnvironmentSpec& spec) : spec_(spec) {}
-  void Reset(uint64_t seed) override {
-    rng_ = NumpyRandomState::FromLegacySeed(static_cast<uint32_t>(seed));
-  }
-  void Act(std::span<const float>, std::span<float> action) override {
-    for (size_t i = 0; i < action.size(); ++i) {
-      action[i] = static_cast<float>(rng_.Uniform(spec_.action_low[i], spec_.action_high[i]));
-    }
-  }
-
- private:
-  EnvironmentSpec spec_;
-  NumpyRandomState rng_ = NumpyRandomState::FromLegacySeed(0);
-};
-
-Result<std::unique_ptr<Expert>> MakePolicy(const std::string& name, const EnvironmentSpec& spec,
-                                           const ExpertQuality& quality) {
-  COL_RETURN_IF_ERROR(CheckExpertQuality(quality).WithContext("--noise/--sluggish"));
-  std::unique_ptr<Expert> policy;
-  if (name == "random") {
-    policy = std::make_unique<RandomPolicy>(spec);
-  } else if (name == "zero") {
-    policy = std::make_unique<ConstantPolicy>(std::vector<float>(spec.action_dim, 0.0f));
-  } else if (name.starts_with("constant:")) {
-    std::vector<float> action;
-    std::string rest = name.substr(9);
-    for (size_t pos = 0; pos <= rest.size();) {
-      const size_t comma = std::min(rest.find(',', pos), rest.size());
-      try {
-        size_t used = 0;
-        const std::string cell = rest.substr(pos, comma - pos);
-        action.push_back(std::stof(cell, &used));
-        if (used != cell.size()) throw std::invalid_argument(cell);
-      } catch (const std::exception&) {
-        return InvalidArgument("--policy " + name + ": '" + rest.substr(pos, comma - pos) +
-                               "' is not a number");
-      }
-      pos = comma + 1;
-    }
-    if (static_cast<int>(action.size()) != spec.action_dim) {
-      return InvalidArgument("--policy " + name + ": " + std::to_string(action.size()) +
-                             " values, env " + spec.name + " has action dim " +
-                             std::to_string(spec.action_dim));
-    }
-    policy = std::make_unique<ConstantPolicy>(std::move(action));
-  } else if (name == "heuristic") {
-    return FlagValueError(MakeExpert(spec.name, "heuristic", quality));
-  } else {
-    return InvalidArgument("--policy '" + name +
-                           "': expected heuristic, random, zero or constant:A,B");
-  }
-  if (quality.noise == 0.0f && quality.sluggish == 0.0f) return policy;
-  return std::unique_ptr<Expert>(std::make_unique<DegradedExpert>(
-      std::move(policy), quality, spec.action_low, spec.action_high));
-}
-
 double Seconds(std::chrono::steady_clock::duration d) {
   return std::chrono::duration<double>(d).count();
 }
@@ -111,7 +35,8 @@ Status RunRollout(const RolloutOptions& o) {
   COL_ASSIGN_OR_RETURN(const std::vector<uint64_t> seeds, ParseSeeds(o.seeds));
   COL_ASSIGN_OR_RETURN(std::unique_ptr<Environment> env, FlagValueError(MakeEnvironment(o.env)));
   const EnvironmentSpec spec = env->spec();
-  COL_ASSIGN_OR_RETURN(std::unique_ptr<Expert> policy, MakePolicy(o.policy, spec, o.quality));
+  COL_ASSIGN_OR_RETURN(std::unique_ptr<Expert> policy,
+                       MakeScriptedPolicy(o.policy, spec, o.quality));
   std::FILE* out = nullptr;
   if (!o.out.empty()) {
     COL_RETURN_IF_ERROR(CreateParentDirs(o.out));

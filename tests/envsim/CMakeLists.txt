@@ -11,3 +11,12 @@ if(TARGET envsim_test AND TARGET col-env)
   add_dependencies(envsim_test col-env)
   target_compile_definitions(envsim_test PRIVATE COL_ENV_BINARY="$<TARGET_FILE:col-env>")
 endif()
+
+# The renderers, their image files and col-env render (it runs the binary).
+col_test(render_test SOURCES render/renderer_test.cc render/image_file_test.cc
+                             render/render_command_test.cc
+         LIBS col_envsim_render GIF::GIF)
+if(TARGET col-env)
+  add_dependencies(render_test col-env)
+  target_compile_definitions(render_test PRIVATE COL_ENV_BINARY="$<TARGET_FILE:col-env>")
+endif()

@@ -1,12 +1,15 @@
 // col-env: the environments from the command line. `list` the registry, `rollout`
 // a policy over seeds to a CSV, `reset-info` dumps what reset drew (to compare with
 // gym's reference), `bench` measures steps per second, `record` writes expert
-// demonstrations and `inspect` summarises a demonstration file. One file per
-// subcommand (envsim/tools/*_command.cc); exit codes as idl/base/main_runner.h.
+// demonstrations, `inspect` summarises a demonstration file and `render` draws
+// an episode to PNG or GIF. One file per subcommand (envsim/tools/*_command.cc);
+// exit codes as idl/base/main_runner.h. This main sits in deploy/ because render
+// can act with a trained policy (deploy/env/checkpoint_policy.h).
 #include <CLI/CLI.hpp>
 #include <string>
 #include <vector>
 
+#include "deploy/env/checkpoint_policy.h"
 #include "envsim/tools/command.h"
 #include "idl/base/log.h"
 #include "idl/base/main_runner.h"
@@ -25,7 +28,8 @@ int main(int argc, char** argv) {
                                          AddResetInfoCommand(app),
                                          AddBenchCommand(app),
                                          AddRecordCommand(app, &command_line),
-                                         AddInspectCommand(app)};
+                                         AddInspectCommand(app),
+                                         AddRenderCommand(app, col::deploy::LoadCheckpointPolicy)};
   return col::RunMain("col-env", app, argc, argv, [&]() -> col::Status {
     COL_RETURN_IF_ERROR(col::SetupLogging("col-env", log_level));
     for (int i = 0; i < argc; ++i) {
