@@ -44,6 +44,7 @@ find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET GLOBAL cairo)
 find_package(GIF REQUIRED)
+find_package(SDL2 REQUIRED)
 
 # col_warnings(target): the warning set for col's own code (not generated code).
 function(col_warnings target)

@@ -17,3 +17,15 @@ col_warnings(col_actor_service)
 add_executable(col-actor tools/col_actor_main.cc ${COL_ASAN_OPTIONS_SRC})
 target_link_libraries(col-actor PRIVATE col_actor_service CLI11::CLI11)
 col_warnings(col-actor)
+
+# col-pilot record: a person flies an environment in an SDL2 window and records
+# demonstrations (actors/pilot/record.h).
+add_library(col_pilot_record STATIC pilot/controls.cc pilot/record.cc pilot/window.cc)
+target_link_libraries(col_pilot_record PUBLIC col_envsim col_envsim_render col_base col_proto
+  PRIVATE SDL2::SDL2 CLI11::CLI11)
+target_compile_definitions(col_pilot_record PRIVATE COL_VERSION="${PROJECT_VERSION}")
+col_warnings(col_pilot_record)
+
+add_executable(col-pilot pilot/col_pilot_main.cc)
+target_link_libraries(col-pilot PRIVATE col_pilot_record CLI11::CLI11)
+col_warnings(col-pilot)

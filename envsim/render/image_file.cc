@@ -1,9 +1,12 @@
 #include "envsim/render/image_file.h"
 
 #include <cairo.h>
+#include <fcntl.h>
 #include <gif_lib.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -141,9 +144,13 @@ Result<std::unique_ptr<GifWriter>> GifWriter::Open(const std::string& path, int 
   s->width = width;
   s->height = height;
   s->delay_cs = std::max(1, static_cast<int>(std::lround(100.0 / frames_per_second)));
+  // giflib's EGifOpenFileName creates files readable by their owner only.
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd < 0) return Unavailable(path + ": cannot create GIF: " + std::strerror(errno));
   int error = 0;
-  s->gif = EGifOpenFileName(path.c_str(), false, &error);
+  s->gif = EGifOpenFileHandle(fd, &error);  // owns fd from here
   if (s->gif == nullptr) {
+    ::close(fd);
     return Unavailable(path + ": cannot create GIF: " + GifErrorString(error));
   }
   return std::unique_ptr<GifWriter>(new GifWriter(std::move(s)));

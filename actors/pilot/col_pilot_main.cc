@@ -1,0 +1,25 @@
+// col-pilot: a person at the controls of col. Subcommands: `record` (fly an
+// environment in a window and write demonstrations; actors/pilot/record.h).
+// See docs/pilot.md; exit codes as idl/base/main_runner.h.
+#include <CLI/CLI.hpp>
+
+#include "actors/pilot/record.h"
+#include "idl/base/log.h"
+#include "idl/base/main_runner.h"
+#include "idl/base/signals.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"col-pilot: watch and fly col's environments and actors"};
+  app.require_subcommand(1);
+  std::string log_level = "info";
+  app.add_option("--log-level", log_level, std::string("Log level: ") + col::LogLevelNames())
+      ->capture_default_str();
+  col::pilot::RecordConfig record;
+  CLI::App* record_cmd = col::pilot::AddRecordCommand(app, &record);
+  return col::RunMain("col-pilot", app, argc, argv, [&]() -> col::Status {
+    COL_RETURN_IF_ERROR(col::SetupLogging("col-pilot", log_level));
+    const std::atomic<bool>& stop = col::InstallStopSignals();
+    if (record_cmd->parsed()) return col::pilot::RunRecord(record, stop);
+    return col::InvalidArgument("no subcommand (see --help)");
+  });
+}
