@@ -11,7 +11,7 @@ cd "$(dirname "$0")/.."
 # Every library target (executables and tests add no locking of their own).
 TARGETS=(col_base col_proto col_core col_files col_dds col_dds_clients col_envsim col_replay
   col_replay_client col_replay_service col_learner col_train_lib col_learner_service col_actors
-  col_actor_service col_trainer col_launch_lib)
+  col_actor_service col_trainer col_launch_lib col_envsim_render col_env_commands col_pilot_record)
 
 export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$PWD}
 export CCACHE_NOHASHDIR=${CCACHE_NOHASHDIR:-1}
