@@ -162,10 +162,10 @@ Result<bool> ActorProcess::PollWeights() {
 }
 
 Status ActorProcess::PollControl() {
-  COL_ASSIGN_OR_RETURN(auto commands, control_->Take());
-  for (const Control& k : commands) {
-    if (dds::IsShutdownFor(k, Address())) {
-      spdlog::info("shutdown requested by {}", k.sender());
+  COL_ASSIGN_OR_RETURN(auto commands, control_->TakeReceived());
+  for (const auto& k : commands) {
+    if (dds::IsShutdownFor(k, Address(), participant_->config().control_from)) {
+      spdlog::info("shutdown requested by {}", k.message.sender());
       shutdown_ = true;
     }
   }

@@ -12,12 +12,18 @@ class PolicyNetwork;
 
 namespace col::actors {
 
+// Ok when every value of `snapshot` (tensors, action_log_std, obs_clip) is
+// finite; InvalidArgument naming the first tensor and index that is not.
+Status CheckFinite(const WeightSnapshot& snapshot);
+
 class NetworkPolicy : public Policy {
  public:
   NetworkPolicy();
   ~NetworkPolicy() override;
 
   // Before the first snapshot: writes zeros (callers wait for weights first).
+  // LoadWeights refuses a snapshot with a non-finite value (CheckFinite) and
+  // keeps the weights in use.
   void Act(std::span<const float> obs, std::span<float> action) override;
   Status LoadWeights(const WeightSnapshot& snapshot) override;
   uint64_t version() const override { return version_; }

@@ -21,6 +21,7 @@ PACKAGES=(
   python3 python3-matplotlib                     # deploy/plot.py figures
   iproute2 procps                                # network namespaces for multi-host tests; pgrep/ps
   docker-compose                                 # tests/deploy: validates deploy/docker-compose.yml (no engine)
+  openssl                                        # deploy/security/make-credentials.sh: DDS Security CA, identities, signed permissions
 )
 
 quiet=0

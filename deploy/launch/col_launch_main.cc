@@ -29,6 +29,8 @@
 #include "idl/dds/flags.h"
 #include "idl/dds/reader.h"
 #include "idl/dds/topics.h"
+#include "idl/dds/writer.h"
+#include "idl/proto/control.pb.h"
 #include "idl/proto/stats.pb.h"
 #include "idl/proto/transitions.pb.h"
 #include "learner/train/metrics.h"
@@ -107,30 +109,69 @@ col::Result<LaunchContext> Prepare(const col::learner::TrainConfig& train, Launc
   return ctx;
 }
 
+// Every child's credentials folder exists under `root` ("" = no security).
+col::Status CheckCredentials(const std::string& root, const LaunchOptions& o) {
+  if (root.empty()) return col::Status::Ok();
+  std::vector<std::string> ids = {"launcher", "replay", "learner"};
+  for (int i = 0; i < o.actors; ++i) ids.push_back(fmt::format("actor-{}", i));
+  for (int j = 0; j < o.evaluators; ++j) ids.push_back(fmt::format("evaluator-{}", j));
+  for (const std::string& id : ids) {
+    if (!std::filesystem::is_regular_file(root + "/" + id + "/cert.pem")) {
+      return col::InvalidArgument(
+          fmt::format("--security {}: no identity {} ({}/{}/cert.pem); make it with "
+                      "deploy/security/make-credentials.sh --actors {} --evaluators {} {}",
+                      root, id, root, id, o.actors, o.evaluators, root));
+    }
+  }
+  return col::Status::Ok();
+}
+
 // Starts the children, shows the progress line until the learner is done, the
 // time limit or a stop signal, then stops everything in order and draws the
 // figure. Ok when the run ended in order; an error when col-learner or
 // col-replay failed, or the supervisor or DDS could not start.
+// col-launch's participant on the run's domain: the progress view and the
+// commands to the children (their --control-from is its GUID prefix).
+col::Result<std::unique_ptr<col::dds::Participant>> LauncherParticipant(
+    const col::dds::ParticipantConfig& dds) {
+  col::dds::ParticipantConfig view_dds = dds;
+  view_dds.name = "col-launch";
+  return col::dds::Participant::Create(view_dds);
+}
+
+// Tells every child to stop (CONTROL_SHUTDOWN to all): the children obey only
+// the launcher, not the learner's own end-of-budget broadcast.
+void SendShutdown(col::dds::Writer<col::Control>& control) {
+  col::Control k;
+  k.set_command(col::CONTROL_SHUTDOWN);
+  k.set_sender("col-launch");
+  k.set_sequence(1);
+  if (col::Status s = control.Write(k); !s.ok()) {
+    spdlog::warn("shutdown not sent: {}", s.ToString());
+    return;
+  }
+  (void)control.WaitForAcknowledgments(std::chrono::seconds(2));
+}
+
 col::Status Supervise(const col::learner::TrainConfig& train, const LaunchOptions& o,
-                      const Topology& topology, const col::dds::ParticipantConfig& dds) {
+                      const Topology& topology, const col::dds::ParticipantConfig& dds,
+                      std::unique_ptr<col::dds::Participant> participant) {
   const std::string& out = train.out;
   col::launch::Supervisor sup({"COL_DDS_DOMAIN=" + std::to_string(dds.domain_id)});
   const std::atomic<bool>& stop = col::InstallStopSignals();
-  // The progress view subscribes on the same domain.
-  col::dds::ParticipantConfig view_dds = dds;
-  view_dds.name = "col-launch";
-  std::unique_ptr<col::dds::Participant> participant;
-  COL_ASSIGN_OR_RETURN(participant, col::dds::Participant::Create(view_dds));
   std::optional<col::dds::Reader<col::Stats>> stats_reader;
   std::optional<col::dds::Reader<col::EpisodeSummary>> episode_reader;
+  std::optional<col::dds::Writer<col::Control>> control;
   if (!col::dds::Open(*participant, col::dds::kStats, &stats_reader).ok() ||
       !col::dds::Open(*participant, col::dds::kEpisodes, &episode_reader).ok()) {
     return col::Unavailable("cannot subscribe to col/stats or col/episodes");
   }
+  COL_RETURN_IF_ERROR(col::dds::Open(*participant, col::dds::kControl, &control));
   for (const ChildSpec& s : topology.children) COL_RETURN_IF_ERROR(sup.Start(s));
-  spdlog::info("run folder {}, DDS domain {}, profile {}, {} actors, {} evaluators{}", out,
+  spdlog::info("run folder {}, DDS domain {}, profile {}, {} actors, {} evaluators{}{}", out,
                dds.domain_id, dds.profile, o.actors, o.evaluators,
-               !o.discovery_server.empty() ? ", Discovery Server " + o.discovery_server : "");
+               !o.discovery_server.empty() ? ", Discovery Server " + o.discovery_server : "",
+               !dds.security_dir.empty() ? ", DDS Security" : "");
 
   View view;
   col::learner::ProgressLine progress(train.progress_seconds, isatty(STDERR_FILENO) != 0);
@@ -221,6 +262,7 @@ col::Status Supervise(const col::learner::TrainConfig& train, const LaunchOption
   // learner's own CONTROL_SHUTDOWN most are already gone.
   const auto grace = std::chrono::milliseconds(learner_done ? 15000 : 10000);
   if (learner_done) {
+    SendShutdown(*control);
     const auto until = Clock::now() + std::chrono::seconds(10);
     while (!sup.RunningNames().empty() && Clock::now() < until) {
       sup.Poll();
@@ -234,6 +276,7 @@ col::Status Supervise(const col::learner::TrainConfig& train, const LaunchOption
   sup.Stop({"discovery-server"}, std::chrono::milliseconds(5000));
   stats_reader.reset();
   episode_reader.reset();
+  control.reset();
   participant.reset();
   if (std::system("fastdds shm clean >/dev/null 2>&1") != 0) {
     spdlog::debug("fastdds shm clean did not run");
@@ -288,6 +331,10 @@ int main(int argc, char** argv) {
   bool no_plot = false;
   app.add_flag("--no-plot", no_plot, "Do not draw the figure at the end");
   col::dds::AddDdsFlags(app, &dds);
+  app.get_option("--security")
+      ->description(
+          "DDS Security: the folder deploy/security/make-credentials.sh made; col-launch uses "
+          "its launcher/ identity and gives each child its own (docs/security.md)");
   return col::RunMain("col-launch", app, argc, argv, [&]() -> col::Status {
     o.plot = !no_plot;
     COL_RETURN_IF_ERROR(col::SetupLogging("col-launch", flags.log_level()));
@@ -299,13 +346,21 @@ int main(int argc, char** argv) {
     }
     const bool profile_flags =
         app.count("--dds-profile") > 0 || app.count("--dds-profile-file") > 0;
+    // --security names the folder of every role's credentials; col-launch's own is launcher/.
+    const std::string security_root = dds.security_dir;
+    if (!security_root.empty()) dds.security_dir = security_root + "/launcher";
     COL_ASSIGN_OR_RETURN(LaunchContext ctx, Prepare(train, o, dds, profile_flags));
+    ctx.security_root = security_root;
+    COL_RETURN_IF_ERROR(CheckCredentials(security_root, o));
     ctx.config_path = train.out + "/config.toml";
     ctx.log_level = flags.log_level();
     {
       std::ofstream f(ctx.config_path);
       f << flags.ToToml();
     }
-    return Supervise(train, o, col::launch::BuildTopology(train, o, ctx), dds);
+    COL_ASSIGN_OR_RETURN(auto participant, LauncherParticipant(dds));
+    ctx.launcher_guid = participant->guid_prefix();
+    return Supervise(train, o, col::launch::BuildTopology(train, o, ctx), dds,
+                     std::move(participant));
   });
 }

@@ -23,9 +23,11 @@ uint64_t EvalEveryUpdates(const learner::TrainConfig& train) {
 Topology BuildTopology(const learner::TrainConfig& train, const LaunchOptions& o,
                        const LaunchContext& ctx) {
   const std::string& out = train.out;
-  auto with_dds = [&](std::vector<std::string> a) {
+  auto with_dds = [&](std::vector<std::string> a, const std::string& identity) {
     Append(&a, {"--dds-domain", std::to_string(ctx.dds_domain), "--dds-profile", ctx.dds_profile});
     if (!ctx.dds_profile_file.empty()) Append(&a, {"--dds-profile-file", ctx.dds_profile_file});
+    if (!ctx.launcher_guid.empty()) Append(&a, {"--control-from", ctx.launcher_guid});
+    if (!ctx.security_root.empty()) Append(&a, {"--security", ctx.security_root + "/" + identity});
     return a;
   };
   auto with_log = [&](std::vector<std::string> a) {
@@ -73,15 +75,18 @@ Topology BuildTopology(const learner::TrainConfig& train, const LaunchOptions& o
   if (!train.demos.empty()) Append(&replay_args, {"--demos", train.demos});
   if (o.stats_seconds > 0) Append(&replay_args, {"--stats-seconds", Fmt(o.stats_seconds)});
   if (train.resume) replay_args.push_back("--restore");
-  t.children.push_back({"col-replay", ctx.bin_dir + "/col-replay", with_dds(replay_args),
+  t.children.push_back({"col-replay", ctx.bin_dir + "/col-replay", with_dds(replay_args, "replay"),
                         out + "/logs/col-replay.log", false, 0});
 
   std::vector<std::string> learner_args = {"--config",        ctx.config_path,
                                            "--out",           out,
                                            "--publish-every", std::to_string(o.publish_every)};
   if (train.resume) learner_args.push_back("--resume");
+  // The children obey only the launcher, which sends the shutdown once the learner is done.
+  if (!ctx.launcher_guid.empty()) learner_args.push_back("--no-shutdown-at-end");
   t.children.push_back({"col-learner", ctx.bin_dir + "/col-learner",
-                        with_log(with_dds(learner_args)), out + "/logs/col-learner.log", false, 0});
+                        with_log(with_dds(learner_args, "learner")), out + "/logs/col-learner.log",
+                        false, 0});
 
   for (int i = 0; i < o.actors; ++i) {
     const std::string name = fmt::format("col-actor-{}", i);
@@ -92,7 +97,8 @@ Topology BuildTopology(const learner::TrainConfig& train, const LaunchOptions& o
              with_dds({"--env", train.env, "--actor-id", std::to_string(i), "--seed",
                        std::to_string(train.seed * 1000 + static_cast<uint64_t>(i)), "--num-envs",
                        std::to_string(train.num_envs), "--noise", train.noise, "--noise-sigma",
-                       Fmt(train.noise_sigma), "--ou-theta", Fmt(train.ou_theta)})),
+                       Fmt(train.noise_sigma), "--ou-theta", Fmt(train.ou_theta)},
+                      fmt::format("actor-{}", i))),
          out + "/logs/" + name + ".log", true, 10});
   }
   const uint64_t eval_every_updates = EvalEveryUpdates(train);
@@ -104,7 +110,8 @@ Topology BuildTopology(const learner::TrainConfig& train, const LaunchOptions& o
          with_log(with_dds({"--env", train.env, "--eval", "--actor-id", std::to_string(1000 + j),
                             "--eval-episodes", std::to_string(train.eval_episodes), "--eval-seed",
                             std::to_string(train.eval_seed), "--eval-every-updates",
-                            std::to_string(eval_every_updates)})),
+                            std::to_string(eval_every_updates)},
+                           fmt::format("evaluator-{}", j))),
          out + "/logs/" + name + ".log", true, 10});
   }
   return t;

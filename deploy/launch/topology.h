@@ -40,6 +40,13 @@ struct LaunchContext {
   int dds_domain = 0;                 // every child's --dds-domain
   std::string dds_profile = "local";  // every child's --dds-profile
   std::string dds_profile_file;       // every child's --dds-profile-file ("" = none)
+  // col-launch's own participant's GUID prefix: every child's --control-from, so
+  // the children obey col/control only from the launcher ("" = from any).
+  std::string launcher_guid;
+  // DDS Security: the folder deploy/security/make-credentials.sh made; each
+  // child gets --security ROOT/<its identity> (replay, learner, actor-<i>,
+  // evaluator-<j>) ("" = no security).
+  std::string security_root;
   // The Discovery Server child, started first (clients ping it until matched).
   std::optional<ChildSpec> discovery_server;
 };

@@ -7,19 +7,29 @@
 //   - its target is "" (every process), the process's role, or its address, and
 //   - it was not sent by the process itself: a process that broadcasts a command
 //     (the learner's CONTROL_SHUTDOWN at the end of its budget) also reads
-//     col/control, which is transient-local, and must not obey its own message.
+//     col/control, which is transient-local, and must not obey its own message,
+//   - and it was written by a trusted participant: when `trusted` lists GUID
+//     prefixes (ParticipantConfig::control_from; col-launch passes its own to
+//     every child), the writer's participant must be one of them. A stranger on
+//     the domain then cannot stop the run; with DDS Security the prefix is bound
+//     to the writer's certificate. An empty list trusts every writer.
 // A target with a different id ("col-actor/4"), another role, or a longer name
 // ("col-actor/3/x") does not address it.
 //
-//   for (const Control& k : commands) {
-//     if (dds::IsShutdownFor(k, "col-replay")) stopping_ = true;
+//   COL_ASSIGN_OR_RETURN(auto commands, control_->TakeReceived());
+//   for (const auto& k : commands) {
+//     if (dds::IsShutdownFor(k, "col-replay", trusted)) stopping_ = true;
 //   }
 //
-// Pure functions of their arguments: safe from any thread.
+// Safe from any thread. IsShutdownFor logs (at most once a minute per
+// participant) a shutdown it refuses from an untrusted participant.
 #pragma once
 
+#include <string>
 #include <string_view>
+#include <vector>
 
+#include "idl/dds/reader.h"
 #include "idl/proto/control.pb.h"
 
 namespace col::dds {
@@ -28,10 +38,18 @@ namespace col::dds {
 // when it has no "/id".
 std::string_view RoleOf(std::string_view address);
 
-// True when `control` addresses the process at `self` (the rule above).
+// True when `control` addresses the process at `self` by target and sender
+// name (the first two rules above).
 bool Addresses(const Control& control, std::string_view self);
 
-// True when `control` is a CONTROL_SHUTDOWN that addresses `self`.
-bool IsShutdownFor(const Control& control, std::string_view self);
+// True when `control`, written by participant `from`, is for the process at
+// `self` and that process trusts `from` (all three rules above).
+bool Addresses(const Control& control, std::string_view self, std::string_view from,
+               const std::vector<std::string>& trusted);
+
+// True when the received message is a CONTROL_SHUTDOWN the process at `self`
+// obeys (Addresses with its writer's participant).
+bool IsShutdownFor(const Received<Control>& control, std::string_view self,
+                   const std::vector<std::string>& trusted);
 
 }  // namespace col::dds

@@ -1,10 +1,40 @@
 #include "idl/dds/dds_variable_client.h"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 
 #include "idl/dds/topics.h"
 
 namespace col::dds {
+
+const char* WeightsGate::VerdictName(Verdict v) {
+  switch (v) {
+    case Verdict::kTake:
+      return "take";
+    case Verdict::kStale:
+      return "stale";
+    case Verdict::kNotMatchedLearner:
+      return "not_matched_learner";
+    case Verdict::kFarAhead:
+      return "far_ahead";
+  }
+  return "unknown";
+}
+
+WeightsGate::Verdict WeightsGate::Judge(uint64_t version, const WriterId& from,
+                                        const std::vector<WriterId>& matched) {
+  const bool from_learner = learner_ && *learner_ == from;
+  if (learner_ && !from_learner &&
+      std::find(matched.begin(), matched.end(), *learner_) != matched.end()) {
+    return Verdict::kNotMatchedLearner;
+  }
+  if (!from_learner && taken_ && version > *taken_ + kMaxVersionAhead) return Verdict::kFarAhead;
+  if (from_learner && taken_ && version <= *taken_) return Verdict::kStale;
+  learner_ = from;
+  taken_ = version;
+  return Verdict::kTake;
+}
 
 Result<std::unique_ptr<DdsVariableClient>> DdsVariableClient::Create(Participant& participant) {
   COL_ASSIGN_OR_RETURN(auto reader, Reader<WeightSnapshot>::Create(participant, kWeights));
@@ -12,13 +42,30 @@ Result<std::unique_ptr<DdsVariableClient>> DdsVariableClient::Create(Participant
 }
 
 Result<std::optional<WeightSnapshot>> DdsVariableClient::Poll() {
-  COL_ASSIGN_OR_RETURN(auto snapshots, weights_->Take());
+  COL_ASSIGN_OR_RETURN(auto snapshots, weights_->TakeReceived());
   if (snapshots.empty()) return std::optional<WeightSnapshot>();
-  WeightSnapshot& w = snapshots.back();
-  newest_version_ = std::max(newest_version_, w.version());
-  if (returned_ && w.version() <= *returned_) return std::optional<WeightSnapshot>();
-  returned_ = w.version();
-  return std::optional<WeightSnapshot>(std::move(w));
+  const std::vector<WriterId> matched = weights_->matched_writer_ids();
+  std::optional<WeightSnapshot> newest;
+  for (auto& s : snapshots) {
+    const uint64_t version = s.message.version();
+    const WeightsGate::Verdict v = gate_.Judge(version, s.from, matched);
+    if (v == WeightsGate::Verdict::kTake || v == WeightsGate::Verdict::kStale) {
+      newest_version_ = std::max(newest_version_, version);
+      if (v == WeightsGate::Verdict::kTake) newest = std::move(s.message);
+      continue;
+    }
+    ++refused_[static_cast<size_t>(v)];
+    uint64_t suppressed = 0;
+    if (log_every_.ShouldLog(WeightsGate::VerdictName(v), &suppressed)) {
+      spdlog::warn(
+          "col/weights: refused snapshot version {} from participant {} ({}; newest taken {} "
+          "from {}); {} more since the last report",
+          version, s.from.participant, WeightsGate::VerdictName(v),
+          gate_.newest_taken().value_or(0),
+          gate_.learner() ? gate_.learner()->participant : std::string("-"), suppressed);
+    }
+  }
+  return newest;
 }
 
 }  // namespace col::dds

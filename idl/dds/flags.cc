@@ -15,6 +15,13 @@ void AddDdsFlags(CLI::App& app, ParticipantConfig* c) {
   app.add_option("--dds-profile-file", c->profile_file,
                  "Fast DDS XML profile file (default: $COL_DDS_PROFILE_FILE, else "
                  "deploy/fastdds/local.xml)");
+  app.add_option("--control-from", c->control_from,
+                 "Obey col/control only from these participants (GUID prefixes as DDS prints "
+                 "them; col-launch passes its own); none: from any")
+      ->delimiter(',');
+  app.add_option("--security", c->security_dir,
+                 "DDS Security: this process's credentials folder (identity, permissions, "
+                 "governance; deploy/security/make-credentials.sh, docs/security.md)");
 }
 
 }  // namespace col::dds

@@ -1,7 +1,7 @@
 // The DDS flags every col process takes (--dds-profile, --dds-domain,
-// --dds-profile-file), bound onto a ParticipantConfig, so they read the same
-// everywhere. Not thread-safe: call from main, which owns the CLI::App and the
-// config, before parsing.
+// --dds-profile-file, --control-from, --security), bound onto a ParticipantConfig, so they read the
+// same everywhere. Not thread-safe: call from main, which owns the CLI::App and the config, before
+// parsing.
 #pragma once
 
 #include "idl/dds/participant.h"
@@ -12,7 +12,7 @@ class App;
 
 namespace col::dds {
 
-// Adds the three flags to `app`, each bound to its field of `config` (which must
+// Adds the flags to `app`, each bound to its field of `config` (which must
 // outlive the parse) and showing that field's current value as its default.
 void AddDdsFlags(CLI::App& app, ParticipantConfig* config);
 

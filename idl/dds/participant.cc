@@ -12,6 +12,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <filesystem>
 #include <set>
+#include <utility>
 #include <vector>
 
 #include "idl/base/mutex.h"
@@ -44,6 +45,35 @@ Status LoadProfilesOnce(const std::string& path) {
   COL_RETURN_IF_ERROR(
       FromReturnCode(rc, "loading DDS profiles file " + path + " (is it valid Fast DDS XML?)"));
   loaded.insert(path);
+  return Status::Ok();
+}
+
+// Adds the built-in security plugins' properties for the credentials in `dir`
+// (ParticipantConfig::security_dir), or NotFound naming a missing file.
+Status AddSecurityProperties(const std::string& dir, fdds::DomainParticipantQos* qos) {
+  std::error_code ec;
+  const fs::path root = fs::absolute(dir, ec);
+  for (const char* f : kSecurityFiles) {
+    if (!fs::is_regular_file(root / f, ec)) {
+      return NotFound("--security " + dir + ": " + (root / f).string() +
+                      " is missing (make the folders with deploy/security/make-credentials.sh)");
+    }
+  }
+  // Fast DDS reads "file://" followed by the path.
+  auto file = [&](const char* f) { return "file://" + (root / f).string(); };
+  auto& props = qos->properties().properties();
+  const std::pair<std::string, std::string> entries[] = {
+      {"dds.sec.auth.plugin", "builtin.PKI-DH"},
+      {"dds.sec.auth.builtin.PKI-DH.identity_ca", file("identity_ca.pem")},
+      {"dds.sec.auth.builtin.PKI-DH.identity_certificate", file("cert.pem")},
+      {"dds.sec.auth.builtin.PKI-DH.private_key", file("key.pem")},
+      {"dds.sec.access.plugin", "builtin.Access-Permissions"},
+      {"dds.sec.access.builtin.Access-Permissions.permissions_ca", file("permissions_ca.pem")},
+      {"dds.sec.access.builtin.Access-Permissions.governance", file("governance.p7s")},
+      {"dds.sec.access.builtin.Access-Permissions.permissions", file("permissions.p7s")},
+      {"dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC"},
+  };
+  for (const auto& [name, value] : entries) props.emplace_back(name, value);
   return Status::Ok();
 }
 
@@ -120,11 +150,21 @@ Result<std::unique_ptr<Participant>> Participant::Create(const ParticipantConfig
     return NotFound("DDS participant profile '" + config.profile + "' is not in " + file);
   }
   qos.name(config.name);
+  if (!config.security_dir.empty()) {
+    COL_RETURN_IF_ERROR(AddSecurityProperties(config.security_dir, &qos));
+  }
   fdds::DomainParticipant* p = factory->create_participant(domain, qos);
   if (p == nullptr) {
     return Unavailable("could not create DDS participant '" + config.name + "' in domain " +
                        std::to_string(domain) + " with profile '" + config.profile + "' of " +
-                       file + " (see Fast DDS log above)");
+                       file +
+                       (config.security_dir.empty()
+                            ? std::string()
+                            : " and the credentials in " + config.security_dir +
+                                  " (expired or not signed by its CA? permissions not granting "
+                                  "domain " +
+                                  std::to_string(domain) + "?)") +
+                       " (see Fast DDS log above)");
   }
   spdlog::debug("DDS participant '{}' domain {} profile '{}' from {}", config.name, domain,
                 config.profile, file);
@@ -138,6 +178,21 @@ Participant::~Participant() = default;
 int Participant::domain_id() const { return impl_->domain_id; }
 const std::string& Participant::profile_file() const { return impl_->profile_file; }
 const ParticipantConfig& Participant::config() const { return impl_->config; }
+std::string Participant::guid_prefix() const {
+  const auto& prefix = impl_->native()->guid().guidPrefix;
+  return GuidPrefixString(prefix.value, sizeof(prefix.value));
+}
+
+std::string GuidPrefixString(const unsigned char* bytes, size_t n) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string out;
+  for (size_t i = 0; i < n; ++i) {
+    if (i > 0) out += '.';
+    out += kHex[bytes[i] >> 4];
+    out += kHex[bytes[i] & 0xf];
+  }
+  return out;
+}
 
 ParticipantImpl::ParticipantImpl(ParticipantConfig config_in, std::string profile_file_in,
                                  int domain_id_in, fdds::DomainParticipant* participant)

@@ -7,6 +7,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "idl/base/status.h"
 
@@ -31,7 +32,22 @@ struct ParticipantConfig {
   // (heartbeats, response delays). Topic semantics come from topics.h.
   std::string writer_profile = "col-writer";
   std::string reader_profile = "col-reader";
+  // GUID prefixes (Participant::guid_prefix()) of the participants whose
+  // col/control messages this process obeys: col-launch passes its own to each
+  // child (--control-from). Empty: any sender, for a process started by hand.
+  std::vector<std::string> control_from;
+  // DDS Security (PKI-DH authentication, AES-GCM-GMAC encryption, signed
+  // permissions; docs/security.md): this process's credentials folder, made by
+  // deploy/security/make-credentials.sh, holding identity_ca.pem, cert.pem,
+  // key.pem, permissions_ca.pem, governance.p7s and permissions.p7s. Empty: no
+  // security (a secured participant then refuses to talk to this one).
+  std::string security_dir;
 };
+
+// The credential files a security folder must hold, in the order listed above.
+inline constexpr const char* kSecurityFiles[] = {"identity_ca.pem", "cert.pem",
+                                                 "key.pem",         "permissions_ca.pem",
+                                                 "governance.p7s",  "permissions.p7s"};
 
 // The profile file `config` selects (see ParticipantConfig::profile_file), or
 // NotFound listing the places searched.
@@ -54,6 +70,9 @@ class Participant {
   int domain_id() const;
   const std::string& profile_file() const;
   const ParticipantConfig& config() const;
+  // This participant's GUID prefix as dotted hex ("01.0f.2a.…", 12 bytes): what
+  // a reader's WriterId::participant shows for its writers.
+  std::string guid_prefix() const;
 
   // For Writer and Reader (idl/dds/participant_impl.h).
   ParticipantImpl& impl() { return *impl_; }

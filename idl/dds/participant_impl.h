@@ -7,6 +7,7 @@
 #pragma once
 
 #include <atomic>
+#include <cstddef>
 #include <map>
 #include <string>
 
@@ -25,6 +26,9 @@ class Message;
 }  // namespace google::protobuf
 
 namespace col::dds {
+
+// `n` bytes as dotted lower-case hex ("01.0f.2a"), as Fast DDS prints GUIDs.
+std::string GuidPrefixString(const unsigned char* bytes, size_t n);
 
 class ParticipantImpl {
  public:

@@ -1,9 +1,11 @@
 #include "idl/dds/reader.h"
 
+#include <fastdds/rtps/common/InstanceHandle.h>
 #include <google/protobuf/descriptor.h>
 #include <google/protobuf/message.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <condition_variable>
@@ -25,6 +27,13 @@ namespace col::dds {
 
 namespace fdds = eprosima::fastdds::dds;
 using RC = eprosima::fastrtps::types::ReturnCode_t;
+
+namespace {
+WriterId ToWriterId(const eprosima::fastrtps::rtps::GUID_t& guid) {
+  return WriterId{GuidPrefixString(guid.guidPrefix.value, sizeof(guid.guidPrefix.value)),
+                  GuidPrefixString(guid.entityId.value, sizeof(guid.entityId.value))};
+}
+}  // namespace
 
 // The listener only flags new data / records the matched count and wakes the
 // owner: parsing happens in TakeNext on the owner's thread.
@@ -61,6 +70,14 @@ struct ReaderCore::Impl : public fdds::DataReaderListener {
     {
       MutexLock lock(&mu);
       matched = status.current_count;
+      const WriterId id =
+          ToWriterId(eprosima::fastrtps::rtps::iHandle2GUID(status.last_publication_handle));
+      if (status.current_count_change > 0) {
+        matched_ids.push_back(id);
+      } else if (status.current_count_change < 0) {
+        matched_ids.erase(std::remove(matched_ids.begin(), matched_ids.end(), id),
+                          matched_ids.end());
+      }
     }
     cv.notify_all();
   }
@@ -92,6 +109,7 @@ struct ReaderCore::Impl : public fdds::DataReaderListener {
   std::condition_variable cv;
   bool data_signalled COL_GUARDED_BY(mu) = false;
   int matched COL_GUARDED_BY(mu) = 0;
+  std::vector<WriterId> matched_ids COL_GUARDED_BY(mu);  // the writers matched now
 };
 
 Result<std::unique_ptr<ReaderCore>> ReaderCore::Create(Participant& participant,
@@ -125,7 +143,7 @@ Result<std::unique_ptr<ReaderCore>> ReaderCore::Create(Participant& participant,
 ReaderCore::ReaderCore(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 ReaderCore::~ReaderCore() = default;
 
-Result<bool> ReaderCore::TakeNext(google::protobuf::Message* out) {
+Result<bool> ReaderCore::TakeNext(google::protobuf::Message* out, WriterId* from) {
   ProtoSample sample;
   sample.out = out;
   sample.decode = impl_->decode;
@@ -137,6 +155,7 @@ Result<bool> ReaderCore::TakeNext(google::protobuf::Message* out) {
     if (!info.valid_data) continue;  // a writer went away: no payload
     if (sample.reject == RejectReason::kNone) {
       impl_->taken.fetch_add(1, std::memory_order_relaxed);
+      if (from != nullptr) *from = ToWriterId(info.sample_identity.writer_guid());
       return true;
     }
     impl_->CountReject(sample.reject, sample.payload_bytes);
@@ -149,6 +168,11 @@ bool ReaderCore::WaitForData(std::chrono::steady_clock::time_point deadline) {
       impl_->cv, deadline, [&]() COL_REQUIRES(impl_->mu) { return impl_->data_signalled; });
   impl_->data_signalled = false;
   return signalled;
+}
+
+std::vector<WriterId> ReaderCore::matched_writer_ids() const {
+  MutexLock lock(&impl_->mu);
+  return impl_->matched_ids;
 }
 
 int ReaderCore::matched_writers() const {

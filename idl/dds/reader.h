@@ -19,6 +19,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "idl/base/status.h"
@@ -31,6 +32,22 @@ class Message;
 }  // namespace google::protobuf
 
 namespace col::dds {
+
+// Who wrote a sample: its writer's GUID, split as DDS tools print it. The
+// participant part is the GUID prefix Participant::guid_prefix() reports (with
+// DDS Security, derived from the writer's authenticated certificate).
+struct WriterId {
+  std::string participant;  // GUID prefix, 12 bytes: "01.0f.2a.b3.…"
+  std::string entity;       // entity id within that participant, 4 bytes: "00.00.01.03"
+  bool operator==(const WriterId&) const = default;
+};
+
+// A taken sample and who wrote it.
+template <typename T>
+struct Received {
+  T message;
+  WriterId from;
+};
 
 struct ReaderOptions {
   // Bodies larger than this are rejected as "oversized"; 0 = the topic's max_payload_bytes.
@@ -53,11 +70,14 @@ class ReaderCore {
   // Takes the next good sample into *out (same type as the prototype): true when
   // one was taken, false when none is waiting. Rejected payloads on the way are
   // counted and dropped.
-  Result<bool> TakeNext(google::protobuf::Message* out);
+  // `from` (optional) receives the sample's writer.
+  Result<bool> TakeNext(google::protobuf::Message* out, WriterId* from = nullptr);
   // Blocks until the listener signals new data or `deadline` passes; true when signalled.
   bool WaitForData(std::chrono::steady_clock::time_point deadline);
 
   int matched_writers() const;
+  // The writers matched now (as the listener saw them match and unmatch).
+  std::vector<WriterId> matched_writer_ids() const;
   // Waits until at least `n` writers are matched; DeadlineExceeded otherwise.
   Status WaitForWriters(int n, std::chrono::milliseconds timeout);
 
@@ -97,6 +117,18 @@ class Reader {
     return out;
   }
 
+  // Like Take, with each sample's writer.
+  Result<std::vector<Received<T>>> TakeReceived(size_t max = kDefaultMaxTake) {
+    std::vector<Received<T>> out;
+    while (out.size() < max) {
+      Received<T> r;
+      COL_ASSIGN_OR_RETURN(bool got, core_->TakeNext(&r.message, &r.from));
+      if (!got) break;
+      out.push_back(std::move(r));
+    }
+    return out;
+  }
+
   // Like Take, but waits up to `timeout` for the first sample; empty on timeout.
   Result<std::vector<T>> WaitTake(std::chrono::milliseconds timeout, size_t max = kDefaultMaxTake) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
@@ -106,7 +138,18 @@ class Reader {
     }
   }
 
+  // Like WaitTake, with each sample's writer.
+  Result<std::vector<Received<T>>> WaitTakeReceived(std::chrono::milliseconds timeout,
+                                                    size_t max = kDefaultMaxTake) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    for (;;) {
+      COL_ASSIGN_OR_RETURN(std::vector<Received<T>> out, TakeReceived(max));
+      if (!out.empty() || !core_->WaitForData(deadline)) return out;
+    }
+  }
+
   int matched_writers() const { return core_->matched_writers(); }
+  std::vector<WriterId> matched_writer_ids() const { return core_->matched_writer_ids(); }
   Status WaitForWriters(int n, std::chrono::milliseconds timeout) {
     return core_->WaitForWriters(n, timeout);
   }

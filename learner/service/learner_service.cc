@@ -90,7 +90,10 @@ Status LearnerProcess::Open(const std::string& config_text) {
   COL_ASSIGN_OR_RETURN(
       auto stats, dds::StatsPublisher::Create(*participant_, std::string(kName), c_.stats_seconds));
   stats_.emplace(std::move(stats));
-  COL_RETURN_IF_ERROR(dds::Open(*participant_, dds::kControl, &control_out_));
+  // Only a learner that ends the run writes col/control (under col-launch the
+  // launcher does, and with DDS Security only the launcher's identity may).
+  if (c_.shutdown_at_end)
+    COL_RETURN_IF_ERROR(dds::Open(*participant_, dds::kControl, &control_out_));
   COL_RETURN_IF_ERROR(dds::Open(*participant_, dds::kEpisodes, &episodes_));
   COL_RETURN_IF_ERROR(dds::Open(*participant_, dds::kControl, &control_));
 
@@ -169,9 +172,9 @@ Status LearnerProcess::PublishStats() {
 }
 
 Status LearnerProcess::PollControl() {
-  COL_ASSIGN_OR_RETURN(auto commands, control_->Take());
-  for (const Control& k : commands) {
-    if (dds::IsShutdownFor(k, kName)) shutdown_ = true;
+  COL_ASSIGN_OR_RETURN(auto commands, control_->TakeReceived());
+  for (const auto& k : commands) {
+    if (dds::IsShutdownFor(k, kName, participant_->config().control_from)) shutdown_ = true;
   }
   return Status::Ok();
 }

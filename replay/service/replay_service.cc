@@ -263,14 +263,14 @@ Status ReplayProcess::Run() {
   auto last_checkpoint = Clock::now();
   Status status;
   while (!Stopping()) {
-    auto commands = control_->WaitTake(milliseconds(100));
+    auto commands = control_->WaitTakeReceived(milliseconds(100));
     if (!commands.ok()) {
       status = commands.status();
       break;
     }
-    for (const Control& k : *commands) {
-      if (dds::IsShutdownFor(k, kName)) {
-        spdlog::info("shutdown requested by '{}'", k.sender());
+    for (const auto& k : *commands) {
+      if (dds::IsShutdownFor(k, kName, c_.dds.control_from)) {
+        spdlog::info("shutdown requested by '{}'", k.message.sender());
         stopping_ = true;
       }
     }

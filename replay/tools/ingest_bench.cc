@@ -86,11 +86,18 @@ class Child {
 std::string SelfPath() { return std::filesystem::read_symlink("/proc/self/exe").string(); }
 
 // The DDS flags every child gets, so all processes meet on one private domain.
-std::vector<std::string> DdsArgs(const dds::ParticipantConfig& c, int domain) {
+// With --security ROOT (make-credentials.sh's folder) each child gets its role's
+// identity, ROOT/<identity>, and the driver reads stats as the launcher.
+std::vector<std::string> DdsArgs(const dds::ParticipantConfig& c, int domain,
+                                 const std::string& identity) {
   std::vector<std::string> a = {"--dds-profile", c.profile, "--dds-domain", std::to_string(domain)};
   if (!c.profile_file.empty()) {
     a.push_back("--dds-profile-file");
     a.push_back(c.profile_file);
+  }
+  if (!c.security_dir.empty()) {
+    a.push_back("--security");
+    a.push_back(c.security_dir + "/" + identity);
   }
   return a;
 }
@@ -164,16 +171,16 @@ Result<RunResult> RunOnce(const IngestBenchConfig& c, int domain, int run,
   dds::ParticipantConfig pc = c.dds;
   pc.domain_id = domain;
   pc.name = "col-replay-bench-ingest";
+  if (!c.dds.security_dir.empty()) pc.security_dir = c.dds.security_dir + "/launcher";
   COL_ASSIGN_OR_RETURN(auto participant, dds::Participant::Create(pc));
   COL_ASSIGN_OR_RETURN(auto stats, dds::Reader<Stats>::Create(*participant, dds::kStats));
   const std::string self = SelfPath();
-  const std::vector<std::string> dds_args = DdsArgs(c.dds, domain);
   const std::vector<std::string> head = {self, "--log-level", "warn"};
 
   Child replay(Concat(Concat(head, {"serve", "--env", "lunar-lander-continuous", "--agent-capacity",
                                     std::to_string(c.agent_capacity), "--no-ratio", "--min-size",
                                     "1000", "--stats-seconds", "0.5"}),
-                      dds_args),
+                      DdsArgs(c.dds, domain, "replay")),
                (dir / "replay.out").string());
   if (!replay.started()) return Internal("bench-ingest: could not start " + self + " serve");
   double wall = 0.0;
@@ -187,13 +194,13 @@ Result<RunResult> RunOnce(const IngestBenchConfig& c, int domain, int run,
   Child sampler(
       Concat(Concat(role, {"--role", "sampler", "--batch-size", std::to_string(c.batch_size),
                            "--batches-per-s", std::to_string(c.batches_per_s)}),
-             dds_args),
+             DdsArgs(c.dds, domain, "learner")),
       (dir / "sampler.out").string());
   std::vector<std::unique_ptr<Child>> publishers;
   for (int i = 0; i < c.publishers; ++i) {
     publishers.push_back(std::make_unique<Child>(
         Concat(Concat(role, {"--role", "publisher", "--actor-id", std::to_string(i + 1)}),
-               dds_args),
+               DdsArgs(c.dds, domain, "actor-" + std::to_string(i))),
         (dir / ("publisher" + std::to_string(i) + ".out")).string()));
     if (!publishers.back()->started()) return Internal("bench-ingest: could not start a publisher");
   }

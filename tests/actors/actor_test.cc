@@ -6,10 +6,13 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <vector>
 
 #include "actors/environment_loop.h"
 #include "actors/evaluation_schedule.h"
+#include "actors/network_policy.h"
 #include "envsim/environment.h"
 #include "idl/core/variable_client.h"
 #include "learner/col/col_learner.h"
@@ -34,10 +37,12 @@ class Source : public VariableSource {
     w.set_version(version);
     w.set_learner_step(version * 10);
     if (broken) w.set_architecture("mlp 3-3 elu tanh");
+    if (poison != 0) w.mutable_tensors(0)->set_data(1, poison);
     return w;
   }
   uint64_t version = 1;
   bool broken = false;
+  float poison = 0;  // not 0: written into the first tensor (a NaN or an infinity)
 
  private:
   std::unique_ptr<learner::CoLLearner> learner_;
@@ -89,6 +94,61 @@ TEST(ActorTest, UpdatesBetweenStepsAndKeepsOldWeightsWhenASnapshotDoesNotFit) {
   EXPECT_EQ(actor.policy_version(), 1u);
   actor.SelectAction(obs, action);
   EXPECT_EQ(action, acted) << "the old weights stay in use";
+}
+
+TEST(ActorTest, NonFiniteWeightsAreRefusedBeforeUseAndNewerGoodOnesStillLoad) {
+  Source source(8, 2);
+  LocalVariableClient client(&source);
+  Actor actor(&client, nullptr);
+  std::vector<float> obs(8, 0.3f), action(2, 0.0f);
+  // No weights yet: a NaN snapshot must not become the first network either.
+  source.poison = std::numeric_limits<float>::quiet_NaN();
+  auto first = actor.Update();
+  ASSERT_TRUE(first.ok());
+  EXPECT_FALSE(*first);
+  EXPECT_FALSE(actor.has_weights());
+  EXPECT_EQ(actor.weights_refused(), 1u);
+
+  source.version = 2;
+  source.poison = 0;
+  ASSERT_TRUE(actor.Update().ok());
+  EXPECT_EQ(actor.policy_version(), 2u);
+  actor.SelectAction(obs, action);
+  const std::vector<float> acted = action;
+
+  source.version = 3;
+  source.poison = std::numeric_limits<float>::infinity();
+  auto refused = actor.Update();
+  ASSERT_TRUE(refused.ok());
+  EXPECT_FALSE(*refused);
+  EXPECT_EQ(actor.weights_refused(), 2u);
+  EXPECT_EQ(actor.policy_version(), 2u);
+  actor.SelectAction(obs, action);
+  EXPECT_EQ(action, acted);
+  for (float a : action) EXPECT_TRUE(std::isfinite(a));
+
+  source.version = 4;
+  source.poison = 0;
+  auto newer = actor.Update();
+  ASSERT_TRUE(newer.ok());
+  EXPECT_TRUE(*newer) << "a refused snapshot does not lock out the next";
+  EXPECT_EQ(actor.policy_version(), 4u);
+}
+
+TEST(CheckFiniteTest, NamesTheTensorAndIndex) {
+  WeightSnapshot w;
+  Tensor* t = w.add_tensors();
+  t->set_name("actor/0/w");
+  t->add_data(1.0f);
+  EXPECT_TRUE(CheckFinite(w).ok());
+  t->add_data(std::numeric_limits<float>::quiet_NaN());
+  const Status s = CheckFinite(w);
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(s.message().find("actor/0/w"), std::string::npos) << s.ToString();
+  EXPECT_NE(s.message().find("index 1"), std::string::npos) << s.ToString();
+  t->set_data(1, 0.5f);
+  w.add_action_log_std(-std::numeric_limits<float>::infinity());
+  EXPECT_FALSE(CheckFinite(w).ok());
 }
 
 TEST(ActorTest, TheLoopStampsEpisodesAndTheAdderReceivesEverySteps) {

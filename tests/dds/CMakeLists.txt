@@ -3,6 +3,9 @@ col_test(dds_wire_test SOURCES wire_test.cc LIBS col_dds col_proto fastrtps)
 # The service toolkit's rules without a DDS domain: control matching, stats period.
 col_test(dds_service_toolkit_test SOURCES service_toolkit_test.cc LIBS col_dds)
 
+# Which weight snapshots an actor takes (WeightsGate), without a DDS domain.
+col_test(dds_weights_gate_test SOURCES weights_gate_test.cc LIBS col_dds_clients)
+
 # The other process of the transport tests.
 add_executable(dds_peer dds_peer.cc ${COL_ASAN_OPTIONS_SRC})
 target_link_libraries(dds_peer PRIVATE col_dds CLI11::CLI11)

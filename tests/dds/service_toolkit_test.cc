@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <string>
+#include <vector>
 
 #include "idl/dds/control.h"
 #include "idl/dds/stats_publisher.h"
@@ -56,11 +57,36 @@ TEST(Addresses, NeverItsOwnMessage) {
   EXPECT_FALSE(Addresses(Make(CONTROL_SHUTDOWN, "col-actor/2", "col-actor/2"), "col-actor/2"));
 }
 
+constexpr const char* kLauncher = "01.0f.aa.aa.00.00.00.00.01.00.00.00";
+constexpr const char* kStranger = "01.0f.bb.bb.00.00.00.00.01.00.00.00";
+
+Received<Control> From(const std::string& participant, Control k) {
+  return Received<Control>{std::move(k), WriterId{participant, "00.00.01.03"}};
+}
+
 TEST(IsShutdownFor, NeedsTheShutdownCommand) {
-  EXPECT_TRUE(IsShutdownFor(Make(CONTROL_SHUTDOWN, "col-replay", "col-launch"), "col-replay"));
-  EXPECT_FALSE(IsShutdownFor(Make(CONTROL_PAUSE, "col-replay", "col-launch"), "col-replay"));
-  EXPECT_FALSE(IsShutdownFor(Make(CONTROL_SHUTDOWN, "col-learner", "col-launch"), "col-replay"));
-  EXPECT_FALSE(IsShutdownFor(Make(CONTROL_SHUTDOWN, "", "col-learner"), "col-learner"));
+  const std::vector<std::string> any;
+  auto shutdown = [&](Control k, const char* self) {
+    return IsShutdownFor(From(kStranger, std::move(k)), self, any);
+  };
+  EXPECT_TRUE(shutdown(Make(CONTROL_SHUTDOWN, "col-replay", "col-launch"), "col-replay"));
+  EXPECT_FALSE(shutdown(Make(CONTROL_PAUSE, "col-replay", "col-launch"), "col-replay"));
+  EXPECT_FALSE(shutdown(Make(CONTROL_SHUTDOWN, "col-learner", "col-launch"), "col-replay"));
+  EXPECT_FALSE(shutdown(Make(CONTROL_SHUTDOWN, "", "col-learner"), "col-learner"));
+}
+
+TEST(Addresses, OnlyFromATrustedParticipantWhenOneIsConfigured) {
+  const std::vector<std::string> launcher = {kLauncher};
+  const Control k = Make(CONTROL_SHUTDOWN, "", "col-launch");
+  EXPECT_TRUE(Addresses(k, "col-replay", kLauncher, launcher));
+  // The name in the message is the sender's claim; the writer's participant decides.
+  EXPECT_FALSE(Addresses(k, "col-replay", kStranger, launcher));
+  EXPECT_TRUE(Addresses(k, "col-replay", kStranger, {}));
+  EXPECT_TRUE(Addresses(k, "col-replay", kStranger, {kLauncher, kStranger}));
+  // Trust does not widen the address rule.
+  EXPECT_FALSE(Addresses(Make(CONTROL_SHUTDOWN, "col-learner"), "col-replay", kLauncher, launcher));
+  EXPECT_TRUE(IsShutdownFor(From(kLauncher, k), "col-actor/2", launcher));
+  EXPECT_FALSE(IsShutdownFor(From(kStranger, k), "col-actor/2", launcher));
 }
 
 using std::chrono::milliseconds;

@@ -187,5 +187,40 @@ TEST_F(LaunchTopologyTest, DiscoveryServerStartsFirstAndEveryoneUsesItsProfile) 
   }
 }
 
+TEST_F(LaunchTopologyTest, EveryChildObeysOnlyTheLauncher) {
+  ctx_.launcher_guid = "01.0f.aa.bb.cc.dd.00.00.01.00.00.00";
+  const Topology t = BuildTopology(train_, options_, ctx_);
+  ASSERT_EQ(t.children.size(), 5u);
+  for (const ChildSpec& c : t.children) {
+    EXPECT_EQ(FlagValue(c.args, "--control-from"), ctx_.launcher_guid) << c.name;
+  }
+  // The launcher, not the learner, tells the others to stop.
+  EXPECT_TRUE(Has(Child(t, "col-learner").args, "--no-shutdown-at-end"));
+}
+
+TEST_F(LaunchTopologyTest, WithoutALauncherIdentityNoControlFlag) {
+  const Topology t = BuildTopology(train_, options_, ctx_);
+  for (const ChildSpec& c : t.children) EXPECT_FALSE(Has(c.args, "--control-from")) << c.name;
+  EXPECT_FALSE(Has(Child(t, "col-learner").args, "--no-shutdown-at-end"));
+}
+
+TEST_F(LaunchTopologyTest, SecuredEveryChildGetsItsRolesIdentity) {
+  ctx_.security_root = "/etc/col/creds";
+  options_.evaluators = 2;
+  const Topology t = BuildTopology(train_, options_, ctx_);
+  EXPECT_EQ(FlagValue(Child(t, "col-replay").args, "--security"), "/etc/col/creds/replay");
+  EXPECT_EQ(FlagValue(Child(t, "col-learner").args, "--security"), "/etc/col/creds/learner");
+  EXPECT_EQ(FlagValue(Child(t, "col-actor-0").args, "--security"), "/etc/col/creds/actor-0");
+  EXPECT_EQ(FlagValue(Child(t, "col-actor-1").args, "--security"), "/etc/col/creds/actor-1");
+  EXPECT_EQ(FlagValue(Child(t, "col-evaluator-0").args, "--security"),
+            "/etc/col/creds/evaluator-0");
+  EXPECT_EQ(FlagValue(Child(t, "col-evaluator-1").args, "--security"),
+            "/etc/col/creds/evaluator-1");
+  ctx_.security_root.clear();
+  for (const ChildSpec& c : BuildTopology(train_, options_, ctx_).children) {
+    EXPECT_FALSE(Has(c.args, "--security")) << c.name;
+  }
+}
+
 }  // namespace
 }  // namespace col::launch

@@ -4,6 +4,19 @@ target_compile_definitions(topology_test PRIVATE
   COL_LAUNCH_BIN="$<TARGET_FILE:col-launch>"
   COL_CONFIG_DIR="${CMAKE_SOURCE_DIR}/deploy/configs")
 add_dependencies(topology_test col-launch col-replay col-learner col-actor)
+# Defence in depth without security: a rogue participant's shutdown, forged and NaN weights.
+col_test(defence_test SOURCES defence_test.cc ${COL_ASAN_OPTIONS_SRC} LIBS col_dds col_envsim col_proto)
+target_compile_definitions(defence_test PRIVATE
+  COL_LAUNCH_BIN="$<TARGET_FILE:col-launch>"
+  COL_CONFIG_DIR="${CMAKE_SOURCE_DIR}/deploy/configs")
+add_dependencies(defence_test col-launch col-replay col-learner col-actor)
+# DDS Security: a secured col-launch run; strangers and an actor's identity refused.
+col_test(security_test SOURCES security_test.cc ${COL_ASAN_OPTIONS_SRC} LIBS col_dds col_envsim col_proto)
+target_compile_definitions(security_test PRIVATE
+  COL_LAUNCH_BIN="$<TARGET_FILE:col-launch>"
+  COL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  COL_CONFIG_DIR="${CMAKE_SOURCE_DIR}/deploy/configs")
+add_dependencies(security_test col-launch col-replay col-learner col-actor)
 # col-train and col-launch on one config: the same metrics.csv (docs/operations.md).
 col_test(parity_test SOURCES parity_test.cc LIBS col_envsim col_base col_proto)
 target_compile_definitions(parity_test PRIVATE
