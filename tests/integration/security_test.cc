@@ -90,10 +90,11 @@ TEST_F(SecurityTest, MissingCredentialsAreAClearError) {
 }
 
 TEST_F(SecurityTest, SecuredRunTrainsAndStrangersNeitherReadNorSteer) {
-  auto stranger = Join("col-learner", "");
+  auto stranger = Join("col-learner", "");  // the listener
+  auto intruder = Join("col-launch", "");   // the writer (apart, so it does not match itself)
   auto as_actor = Join("col-actor", "actor-0");
   auto observer = Join("col-launch", "launcher");
-  ASSERT_TRUE(stranger && as_actor && observer);
+  ASSERT_TRUE(stranger && intruder && as_actor && observer);
 
   // An actor's identity: its own topics yes, the learner's and the launcher's no.
   EXPECT_TRUE(dds::Writer<TransitionChunk>::Create(*as_actor, dds::kTransitions).ok());
@@ -109,8 +110,8 @@ TEST_F(SecurityTest, SecuredRunTrainsAndStrangersNeitherReadNorSteer) {
   auto s_transitions = dds::Reader<TransitionChunk>::Create(*stranger, dds::kTransitions);
   auto s_episodes = dds::Reader<EpisodeSummary>::Create(*stranger, dds::kEpisodes);
   auto s_batches = dds::Reader<SampleBatch>::Create(*stranger, dds::kSampleBatches);
-  auto s_control = dds::Writer<Control>::Create(*stranger, dds::kControl);
-  auto s_weights_out = dds::Writer<WeightSnapshot>::Create(*stranger, dds::kWeights);
+  auto s_control = dds::Writer<Control>::Create(*intruder, dds::kControl);
+  auto s_weights_out = dds::Writer<WeightSnapshot>::Create(*intruder, dds::kWeights);
   ASSERT_TRUE(s_stats.ok() && s_weights.ok() && s_transitions.ok() && s_episodes.ok() &&
               s_batches.ok() && s_control.ok() && s_weights_out.ok());
   auto o_stats = dds::Reader<Stats>::Create(*observer, dds::kStats);
@@ -185,13 +186,21 @@ TEST_F(SecurityTest, SecuredRunTrainsAndStrangersNeitherReadNorSteer) {
     EXPECT_GT(v, 0u) << "actor " << id;
     EXPECT_LT(v, 1000000u) << "actor " << id << " took the stranger's snapshot";
   }
-  // The stranger saw no writer and no sample on any topic.
-  EXPECT_EQ(s_stats->taken() + s_weights->taken() + s_transitions->taken() + s_episodes->taken() +
-                s_batches->taken(),
-            0u);
-  EXPECT_EQ(s_stats->matched_writers() + s_weights->matched_writers() +
-                s_transitions->matched_writers() + s_episodes->matched_writers(),
+  // The stranger saw no writer of the run and no sample of it on any topic. (Its weights
+  // reader does match the intruder, unsecured like it, and gets the forged snapshot only.)
+  EXPECT_EQ(s_stats->matched_writers() + s_transitions->matched_writers() +
+                s_episodes->matched_writers() + s_batches->matched_writers(),
             0);
+  EXPECT_LE(s_weights->matched_writers(), 1);
+  EXPECT_TRUE(s_stats->Take().ok() && s_transitions->Take().ok() && s_episodes->Take().ok() &&
+              s_batches->Take().ok());
+  EXPECT_EQ(s_stats->taken() + s_transitions->taken() + s_episodes->taken() + s_batches->taken(),
+            0u);
+  auto seen = s_weights->Take();
+  ASSERT_TRUE(seen.ok());
+  for (const WeightSnapshot& w : *seen) {
+    EXPECT_GE(w.version(), 1000000u) << "the stranger read a real weight snapshot";
+  }
   EXPECT_FALSE(std::filesystem::exists(out + "/metrics.csv") &&
                ReadFile(out + "/metrics.csv").empty());
   s_stats = Status(Cancelled("done"));
