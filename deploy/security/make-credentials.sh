@@ -7,13 +7,15 @@
 # what its part of the topic table (idl/dds/topics.h) needs.
 #
 #   deploy/security/make-credentials.sh [--actors N] [--evaluators M] [--days D]
-#                                       [--renew] OUT
+#                                       [--renew] [--bench] OUT
 #
 # OUT/ca/ holds the CA's key: keep it off the training hosts. OUT/<role>/ is the
 # folder a process takes as --security (col-launch takes OUT and hands each
 # child its role's folder). Re-running adds the identities that are missing
 # (a new actor or host) with the same CA; --renew re-issues every identity's
-# certificate and permissions (rotation), keeping the CA.
+# certificate and permissions (rotation), keeping the CA. --bench also makes
+# bench-sampler, the identity of `col-replay bench-ingest`'s sampler (it seeds
+# demonstrations and samples batches); do not give it to a deployment.
 # Needs only openssl (Debian's openssl package).
 set -euo pipefail
 
@@ -21,9 +23,10 @@ actors=2
 evaluators=1
 days=365
 renew=0
+bench=0
 out=""
 usage() {
-  sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//' >&2
+  sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//' >&2
   exit 2
 }
 while [[ $# -gt 0 ]]; do
@@ -32,6 +35,7 @@ while [[ $# -gt 0 ]]; do
     --evaluators) evaluators="${2:?--evaluators needs a number}"; shift 2 ;;
     --days) days="${2:?--days needs a number}"; shift 2 ;;
     --renew) renew=1; shift ;;
+    --bench) bench=1; shift ;;
     -h|--help) usage ;;
     -*) echo "make-credentials.sh: unknown option $1" >&2; usage ;;
     *) [[ -z "$out" ]] || { echo "make-credentials.sh: one OUT folder only" >&2; exit 2; }
@@ -65,6 +69,8 @@ PUB[pilot]="col/pilot_commands col/demonstrations"
 SUB[pilot]="col/actor_live col/stats col/control"
 PUB[launcher]="col/control"
 SUB[launcher]="col/stats col/episodes"
+PUB[bench]="col/demonstrations col/sample_requests"
+SUB[bench]="col/sample_batches"
 
 umask 077
 mkdir -p "$out/ca"
@@ -166,4 +172,5 @@ for ((i = 0; i < actors; i++)); do identity "actor-$i" actor; done
 for ((j = 0; j < evaluators; j++)); do identity "evaluator-$j" evaluator; done
 identity pilot pilot
 identity launcher launcher
+if [[ $bench -eq 1 ]]; then identity bench-sampler bench; fi
 chmod -R go-rwx "$out"

@@ -86,8 +86,9 @@ class Child {
 std::string SelfPath() { return std::filesystem::read_symlink("/proc/self/exe").string(); }
 
 // The DDS flags every child gets, so all processes meet on one private domain.
-// With --security ROOT (make-credentials.sh's folder) each child gets its role's
-// identity, ROOT/<identity>, and the driver reads stats as the launcher.
+// With --security ROOT (make-credentials.sh --bench's folder) each child gets its
+// role's identity, ROOT/<identity> (the sampler bench-sampler: it also seeds
+// demonstrations), and the driver reads stats as the launcher.
 std::vector<std::string> DdsArgs(const dds::ParticipantConfig& c, int domain,
                                  const std::string& identity) {
   std::vector<std::string> a = {"--dds-profile", c.profile, "--dds-domain", std::to_string(domain)};
@@ -194,7 +195,7 @@ Result<RunResult> RunOnce(const IngestBenchConfig& c, int domain, int run,
   Child sampler(
       Concat(Concat(role, {"--role", "sampler", "--batch-size", std::to_string(c.batch_size),
                            "--batches-per-s", std::to_string(c.batches_per_s)}),
-             DdsArgs(c.dds, domain, "learner")),
+             DdsArgs(c.dds, domain, "bench-sampler")),
       (dir / "sampler.out").string());
   std::vector<std::unique_ptr<Child>> publishers;
   for (int i = 0; i < c.publishers; ++i) {
