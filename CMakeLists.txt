@@ -22,12 +22,25 @@ option(COL_BUILD_TESTS "Build tests and benchmarks" ON)
 # clang only: checks the COL_GUARDED_BY / COL_REQUIRES annotations (idl/base/thread_annotations.h)
 # and fails the build on a violation, even with COL_WERROR off (deploy/tsa-check.sh).
 option(COL_THREAD_SAFETY_ANALYSIS "Build col's own code with clang -Wthread-safety -Werror=thread-safety" OFF)
+# clang only: every library built with libFuzzer's coverage instrumentation, ASan and UBSan, and
+# the fuzz targets of tests/fuzz (preset `fuzz`, ctest -L fuzz; docs/fuzzing.md).
+option(COL_FUZZ "Build the libFuzzer targets of tests/fuzz (clang, ASan + UBSan)" OFF)
+if(COL_FUZZ AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "COL_FUZZ needs clang (CMAKE_CXX_COMPILER=clang++-14)")
+endif()
 if(COL_THREAD_SAFETY_ANALYSIS AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "COL_THREAD_SAFETY_ANALYSIS needs clang (CMAKE_CXX_COMPILER=clang++-14)")
 endif()
 
 if(COL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(COL_FUZZ)
+  # fuzzer-no-link: coverage feedback from every library; only the targets link libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -76,4 +89,9 @@ if(COL_BUILD_TESTS)
   find_package(GTest REQUIRED)
   find_package(benchmark REQUIRED)
   add_subdirectory(tests)
+endif()
+
+if(COL_FUZZ)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
 endif()
