@@ -1,5 +1,7 @@
 #include "actors/network_policy.h"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 
 #include "learner/nn/policy.h"
@@ -10,7 +12,16 @@ NetworkPolicy::NetworkPolicy() = default;
 NetworkPolicy::~NetworkPolicy() = default;
 
 void NetworkPolicy::Act(std::span<const float> obs, std::span<float> action) {
-  if (net_ == nullptr) {
+  // A network of other shapes (a first snapshot from the wire decides them) acts
+  // as no network: zeros, not a failed REQUIRES inside PolicyNetwork::Act.
+  if (net_ == nullptr || static_cast<int>(obs.size()) != net_->obs_dim() ||
+      static_cast<int>(action.size()) != net_->action_dim()) {
+    if (net_ != nullptr && shape_warning_.ShouldLog("shape")) {
+      spdlog::error(
+          "policy network {} does not fit observations of {} and actions of {}: acting "
+          "with zeros",
+          net_->architecture(), obs.size(), action.size());
+    }
     std::fill(action.begin(), action.end(), 0.0f);
     return;
   }

@@ -4,6 +4,7 @@
 
 #include <memory>
 
+#include "idl/base/log.h"
 #include "idl/core/policy.h"
 
 namespace col::learner::nn {
@@ -17,7 +18,8 @@ class NetworkPolicy : public Policy {
   NetworkPolicy();
   ~NetworkPolicy() override;
 
-  // Before the first snapshot: writes zeros (callers wait for weights first).
+  // Before the first snapshot, and when obs or action is not the network's size
+  // (logged once a minute): writes zeros (callers wait for weights first).
   void Act(std::span<const float> obs, std::span<float> action) override;
   Status LoadWeights(const WeightSnapshot& snapshot) override;
   uint64_t version() const override { return version_; }
@@ -28,6 +30,7 @@ class NetworkPolicy : public Policy {
  private:
   std::unique_ptr<learner::nn::PolicyNetwork> net_;
   uint64_t version_ = 0;
+  EveryPeriod shape_warning_;
 };
 
 }  // namespace col::actors

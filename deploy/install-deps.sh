@@ -9,6 +9,7 @@ PACKAGES=(
   g++ cmake ninja-build pkg-config
   ccache                                         # CI's fresh clone reuses earlier builds' objects
   clang-14 clang-format-14                       # thread-safety build (-Wthread-safety), format check
+  libclang-rt-14-dev                             # libFuzzer and the sanitizers' runtimes (preset fuzz)
   libfastrtps-dev libfastcdr-dev fastdds-tools   # Fast DDS 2.9.1 and its CLI (shm clean, discovery server)
   libeigen3-dev                                  # neural networks
   libbox2d-dev                                   # LunarLander physics

@@ -1,15 +1,22 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds col and runs every test with ctest; the release run
 # also runs deploy/tsa-check.sh (clang thread-safety analysis) between build and tests.
-# Usage: deploy/test.sh [--sanitize] [ctest args...]
+# Usage: deploy/test.sh [--sanitize | --fuzz] [ctest args...]
 #   --sanitize   build and test the ASan+UBSan preset instead of Release
+#   --fuzz       build the libFuzzer targets (preset fuzz, clang-14) and run each for
+#                COL_FUZZ_SECONDS (20) on seeds from a short real run (ctest -L fuzz)
 # Exits non-zero on any build or test failure.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 preset=release
+target=()
 if [[ "${1:-}" == "--sanitize" ]]; then
   preset=asan
+  shift
+elif [[ "${1:-}" == "--fuzz" ]]; then
+  preset=fuzz
+  target=(--target col_fuzz)  # the targets and the binaries the seeds come from, nothing else
   shift
 fi
 
@@ -22,10 +29,14 @@ export CCACHE_MAXSIZE=${CCACHE_MAXSIZE:-8G}
 
 jobs=$(nproc)
 echo "test.sh: configuring preset '$preset'"
-cmake --preset "$preset" >/dev/null
+if [[ "$preset" == fuzz ]]; then
+  cmake --preset "$preset" -DCOL_FUZZ_SECONDS="${COL_FUZZ_SECONDS:-20}" >/dev/null
+else
+  cmake --preset "$preset" >/dev/null
+fi
 echo "test.sh: building with $jobs jobs"
 start=$(date +%s)
-cmake --build --preset "$preset" -j "$jobs"
+cmake --build --preset "$preset" -j "$jobs" "${target[@]}"
 echo "test.sh: build took $(( $(date +%s) - start )) s"
 
 # Once per CI run (the default preset): clang-14's thread-safety analysis of the libraries.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <sstream>
 #include <vector>
@@ -10,6 +11,23 @@
 #include "learner/nn/snapshot.h"
 
 namespace col::learner::nn {
+namespace {
+
+// The parameter count of `spec` (weights and biases) is at most `limit`: lets a
+// snapshot from the wire be refused before its architecture is allocated.
+bool ParametersAtMost(const MlpSpec& spec, int64_t limit) {
+  int64_t total = 0;
+  for (int k = 0; k < spec.num_layers(); ++k) {
+    const int64_t out = spec.OutputWidth(k);
+    const int64_t in = spec.InputWidth(k);
+    // out, in < 2^31: neither product nor sum overflows before the comparison.
+    total += out * in + out;
+    if (total > limit) return false;
+  }
+  return true;
+}
+
+}  // namespace
 
 Result<MlpSpec> ParseArchitecture(std::string_view architecture) {
   const std::string text(architecture);
@@ -77,6 +95,14 @@ Result<std::unique_ptr<PolicyNetwork>> PolicyNetwork::FromSnapshot(const WeightS
   if (spec.side_input_dim != 0) {
     return InvalidArgument("architecture '" + snapshot.architecture() +
                            "' has a side input: not a policy network");
+  }
+  // The tensors must hold every parameter: checked before allocating, so an
+  // architecture of a few bytes cannot ask for gigabytes.
+  int64_t values = 0;
+  for (const Tensor& t : snapshot.tensors()) values += t.data_size();
+  if (!ParametersAtMost(spec, values)) {
+    return InvalidArgument("architecture '" + snapshot.architecture() + "' needs more than the " +
+                           std::to_string(values) + " values the snapshot's tensors hold");
   }
   auto mlp = std::make_unique<Mlp>(spec);
   auto policy = std::unique_ptr<PolicyNetwork>(new PolicyNetwork(std::move(mlp), std::string(net)));

@@ -59,6 +59,23 @@ TEST(LocalVariableClientTest, PollReturnsASnapshotOnlyWhenTheVersionMoved) {
   EXPECT_EQ((*second)->version(), 2u);
 }
 
+// Found by weight_snapshot_fuzz (docs/fuzzing.md): a well-formed first snapshot of a
+// network for 4 observations made the actor of an 8-observation env fail PolicyNetwork's
+// REQUIRES (abort) at its next step. It now acts with zeros and says why.
+TEST(ActorTest, AFirstSnapshotOfOtherShapesActsWithZerosInsteadOfAborting) {
+  Source source(4, 3);
+  LocalVariableClient client(&source);
+  Actor actor(&client, nullptr);
+  auto updated = actor.Update();
+  ASSERT_TRUE(updated.ok() && *updated);
+  std::vector<float> obs(8, 0.3f), action(2, 7.0f);
+  actor.SelectAction(obs, action);
+  EXPECT_EQ(action, std::vector<float>(2, 0.0f));
+  std::vector<float> fits(4, 0.3f), three(3, 7.0f);
+  actor.SelectAction(fits, three);
+  EXPECT_NE(three, std::vector<float>(3, 0.0f)) << "the network still acts where it fits";
+}
+
 TEST(ActorTest, UpdatesBetweenStepsAndKeepsOldWeightsWhenASnapshotDoesNotFit) {
   Source source(8, 2);
   LocalVariableClient client(&source);

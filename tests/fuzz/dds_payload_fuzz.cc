@@ -19,6 +19,7 @@
 #include "idl/proto/stats.pb.h"
 #include "idl/proto/transitions.pb.h"
 #include "idl/proto/weights.pb.h"
+#include "tests/fuzz/fuzz_util.h"
 
 namespace {
 
@@ -45,6 +46,11 @@ const std::vector<TopicCase>& Cases() {
 }
 
 }  // namespace
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  col::fuzz::QuietLogging();
+  return 0;
+}
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 1) return 0;

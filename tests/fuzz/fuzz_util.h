@@ -5,6 +5,7 @@
 // fuzzing thread (libFuzzer runs a target on one thread per process).
 #pragma once
 
+#include <google/protobuf/stubs/logging.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
@@ -19,8 +20,13 @@
 
 namespace col::fuzz {
 
-// Turns logging off for the whole fuzz process.
-inline void QuietLogging() { spdlog::set_level(spdlog::level::off); }
+// Turns logging off for the whole fuzz process: spdlog's, and protobuf's own
+// (an invalid UTF-8 string field logs an ERROR line per parse).
+inline void QuietLogging() {
+  spdlog::set_level(spdlog::level::off);
+  google::protobuf::SetLogHandler(
+      [](google::protobuf::LogLevel, const char*, int, const std::string&) {});
+}
 
 // One file per process, rewritten with each input: in /dev/shm when there is
 // one (no disk traffic at 10^4 inputs/s), else the temp directory. Removed in

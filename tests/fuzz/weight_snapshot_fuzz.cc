@@ -4,7 +4,8 @@
 // protobuf body, parsed as the DDS reader does (idl/dds/wire.h DecodePayload,
 // unknown fields rejected). It is loaded twice: into a fresh policy (the first
 // snapshot builds the network) and into one already holding the lander's
-// 8-16-16-2 actor (a newer snapshot replaces the weights). A loaded policy acts.
+// 8-16-16-2 actor (a newer snapshot replaces the weights). A policy that took
+// the snapshot acts on a lander observation (8 values, 2 actions), as the actor would.
 #include <cstdint>
 #include <cstdlib>
 #include <random>
@@ -62,9 +63,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
 
   col::actors::NetworkPolicy fresh;
-  if (fresh.LoadWeights(snapshot).ok()) {
-    Act(fresh, static_cast<int>(snapshot.obs_dim()), static_cast<int>(snapshot.action_dim()), 1.0f);
-  }
+  // An actor acts with its environment's shapes, whatever the snapshot said.
+  if (fresh.LoadWeights(snapshot).ok()) Act(fresh, 8, 2, 1.0f);
 
   static const col::WeightSnapshot lander = LanderSnapshot();
   col::actors::NetworkPolicy loaded;

@@ -107,6 +107,27 @@ TEST(PolicyNetworkTest, RefusesCriticsAndGarbage) {
   EXPECT_NE(r.status().message().find("mlp 8-x-2"), std::string::npos);
 }
 
+// Found by weight_snapshot_fuzz (docs/fuzzing.md): a snapshot of a few bytes whose
+// architecture asks for a 10^9-wide layer made PolicyNetwork allocate it (bad_alloc,
+// the actor's exit) before its tensors were looked at.
+TEST(PolicyNetworkTest, RefusesAnArchitectureLargerThanItsTensorsBeforeAllocating) {
+  WeightSnapshot snap;
+  snap.set_architecture("mlp 8-1000000000-2 elu tanh");
+  auto refused = PolicyNetwork::FromSnapshot(snap);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.status().message().find("needs more than the 0 values"), std::string::npos)
+      << refused.status().ToString();
+
+  // A real snapshot loads; with its last tensor (2 biases) left out it falls short.
+  WeightSnapshot real = ToSnapshot(InitializedMlp(ActorSpec(), 1), "actor");
+  EXPECT_TRUE(PolicyNetwork::FromSnapshot(real).ok());
+  real.mutable_tensors()->RemoveLast();
+  auto missing = PolicyNetwork::FromSnapshot(real);
+  ASSERT_FALSE(missing.ok());
+  EXPECT_NE(missing.status().message().find("needs more than the 448 values"), std::string::npos)
+      << missing.status().ToString();
+}
+
 TEST(ArchitectureTest, ParsesWhatSpecsPrint) {
   for (const MlpSpec& spec :
        {ActorSpec(), MlpSpec{8, {400, 300}, 1, Activation::kRelu, Activation::kIdentity, 2, 1},
