@@ -59,9 +59,9 @@ TEST(LocalVariableClientTest, PollReturnsASnapshotOnlyWhenTheVersionMoved) {
   EXPECT_EQ((*second)->version(), 2u);
 }
 
-// Found by weight_snapshot_fuzz (docs/fuzzing.md): a well-formed first snapshot of a
-// network for 4 observations made the actor of an 8-observation env fail PolicyNetwork's
-// REQUIRES (abort) at its next step. It now acts with zeros and says why.
+// Found reading the path weight_snapshot_fuzz covers (docs/fuzzing.md): a well-formed first
+// snapshot of a network for 4 observations made the actor of an 8-observation env fail
+// PolicyNetwork's REQUIRES (abort) at its next step. It now acts with zeros and says why.
 TEST(ActorTest, AFirstSnapshotOfOtherShapesActsWithZerosInsteadOfAborting) {
   Source source(4, 3);
   LocalVariableClient client(&source);

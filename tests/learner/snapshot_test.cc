@@ -107,9 +107,9 @@ TEST(PolicyNetworkTest, RefusesCriticsAndGarbage) {
   EXPECT_NE(r.status().message().find("mlp 8-x-2"), std::string::npos);
 }
 
-// Found by weight_snapshot_fuzz (docs/fuzzing.md): a snapshot of a few bytes whose
-// architecture asks for a 10^9-wide layer made PolicyNetwork allocate it (bad_alloc,
-// the actor's exit) before its tensors were looked at.
+// Found reading the path weight_snapshot_fuzz covers (docs/fuzzing.md): a snapshot of a few bytes
+// whose architecture asks for a 10^9-wide layer made PolicyNetwork allocate it (bad_alloc, the
+// actor's exit) before its tensors were looked at.
 TEST(PolicyNetworkTest, RefusesAnArchitectureLargerThanItsTensorsBeforeAllocating) {
   WeightSnapshot snap;
   snap.set_architecture("mlp 8-1000000000-2 elu tanh");
