@@ -4,6 +4,7 @@
 
 #include <memory>
 
+#include "idl/base/log.h"
 #include "idl/core/policy.h"
 
 namespace col::learner::nn {
@@ -21,7 +22,8 @@ class NetworkPolicy : public Policy {
   NetworkPolicy();
   ~NetworkPolicy() override;
 
-  // Before the first snapshot: writes zeros (callers wait for weights first).
+  // Before the first snapshot, and when obs or action is not the network's size
+  // (logged once a minute): writes zeros (callers wait for weights first).
   // LoadWeights refuses a snapshot with a non-finite value (CheckFinite) and
   // keeps the weights in use.
   void Act(std::span<const float> obs, std::span<float> action) override;
@@ -34,6 +36,7 @@ class NetworkPolicy : public Policy {
  private:
   std::unique_ptr<learner::nn::PolicyNetwork> net_;
   uint64_t version_ = 0;
+  EveryPeriod shape_warning_;
 };
 
 }  // namespace col::actors
