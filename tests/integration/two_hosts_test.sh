@@ -189,15 +189,15 @@ until [[ -z $(actors_left) ]]; do
   ((SECONDS < deadline)) || fail "B's actors still run 60 s after A's run ended: $(actors_left | paste -sd' ')"
   sleep 0.5
 done
-note "ok: B's actors stopped by themselves (the learner's shutdown crossed the link)"
+note "ok: B's actors stopped by themselves (col-launch's shutdown crossed the link)"
 kill -INT "$monitor_a" "$monitor_b" 2>/dev/null || true
 wait "$monitor_a" "$monitor_b" 2>/dev/null || true
 
 for a in 101 102; do
   grep -q "stopping after [1-9][0-9]* env steps" "$work/B/actor-$a.log" ||
     fail "actor $a on B made no env steps: $(tail -3 "$work/B/actor-$a.log")"
-  grep -q "shutdown requested by col-learner" "$work/B/actor-$a.log" ||
-    fail "actor $a on B did not stop on the learner's shutdown: $(tail -3 "$work/B/actor-$a.log")"
+  grep -Eq "shutdown requested by col-(learner|launch)" "$work/B/actor-$a.log" ||
+    fail "actor $a on B did not stop on the run's shutdown (col-launch's, or the learner's without a launcher): $(tail -3 "$work/B/actor-$a.log")"
   grep -Eq "chunks actor=$a chunks=[1-9]" "$work/A/monitor.log" ||
     fail "no chunk of actor $a (host B) seen on col/transitions in host A"
   grep -Eq "stats actor id=$a .*weights_received=[1-9]" "$work/B/monitor.log" ||
