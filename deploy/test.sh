@@ -45,6 +45,8 @@ if [[ "$preset" == release ]]; then
 fi
 
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
+# Third-party libraries' process-lifetime state (fontconfig, X11, SDL2, ...): tests/lsan.supp.
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/tests/lsan.supp:print_suppressions=0}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 start=$(date +%s)
 ctest --preset "$preset" -j "$jobs" --timeout 600 "$@"
