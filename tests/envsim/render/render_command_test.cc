@@ -5,10 +5,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <string>
 
 #include "envsim/render/image_file.h"
@@ -38,9 +38,14 @@ class RenderCommandTest : public ::testing::Test {
   }
   // The episode length col-env printed ("length=N").
   static int Length(const std::string& out) {
-    std::smatch m;
-    EXPECT_TRUE(std::regex_search(out, m, std::regex("length=([0-9]+)"))) << out;
-    return m.empty() ? -1 : std::stoi(m[1]);
+    // No std::regex: GCC 12 at -O1 with ASan warns (-Wmaybe-uninitialized) inside <regex>.
+    const std::string key = "length=";
+    const std::size_t at = out.find(key);
+    const std::size_t digits = at == std::string::npos ? 0 : at + key.size();
+    const bool found = at != std::string::npos && digits < out.size() &&
+                       std::isdigit(static_cast<unsigned char>(out[digits]));
+    EXPECT_TRUE(found) << out;
+    return found ? std::stoi(out.substr(digits)) : -1;
   }
 
   std::filesystem::path dir_;
