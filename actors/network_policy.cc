@@ -6,26 +6,10 @@
 #include <cmath>
 #include <string>
 
+#include "learner/nn/finite.h"
 #include "learner/nn/policy.h"
 
 namespace col::actors {
-
-Status CheckFinite(const WeightSnapshot& snapshot) {
-  for (const Tensor& t : snapshot.tensors()) {
-    const auto bad =
-        std::find_if(t.data().begin(), t.data().end(), [](float x) { return !std::isfinite(x); });
-    if (bad != t.data().end()) {
-      return InvalidArgument("tensor " + t.name() + " holds a non-finite value (" +
-                             std::to_string(*bad) + ") at index " +
-                             std::to_string(bad - t.data().begin()));
-    }
-  }
-  for (float x : snapshot.action_log_std()) {
-    if (!std::isfinite(x)) return InvalidArgument("action_log_std holds a non-finite value");
-  }
-  if (!std::isfinite(snapshot.obs_clip())) return InvalidArgument("obs_clip is not finite");
-  return Status::Ok();
-}
 
 NetworkPolicy::NetworkPolicy() = default;
 NetworkPolicy::~NetworkPolicy() = default;
@@ -52,7 +36,7 @@ std::span<const float> NetworkPolicy::action_std() const {
 }
 
 Status NetworkPolicy::LoadWeights(const WeightSnapshot& snapshot) {
-  COL_RETURN_IF_ERROR(CheckFinite(snapshot));
+  COL_RETURN_IF_ERROR(learner::nn::CheckFinite(snapshot));
   if (net_ == nullptr) {
     COL_ASSIGN_OR_RETURN(net_, learner::nn::PolicyNetwork::FromSnapshot(snapshot));
   } else {

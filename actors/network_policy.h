@@ -13,10 +13,6 @@ class PolicyNetwork;
 
 namespace col::actors {
 
-// Ok when every value of `snapshot` (tensors, action_log_std, obs_clip) is
-// finite; InvalidArgument naming the first tensor and index that is not.
-Status CheckFinite(const WeightSnapshot& snapshot);
-
 class NetworkPolicy : public Policy {
  public:
   NetworkPolicy();
@@ -24,7 +20,7 @@ class NetworkPolicy : public Policy {
 
   // Before the first snapshot, and when obs or action is not the network's size
   // (logged once a minute): writes zeros (callers wait for weights first).
-  // LoadWeights refuses a snapshot with a non-finite value (CheckFinite) and
+  // LoadWeights refuses a snapshot with a non-finite value (learner/nn/finite.h) and
   // keeps the weights in use.
   void Act(std::span<const float> obs, std::span<float> action) override;
   Status LoadWeights(const WeightSnapshot& snapshot) override;

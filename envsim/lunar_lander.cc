@@ -12,6 +12,12 @@
 namespace col::envsim {
 namespace {
 
+// Plausibility bounds (EnvironmentSpec), measured by tests/envsim/plausibility_test.cc:
+// max |obs| 5.15 (random) / 1.53 (heuristic); max |reward| 100 dense, 483 sparse
+// (its whole return at the end).
+constexpr float kObsAbsMax = 100.0f;
+constexpr float kRewardAbsMax = 1e4f;
+
 // SPEC.md §1. Python evaluates these in double; the expressions below keep its
 // operation order so every double rounds the same way.
 constexpr double kScale = 30.0;
@@ -50,6 +56,8 @@ EnvironmentSpec LanderSpec(const LunarLanderConfig& c) {
   s.action_high = {1.0f, 1.0f};
   s.max_episode_steps = c.max_episode_steps;
   s.steps_per_second = kFps;
+  s.obs_abs_max = kObsAbsMax;
+  s.reward_abs_max = kRewardAbsMax;
   return s;
 }
 

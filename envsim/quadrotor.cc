@@ -10,6 +10,11 @@ namespace col::envsim {
 namespace {
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
+// Plausibility bounds (EnvironmentSpec), measured by tests/envsim/plausibility_test.cc:
+// max |obs| 320 (random) / 1520 (heuristic: the pad seen up close, in pixels);
+// the reward is 1 / (1 + d^2) <= 1.
+constexpr float kObsAbsMax = 1e5f;
+constexpr float kRewardAbsMax = 100.0f;
 
 double WrapAngle(double a) {
   if (a > std::numbers::pi) a -= 2.0 * std::numbers::pi;
@@ -97,6 +102,8 @@ QuadrotorLanding::QuadrotorLanding(const QuadrotorConfig& config) : config_(conf
   spec_.action_high.assign(kQuadrotorActionDim, 1.0f);
   spec_.max_episode_steps = config_.max_episode_steps;
   spec_.steps_per_second = 1.0 / config_.dt;
+  spec_.obs_abs_max = kObsAbsMax;
+  spec_.reward_abs_max = kRewardAbsMax;
 
   velocity_alpha_ = std::exp(-config_.dt / config_.velocity_tau);
   velocity_beta_ = config_.velocity_tau * (1.0 - velocity_alpha_);

@@ -7,6 +7,7 @@ find_package(OpenMP COMPONENTS CXX)
 add_library(col_learner STATIC
   nn/activation.cc
   nn/adam.cc
+  nn/finite.cc
   nn/mlp.cc
   nn/policy.cc
   nn/snapshot.cc

@@ -8,6 +8,7 @@
 #include "idl/base/clock.h"
 #include "learner/col/col_learner.h"
 #include "learner/dapg/dapg_learner.h"
+#include "learner/nn/finite.h"
 
 namespace col::learner {
 
@@ -68,7 +69,16 @@ Status Learner::OpenRunFiles(bool append) {
   return Status::Ok();
 }
 
+Status Learner::Poison(std::string why) {
+  if (!poisoned_) {
+    poisoned_ = std::move(why);
+    spdlog::error("learner stopped: {}", *poisoned_);
+  }
+  return FailedPrecondition(*poisoned_);
+}
+
 Result<bool> Learner::Step(Phase phase, UpdateStats* stats, int batch_size) {
+  if (poisoned_) return FailedPrecondition(*poisoned_);
   if (batch_size <= 0) batch_size = algorithm_->batch_size(phase);
   COL_CHECK(batch_size > 0);
   const SampleSpec spec{.batch_size = batch_size,
@@ -81,6 +91,13 @@ Result<bool> Learner::Step(Phase phase, UpdateStats* stats, int batch_size) {
                                    spec.expert_only ? "n expert-only" : "", spec.batch_size));
   }
   COL_RETURN_IF_ERROR(algorithm_->Update(batch_, phase, &last_stats_));
+  const UpdateStats& u = last_stats_;
+  if (!std::isfinite(u.loss_q) || !std::isfinite(u.loss_actor) || !std::isfinite(u.loss_bc)) {
+    return Poison(fmt::format(
+        "update {} has a non-finite loss (q {}, actor {}, bc {}): no more updates, snapshots or "
+        "checkpoints from this learner; the last checkpoint written stays as it was",
+        algorithm_->learner_step(), u.loss_q, u.loss_actor, u.loss_bc));
+  }
   if (stats != nullptr) *stats = last_stats_;
   losses_.Add(last_stats_);
   if (algorithm_->prioritized() && !last_stats_.td_error.empty()) {
@@ -118,7 +135,12 @@ Status Learner::Pretrain(const std::function<bool()>& stopping,
 }
 
 Status Learner::Publish() {
+  if (poisoned_) return FailedPrecondition(*poisoned_);
   WeightSnapshot w = algorithm_->ActorSnapshot();
+  if (Status finite = nn::CheckFinite(w); !finite.ok()) {
+    return Poison(fmt::format("refusing to publish weights of update {}: {}",
+                              algorithm_->learner_step(), finite.message()));
+  }
   w.set_version(++version_);
   w.set_learner_step(algorithm_->learner_step());
   w.set_phase(phase_name());
@@ -203,7 +225,8 @@ Status Learner::Finish() {
   return WriteRow();
 }
 
-LearnerCheckpoint Learner::MakeCheckpoint() const {
+Result<LearnerCheckpoint> Learner::MakeCheckpoint() const {
+  if (poisoned_) return FailedPrecondition("not checkpointing: " + *poisoned_);
   LearnerCheckpoint ck;
   algorithm_->SaveCheckpoint(&ck);
   *ck.mutable_env() = spec_.ToProto();
@@ -214,6 +237,11 @@ LearnerCheckpoint Learner::MakeCheckpoint() const {
   if (last_eval_) run.set_last_eval(*last_eval_);
   run.set_interventions(interventions_);
   run.set_intervention_steps(intervention_steps_);
+  if (Status finite = nn::CheckFinite(ck); !finite.ok()) {
+    return FailedPrecondition(fmt::format(
+        "not checkpointing update {}: {}; the last checkpoint written stays as it was",
+        algorithm_->learner_step(), finite.message()));
+  }
   return ck;
 }
 

@@ -73,6 +73,9 @@ class Learner : public VariableSource {
   // One update: one batch (all expert in pre-training), one gradient step,
   // |TD error| back to the replay for prioritized variants, a pushed snapshot
   // every publish_every RL updates. Ok(false): no batch within sample_timeout.
+  // A non-finite loss poisons the learner (FailedPrecondition, logged): from then
+  // on Step, Publish and MakeCheckpoint refuse, so a NaN network never reaches
+  // the actors or overwrites a good checkpoint.
   // `stats`, when given, receives the update's statistics. `batch_size` > 0
   // overrides the algorithm's batch size for the phase (required when that is 0).
   Result<bool> Step(Phase phase, UpdateStats* stats = nullptr, int batch_size = 0);
@@ -88,6 +91,8 @@ class Learner : public VariableSource {
   const char* phase_name() const { return in_pretrain_ ? "pretrain" : "train"; }
 
   // Pushes the current actor weights (version + 1) through options.publish.
+  // Refuses (FailedPrecondition, and poisons the learner) weights that are not
+  // finite.
   Status Publish();
 
   // An episode from any actor: written to episodes.csv; a training episode's
@@ -107,7 +112,8 @@ class Learner : public VariableSource {
   // The learner's part of a checkpoint: algorithm state, env, env steps,
   // weights version, and in `run` the wall clock and last evaluation. The caller
   // adds its schedule's counters to `run` and writes the file.
-  LearnerCheckpoint MakeCheckpoint() const;
+  // FailedPrecondition when the learner is poisoned or the state is not finite.
+  Result<LearnerCheckpoint> MakeCheckpoint() const;
   // Restores what MakeCheckpoint saved. All or nothing for the algorithm.
   Status Restore(const LearnerCheckpoint& checkpoint);
 
@@ -120,6 +126,8 @@ class Learner : public VariableSource {
   uint64_t learner_step() const { return algorithm_->learner_step(); }
   uint64_t weights_version() const { return version_; }
   const UpdateStats& last_stats() const { return last_stats_; }
+  // Why the learner stopped accepting work (a non-finite loss or weights), if it did.
+  const std::optional<std::string>& poisoned() const { return poisoned_; }
   std::optional<double> last_eval() const { return last_eval_; }
   double wall_s() const;
 
@@ -161,6 +169,9 @@ class Learner : public VariableSource {
   std::chrono::steady_clock::time_point row_t0_ = std::chrono::steady_clock::now();
   uint64_t row_env_steps_ = 0, row_updates_ = 0;
   bool row_written_ = false;
+  std::optional<std::string> poisoned_;  // set once, by Poison
+  // Records `why` (logged once) and returns it as FailedPrecondition.
+  Status Poison(std::string why);
 };
 
 }  // namespace col::learner

@@ -7,6 +7,9 @@ namespace col::replay {
 
 namespace {
 
+// Slack of the action bounds, as a fraction of each dimension's range.
+constexpr float kActionTolerance = 1e-3f;
+
 Status Reject(std::string* reason, const char* key, std::string message) {
   *reason = key;
   return InvalidArgument(std::move(message));
@@ -61,6 +64,53 @@ Status CheckFinite(const Field& field, int dim, const char* name, const std::str
   return Status::Ok();
 }
 
+// |values| <= bound everywhere (bound 0: not checked). Runs after CheckFinite.
+template <typename Field>
+Status CheckMagnitude(const EnvSpec& env, const Field& field, int dim, float bound,
+                      const char* key, const char* name, const std::string& what,
+                      std::string* reason) {
+  if (bound <= 0.0f) return Status::Ok();
+  const float* p = field.data();
+  const int n = field.size();
+  bool plausible = true;
+  for (int i = 0; i < n; ++i) plausible &= std::fabs(p[i]) <= bound;
+  if (plausible) return Status::Ok();
+  for (int i = 0; i < n; ++i) {
+    if (std::fabs(p[i]) > bound) {
+      return Reject(reason, key,
+                    what + ": " + name + " of step " + std::to_string(i / dim) + " [" +
+                        std::to_string(i % dim) + "] is " + std::to_string(p[i]) +
+                        ", beyond the plausible +-" + std::to_string(bound) + " of env " +
+                        env.name());
+    }
+  }
+  return Status::Ok();
+}
+
+// Every action inside the env's bounds (widened by kActionTolerance of the range:
+// actors, pilots and demo files clip, so only a broken or hostile sender misses).
+template <typename Field>
+Status CheckActionBounds(const EnvSpec& env, const Field& action, const std::string& what,
+                         std::string* reason) {
+  const int dim = static_cast<int>(env.action_dim());
+  if (env.action_low_size() != dim || env.action_high_size() != dim) return Status::Ok();
+  const float* p = action.data();
+  const int n = action.size();
+  for (int i = 0; i < n; ++i) {
+    const int k = i % dim;
+    const float lo = env.action_low(k), hi = env.action_high(k);
+    const float slack = kActionTolerance * (hi - lo);
+    if (p[i] < lo - slack || p[i] > hi + slack) {
+      return Reject(reason, "action_out_of_bounds",
+                    what + ": action of step " + std::to_string(i / dim) + " [" +
+                        std::to_string(k) + "] is " + std::to_string(p[i]) + ", outside [" +
+                        std::to_string(lo) + ", " + std::to_string(hi) + "] of env " +
+                        env.name());
+    }
+  }
+  return Status::Ok();
+}
+
 // The arrays TransitionChunk and DemoEpisode share.
 template <typename Msg>
 Status CheckSteps(const EnvSpec& env, const Msg& m, uint32_t max_steps, const std::string& what,
@@ -83,6 +133,14 @@ Status CheckSteps(const EnvSpec& env, const Msg& m, uint32_t max_steps, const st
   COL_RETURN_IF_ERROR(CheckFinite(m.action(), static_cast<int>(ad), "action", what, reason));
   COL_RETURN_IF_ERROR(CheckFinite(m.reward(), 1, "reward", what, reason));
   COL_RETURN_IF_ERROR(CheckFinite(m.next_obs(), static_cast<int>(od), "next_obs", what, reason));
+  COL_RETURN_IF_ERROR(CheckActionBounds(env, m.action(), what, reason));
+  const float obs_max = env.obs_abs_max(), reward_max = env.reward_abs_max();
+  COL_RETURN_IF_ERROR(CheckMagnitude(env, m.obs(), static_cast<int>(od), obs_max,
+                                     "obs_implausible", "obs", what, reason));
+  COL_RETURN_IF_ERROR(CheckMagnitude(env, m.next_obs(), static_cast<int>(od), obs_max,
+                                     "obs_implausible", "next_obs", what, reason));
+  COL_RETURN_IF_ERROR(CheckMagnitude(env, m.reward(), 1, reward_max, "reward_implausible",
+                                     "reward", what, reason));
   for (uint64_t i = 0; i < n; ++i) {
     if (m.terminal(static_cast<int>(i)) && m.truncated(static_cast<int>(i))) {
       return Reject(reason, "terminal_and_truncated",

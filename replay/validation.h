@@ -20,12 +20,17 @@ namespace col::replay {
 //   obs_length, action_length, reward_length, next_obs_length, terminal_length,
 //   truncated_length, step_policy_version_length - an array is not num_steps x dim long
 //   non_finite                            - a NaN or infinity in obs/action/reward/next_obs
+//   action_out_of_bounds                  - an action outside the env's bounds (+0.1 % of
+//                                           the range: senders clip)
+//   obs_implausible, reward_implausible   - |obs|, |next_obs| or |reward| above the env
+//                                           spec's obs_abs_max / reward_abs_max (0: unchecked)
 //   terminal_and_truncated                - a step flagged as both
 //   priority_length, priority_value       - a priority update with mismatched or
 //                                           negative / non-finite priorities
 
-// Ok, or the first problem of `chunk` against `env` (only name and dims are
-// compared). REQUIRES: max_steps > 0.
+// Ok, or the first problem of `chunk` against `env`: name and dims compared with
+// the chunk's own spec, values checked against `env`'s action bounds and
+// plausibility bounds. REQUIRES: max_steps > 0.
 Status ValidateChunk(const EnvSpec& env, const TransitionChunk& chunk, uint32_t max_steps,
                      std::string* reason);
 

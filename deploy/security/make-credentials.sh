@@ -55,12 +55,14 @@ readonly DOMAIN_MIN=0 DOMAIN_MAX=232
 
 # What each role publishes and subscribes (idl/dds/topics.h; col/pilot_commands
 # and col/actor_live are the pilot's, col/demonstrations also the actors'
-# interventions).
+# interventions). The replay subscribes to col/sample_batches and the learner to
+# col/weights only to see, at start, whether another of its role already writes
+# them (one topology per domain, idl/dds/sole_writer.h).
 declare -A PUB SUB
 PUB[replay]="col/sample_batches col/stats col/insert_credit"
-SUB[replay]="col/transitions col/demonstrations col/priorities col/sample_requests col/control"
+SUB[replay]="col/transitions col/demonstrations col/priorities col/sample_requests col/control col/sample_batches"
 PUB[learner]="col/sample_requests col/priorities col/weights col/stats"
-SUB[learner]="col/sample_batches col/episodes col/control"
+SUB[learner]="col/sample_batches col/episodes col/control col/weights"
 PUB[actor]="col/transitions col/episodes col/stats col/actor_live col/demonstrations"
 SUB[actor]="col/weights col/insert_credit col/control col/pilot_commands"
 PUB[evaluator]="col/episodes col/stats"

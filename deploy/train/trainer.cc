@@ -306,11 +306,12 @@ Status Run::Execute() {
 // sampling from the checkpoint index.
 Status Run::Checkpoint() {
   COL_RETURN_IF_ERROR(loop_->AbortEpisodes());
+  // The learner's state first: a refused one (not finite) leaves both files as they were.
+  COL_ASSIGN_OR_RETURN(LearnerCheckpoint ck, learner_->MakeCheckpoint());
   ++checkpoints_;
   table_->Seed(c_.seed * 1000003 + checkpoints_);
   const std::string dir = CheckpointDir();
   COL_RETURN_IF_ERROR(replay::SaveCheckpoint(*table_, dir + "/replay.ckpt"));
-  LearnerCheckpoint ck = learner_->MakeCheckpoint();
   RunCounters& run = *ck.mutable_run();
   run.set_episodes(loop_->episodes());
   run.set_chunks_sent(adder_->chunks_sent());

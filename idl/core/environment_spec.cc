@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 
 namespace col {
 
@@ -13,6 +14,8 @@ EnvSpec EnvironmentSpec::ToProto() const {
   for (float v : action_low) p.add_action_low(v);
   for (float v : action_high) p.add_action_high(v);
   p.set_max_episode_steps(static_cast<uint32_t>(max_episode_steps));
+  p.set_obs_abs_max(obs_abs_max);
+  p.set_reward_abs_max(reward_abs_max);
   return p;
 }
 
@@ -47,6 +50,15 @@ Result<EnvironmentSpec> EnvironmentSpec::FromProto(const EnvSpec& p) {
     s.action_high.push_back(hi);
   }
   s.max_episode_steps = static_cast<int>(p.max_episode_steps());
+  for (const auto& [bound, field] : {std::pair{p.obs_abs_max(), "obs_abs_max"},
+                                     std::pair{p.reward_abs_max(), "reward_abs_max"}}) {
+    if (!std::isfinite(bound) || bound < 0.0f) {
+      return InvalidArgument("env spec " + p.name() + ": " + field + " " + std::to_string(bound) +
+                             " must be finite and >= 0 (0 = not checked)");
+    }
+  }
+  s.obs_abs_max = p.obs_abs_max();
+  s.reward_abs_max = p.reward_abs_max();
   return s;
 }
 

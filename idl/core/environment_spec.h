@@ -24,6 +24,12 @@ struct EnvironmentSpec {
   // or flies it (lander 50, quadrotor 10). 0 = not known (a spec read from the
   // wire: EnvSpec does not carry it).
   double steps_per_second = 0.0;
+  // Plausibility bounds the replay checks every transition against, well above
+  // anything the environment produces (tests/envsim/plausibility_test.cc runs
+  // random and expert policies against them with a 10x margin): |obs| per
+  // component and |reward| per step. 0 = not checked.
+  float obs_abs_max = 0.0f;
+  float reward_abs_max = 0.0f;
 
   EnvSpec ToProto() const;
   // Checks dims and bounds; InvalidArgument names the bad field.

@@ -10,6 +10,7 @@ add_library(col_dds STATIC
   participant.cc
   proto_type.cc
   reader.cc
+  sole_writer.cc
   stats_publisher.cc
   topics.cc
   wire.cc

@@ -18,6 +18,7 @@
 #include "idl/dds/dds_replay_client.h"
 #include "idl/dds/endpoints.h"
 #include "idl/dds/reader.h"
+#include "idl/dds/sole_writer.h"
 #include "idl/dds/stats_publisher.h"
 #include "idl/dds/topics.h"
 #include "idl/dds/writer.h"
@@ -81,6 +82,10 @@ Status LearnerProcess::Open(const std::string& config_text) {
   dds::ParticipantConfig pc = c_.dds;
   pc.name = std::string(kName);
   COL_ASSIGN_OR_RETURN(participant_, dds::Participant::Create(pc));
+  // Before any request reaches the replay: a second learner would train from it too.
+  COL_RETURN_IF_ERROR(dds::CheckSoleWriter(
+      *participant_, dds::kWeights.spec, WeightSnapshot(), kName,
+      std::chrono::milliseconds(static_cast<int64_t>(c_.exclusive_check_seconds * 1000))));
   COL_ASSIGN_OR_RETURN(replay_, dds::DdsReplayClient::Create(
                                     *participant_, {.sample = true,
                                                     .learner_id = c_.learner_id,
@@ -195,7 +200,7 @@ Status LearnerProcess::Housekeeping(bool rl, bool force) {
 }
 
 Status LearnerProcess::Checkpoint() {
-  LearnerCheckpoint ck = learner_->MakeCheckpoint();
+  COL_ASSIGN_OR_RETURN(LearnerCheckpoint ck, learner_->MakeCheckpoint());
   ck.set_phase(learner_->phase_name());
   last_ckpt_steps_ = ck.env_steps();
   return WriteLearnerCheckpoint(CheckpointPath(), ck);

@@ -25,6 +25,9 @@ struct LearnerServiceConfig {
   int request_timeout_ms = 1000;  // longest the replay may hold a request (rate limiter)
   double stats_seconds = 2.0;     // period of LearnerStats on col/stats
   bool shutdown_at_end = true;  // send CONTROL_SHUTDOWN to every process when env_steps is reached
+  // Seconds to look, at start, for another learner on the domain (a writer of
+  // col/weights from another participant): found, this one refuses. 0 = do not look.
+  double exclusive_check_seconds = 2.0;
   dds::ParticipantConfig dds;   // profile, domain
 };
 

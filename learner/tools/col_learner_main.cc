@@ -28,6 +28,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--stats-seconds", c.stats_seconds, "Period of stats messages")
       ->capture_default_str();
+  app.add_option("--exclusive-check-seconds", c.exclusive_check_seconds,
+                 "Seconds to look at start for another learner on the DDS domain, refusing to "
+                 "run when one is there (0 = do not look)")
+      ->check(CLI::Range(0.0, 600.0))
+      ->capture_default_str();
   bool keep_running = false;
   app.add_flag("--no-shutdown-at-end", keep_running,
                "Do not send CONTROL_SHUTDOWN when the env-step budget is reached");

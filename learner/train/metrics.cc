@@ -9,6 +9,7 @@
 
 #include "envsim/environment.h"
 #include "idl/checkpoint_file.h"
+#include "learner/nn/finite.h"
 
 namespace col::learner {
 
@@ -34,6 +35,10 @@ MeanStderr ComputeMeanStderr(const std::vector<double>& values) {
 }
 
 Status WriteLearnerCheckpoint(const std::string& path, const LearnerCheckpoint& checkpoint) {
+  if (Status finite = nn::CheckFinite(checkpoint); !finite.ok()) {
+    return FailedPrecondition(path + ": not written, the networks are not finite (" +
+                              finite.message() + "); the file keeps the last good checkpoint");
+  }
   return WriteCheckpointFile(path, kLearnerCheckpointFormat, checkpoint.SerializeAsString());
 }
 

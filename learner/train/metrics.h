@@ -81,7 +81,9 @@ struct MeanStderr {
 MeanStderr ComputeMeanStderr(const std::vector<double>& values);
 
 // Learner checkpoint files: a checksummed envelope (idl/checkpoint_file.h) of
-// format "col.learner.v1" around a LearnerCheckpoint.
+// format "col.learner.v1" around a LearnerCheckpoint. Writing refuses
+// (FailedPrecondition, the file untouched) a checkpoint whose networks or Adam
+// moments are not finite.
 inline constexpr char kLearnerCheckpointFormat[] = "col.learner.v1";
 Status WriteLearnerCheckpoint(const std::string& path, const LearnerCheckpoint& checkpoint);
 // NotFound, DataLoss (truncated, corrupt, wrong format) naming the file.

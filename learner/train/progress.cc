@@ -68,8 +68,14 @@ void ProgressLine::Update(const ProgressState& s, bool force) {
   const auto now = std::chrono::steady_clock::now();
   const double dt = std::chrono::duration<double>(now - last_).count();
   if (!force && dt < period_) return;
-  const double steps_rate = dt > 0 ? static_cast<double>(s.env_steps - last_env_steps_) / dt : 0;
-  const double upd_rate = dt > 0 ? static_cast<double>(s.updates - last_updates_) / dt : 0;
+  // A counter that went back (a replay restored from an older checkpoint, a
+  // second replay's stats) is a rate of 0, never an unsigned wrap to 1e19.
+  const auto rate = [dt](uint64_t now_count, uint64_t then_count) {
+    return dt > 0 && now_count >= then_count ? static_cast<double>(now_count - then_count) / dt
+                                             : 0.0;
+  };
+  const double steps_rate = rate(s.env_steps, last_env_steps_);
+  const double upd_rate = rate(s.updates, last_updates_);
   const std::string line =
       Format(s, steps_rate, upd_rate, std::chrono::duration<double>(now - start_).count());
   if (interactive_) {

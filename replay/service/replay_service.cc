@@ -21,6 +21,7 @@
 #include "idl/base/mutex.h"
 #include "idl/dds/control.h"
 #include "idl/dds/endpoints.h"
+#include "idl/dds/sole_writer.h"
 #include "idl/dds/reader.h"
 #include "idl/dds/stats_publisher.h"
 #include "idl/dds/topics.h"
@@ -152,6 +153,9 @@ Status ReplayProcess::Setup() {
   pc.name = std::string(kName);
   COL_ASSIGN_OR_RETURN(participant_, dds::Participant::Create(pc));
   dds::Participant& p = *participant_;
+  COL_RETURN_IF_ERROR(dds::CheckSoleWriter(
+      p, dds::kSampleBatches.spec, SampleBatch(), kName,
+      std::chrono::milliseconds(static_cast<int64_t>(c_.exclusive_check_seconds * 1000))));
   COL_RETURN_IF_ERROR(dds::Open(p, dds::kTransitions, &transitions_));
   COL_RETURN_IF_ERROR(dds::Open(p, dds::kDemonstrations, &demonstrations_));
   COL_RETURN_IF_ERROR(dds::Open(p, dds::kPriorities, &priorities_));

@@ -45,6 +45,10 @@ struct ReplayServiceConfig {
   CreditLedgerConfig credit;
   // Longest a sample request may wait for the rate limiter, whatever it asks (ms).
   uint32_t max_request_timeout_ms = 60000;
+  // Seconds to look, at start, for another col-replay on the domain (a writer of
+  // col/sample_batches from another participant): found, this one refuses to
+  // run. 0 = do not look.
+  double exclusive_check_seconds = 2.0;
   // DDS profile and domain.
   dds::ParticipantConfig dds;
 };

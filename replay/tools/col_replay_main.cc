@@ -104,6 +104,11 @@ void AddServeFlags(CLI::App* cmd, col::replay::ReplayServiceConfig* c, RateFlags
   cmd->add_flag("--restore", c->restore, "Restore from --checkpoint at start when it exists");
   cmd->add_option("--stats-seconds", c->stats_seconds, "Seconds between stats messages")
       ->capture_default_str();
+  cmd->add_option("--exclusive-check-seconds", c->exclusive_check_seconds,
+                  "Seconds to look at start for another col-replay on the DDS domain, refusing "
+                  "to run when one is there (0 = do not look)")
+      ->check(CLI::Range(0.0, 600.0))
+      ->capture_default_str();
   cmd->add_option("--credit-period-ms", c->credit_period_ms,
                   "Period of the insert credit on col/insert_credit, which actors pace by "
                   "(0 = do not publish: actors rely on back-pressure)")

@@ -152,22 +152,6 @@ TEST(ActorTest, NonFiniteWeightsAreRefusedBeforeUseAndNewerGoodOnesStillLoad) {
   EXPECT_EQ(actor.policy_version(), 4u);
 }
 
-TEST(CheckFiniteTest, NamesTheTensorAndIndex) {
-  WeightSnapshot w;
-  Tensor* t = w.add_tensors();
-  t->set_name("actor/0/w");
-  t->add_data(1.0f);
-  EXPECT_TRUE(CheckFinite(w).ok());
-  t->add_data(std::numeric_limits<float>::quiet_NaN());
-  const Status s = CheckFinite(w);
-  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
-  EXPECT_NE(s.message().find("actor/0/w"), std::string::npos) << s.ToString();
-  EXPECT_NE(s.message().find("index 1"), std::string::npos) << s.ToString();
-  t->set_data(1, 0.5f);
-  w.add_action_log_std(-std::numeric_limits<float>::infinity());
-  EXPECT_FALSE(CheckFinite(w).ok());
-}
-
 TEST(ActorTest, TheLoopStampsEpisodesAndTheAdderReceivesEverySteps) {
   auto env = envsim::MakeEnvironment("lunar-lander-continuous");
   ASSERT_TRUE(env.ok());

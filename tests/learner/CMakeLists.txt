@@ -1,5 +1,5 @@
 col_test(learner_test
-  SOURCES mlp_test.cc adam_test.cc snapshot_test.cc losses_test.cc col_learner_test.cc
+  SOURCES mlp_test.cc adam_test.cc snapshot_test.cc finite_test.cc losses_test.cc col_learner_test.cc
   LIBS col_learner)
 col_bench(learner_bench SOURCES learner_bench.cc LIBS col_learner)
 col_test(train_test SOURCES run_files_test.cc configs_test.cc resume_test.cc learner_role_test.cc

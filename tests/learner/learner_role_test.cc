@@ -5,12 +5,16 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "learner/learner.h"
+#include "learner/nn/finite.h"
+#include "learner/train/metrics.h"
 #include "tests/learner/test_util.h"
 
 namespace col::learner {
@@ -31,6 +35,7 @@ class FakeReplay : public ReplayClient {
     *out = testing::MakeBatch(spec.batch_size, kObs, kAct,
                               spec.expert_only ? spec.batch_size : spec.batch_size / 4, samples);
     for (int i = 0; i < out->size; ++i) out->item_id[static_cast<size_t>(i)] = 1000 + i;
+    if (reward) std::fill(out->reward.begin(), out->reward.end(), *reward);
     return true;
   }
   Status UpdatePriorities(std::span<const uint64_t> ids, std::span<const float> abs_td) override {
@@ -41,6 +46,7 @@ class FakeReplay : public ReplayClient {
   uint64_t inserts_total() const override { return 0; }
 
   bool empty = false;
+  std::optional<float> reward;  // when set, every row's reward
   uint64_t samples = 0, expert_only_samples = 0;
   std::vector<uint64_t> priority_ids;
   std::vector<float> priorities;
@@ -277,6 +283,69 @@ TEST_F(LearnerRoleTest, PublishesEveryNRlUpdatesAndNotInPretraining) {
   // The in-process view is versioned by the learner step.
   EXPECT_EQ(learner->variables_version(), 12u);
   EXPECT_EQ(learner->Variables().version(), 12u);
+}
+
+}  // namespace
+}  // namespace col::learner
+
+namespace col::learner {
+namespace {
+
+// Issue 14: a finite but absurd reward (3e38) drove the losses and then the
+// weights to NaN, the actors acted NaN and the final checkpoint saved the NaN
+// network. Now the first non-finite loss stops the learner: no more updates,
+// no snapshot, no checkpoint, and the checkpoint file keeps the good network.
+TEST_F(LearnerRoleTest, ANonFiniteLossStopsUpdatesSnapshotsAndCheckpoints) {
+  std::vector<WeightSnapshot> published;
+  LearnerOptions o;
+  o.publish = [&](const WeightSnapshot& w) {
+    published.push_back(w);
+    return Status::Ok();
+  };
+  o.publish_every = 1;
+  auto learner = Make(o);
+  learner->StartRl();
+  for (int i = 0; i < 3; ++i) ASSERT_TRUE(learner->Step(Phase::kTrain).ok());
+  ASSERT_EQ(published.size(), 3u);
+  auto good = learner->MakeCheckpoint();
+  ASSERT_TRUE(good.ok()) << good.status().ToString();
+  const std::string path = (dir_ / "learner.ckpt").string();
+  ASSERT_TRUE(WriteLearnerCheckpoint(path, *good).ok());
+
+  replay_.reward = 3e38f;
+  Status failed;
+  int steps = 0;
+  while (failed.ok() && steps < 5) {
+    ++steps;
+    auto r = learner->Step(Phase::kTrain);
+    if (!r.ok()) failed = r.status();
+  }
+  ASSERT_FALSE(failed.ok()) << "five updates on rewards of 3e38 kept finite losses";
+  EXPECT_EQ(failed.code(), StatusCode::kFailedPrecondition);
+  // A non-finite loss, or weights gone non-finite in an update whose loss was
+  // still finite (refused at publish): either way the message says so.
+  EXPECT_NE(failed.message().find("non-finite"), std::string::npos) << failed.ToString();
+  ASSERT_TRUE(learner->poisoned().has_value());
+  // Every snapshot that went out was finite: none from the poisoned update on.
+  EXPECT_EQ(published.size(), static_cast<size_t>(3 + steps - 1));
+  for (const WeightSnapshot& w : published) EXPECT_TRUE(nn::CheckFinite(w).ok());
+
+  replay_.reward.reset();
+  const uint64_t step = learner->learner_step();
+  EXPECT_EQ(learner->Step(Phase::kTrain).status().code(), StatusCode::kFailedPrecondition);
+  EXPECT_EQ(learner->learner_step(), step) << "a poisoned learner took another update";
+  EXPECT_EQ(learner->Publish().code(), StatusCode::kFailedPrecondition);
+  EXPECT_EQ(published.size(), static_cast<size_t>(3 + steps - 1));
+  EXPECT_EQ(learner->MakeCheckpoint().status().code(), StatusCode::kFailedPrecondition);
+
+  // The writer itself refuses a non-finite network and leaves the file as it was.
+  LearnerCheckpoint nan = *good;
+  nan.mutable_critic()->mutable_tensors(0)->set_data(0, std::nanf(""));
+  const Status refused = WriteLearnerCheckpoint(path, nan);
+  EXPECT_EQ(refused.code(), StatusCode::kFailedPrecondition) << refused.ToString();
+  auto reread = ReadLearnerCheckpoint(path);
+  ASSERT_TRUE(reread.ok()) << reread.status().ToString();
+  EXPECT_EQ(reread->SerializeAsString(), good->SerializeAsString());
 }
 
 }  // namespace

@@ -105,6 +105,31 @@ TEST(ProgressLineTest, FormatsPhaseCountsEvalAndEta) {
   EXPECT_NE(pre.find("eval -"), std::string::npos) << pre;
 }
 
+// Issue 14: a replay restored to fewer inserts made col-launch print
+// "8971934684332227584 st/s" (an unsigned wrap). A counter going back is 0 st/s.
+TEST(ProgressLineTest, ACounterGoingBackIsARateOfZero) {
+  ProgressLine progress(0.0, /*interactive=*/false);
+  ProgressState s;
+  s.phase = "train";
+  s.env_steps = 50000;
+  s.updates = 900;
+  ::testing::internal::CaptureStderr();
+  progress.Update(s, /*force=*/true);
+  s.env_steps = 20000;  // a replay restored from an older checkpoint
+  s.updates = 950;
+  progress.Update(s, /*force=*/true);
+  const std::string out = ::testing::internal::GetCapturedStderr();
+  const size_t second = out.find('\n');
+  ASSERT_NE(second, std::string::npos) << out;
+  const std::string line = out.substr(second + 1);
+  EXPECT_NE(line.find("env 20000"), std::string::npos) << line;
+  EXPECT_NE(line.find("| 0 st/s"), std::string::npos) << line;
+  EXPECT_EQ(line.find("e+"), std::string::npos) << line;
+  for (const char* huge : {"18446744", "8971934"}) {
+    EXPECT_EQ(line.find(huge), std::string::npos) << line;
+  }
+}
+
 TEST(ProgressLineTest, StateComesFromTheLearnerAndTheCaller) {
   CoLConfig c;
   c.actor_hidden = {8};

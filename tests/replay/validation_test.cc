@@ -4,6 +4,7 @@
 #include <functional>
 #include <limits>
 
+#include "replay/validation.h"
 #include "tests/replay/test_util.h"
 
 namespace col::replay {
@@ -108,6 +109,81 @@ TEST(ValidationTest, DemonstrationsAreCheckedAndALoadIsAllOrNothing) {
   EXPECT_EQ(stats.expert_inserts_runtime(), 5u);
   EXPECT_EQ(stats.rejected().at("next_obs_length"), 1u);
   EXPECT_EQ(stats.rejected().at("obs_dim"), 1u);
+}
+
+}  // namespace
+}  // namespace col::replay
+
+namespace col::replay {
+namespace {
+
+// Finite but absurd values (issue 14: reward 3e38, action 1e9 poisoned a run)
+// are rejected by the spec's action bounds and plausibility bounds, counted by
+// reason, while values inside them still go in.
+TEST(ValidationTest, ActionBoundsAndPlausibilityBoundsRejectAbsurdValues) {
+  EnvSpec spec = LanderSpec();
+  spec.set_obs_abs_max(2000.0f);  // IndexedChunk(4, 1000) has obs ~1000, reward 1000..1003
+  spec.set_reward_abs_max(2000.0f);
+  auto made = ReplayTable::Create(spec, testing::OpenConfig("uniform", 1000));
+  ASSERT_TRUE(made.ok()) << made.status().ToString();
+  ReplayTable& table = **made;
+  const std::vector<BadChunk> cases = {
+      {"reward_implausible", "reward of step 1 [0]", [](TransitionChunk* c) {
+         c->set_reward(1, 3e38f);
+       }},
+      {"reward_implausible", "reward of step 3", [](TransitionChunk* c) { c->set_reward(3, -2001.f); }},
+      {"action_out_of_bounds", "action of step 2 [1] is 1000000000",
+       [](TransitionChunk* c) { c->set_action(5, 1e9f); }},
+      {"action_out_of_bounds", "outside [-1.000000, 1.000000]",
+       [](TransitionChunk* c) { c->set_action(0, -1.01f); }},
+      {"obs_implausible", "obs of step 0 [2] is 1000000",
+       [](TransitionChunk* c) { c->set_obs(2, 1e6f); }},
+      {"obs_implausible", "next_obs of step 3 [7]",
+       [](TransitionChunk* c) { c->set_next_obs(31, -1e6f); }},
+  };
+  std::map<std::string, uint64_t> expected;
+  for (const BadChunk& bad : cases) {
+    TransitionChunk chunk = IndexedChunk(4, 1000);
+    bad.spoil(&chunk);
+    const Status st = table.InsertChunk(chunk);
+    EXPECT_EQ(st.code(), StatusCode::kInvalidArgument) << bad.reason;
+    EXPECT_NE(st.message().find(bad.field), std::string::npos)
+        << bad.reason << ": " << st.message();
+    ++expected[bad.reason];
+  }
+  // Inside the bounds: an action at the edge plus less than the 0.1 % tolerance,
+  // the largest plausible reward.
+  TransitionChunk edge = IndexedChunk(4, 1000);
+  edge.set_action(0, 1.0015f);
+  edge.set_reward(0, -2000.0f);
+  EXPECT_TRUE(table.InsertChunk(edge).ok());
+  const ReplayStats stats = table.Stats();
+  EXPECT_EQ(stats.agent_size(), 4u);
+  for (const auto& [reason, count] : expected) {
+    ASSERT_TRUE(stats.rejected().contains(reason)) << reason;
+    EXPECT_EQ(stats.rejected().at(reason), count) << reason;
+  }
+  EXPECT_EQ(stats.rejected_size(), static_cast<int>(expected.size()));
+
+  // Demonstrations pass the same checks.
+  DemoEpisode absurd = testing::IndexedEpisode(10, 0);
+  absurd.set_reward(4, 1e30f);
+  std::string reason;
+  const Status demo = ValidateDemoEpisode(spec, absurd, 1000, &reason);
+  EXPECT_FALSE(demo.ok());
+  EXPECT_EQ(reason, "reward_implausible") << demo.ToString();
+}
+
+// A spec without plausibility bounds (0) checks only finiteness and action bounds.
+TEST(ValidationTest, ZeroBoundsMeanUnchecked) {
+  auto table = testing::MakeTable(testing::OpenConfig("uniform", 1000));
+  TransitionChunk big = IndexedChunk(4, 1000);
+  big.set_reward(0, 3e38f);
+  big.set_obs(0, 1e30f);
+  EXPECT_TRUE(table->InsertChunk(big).ok());
+  big = IndexedChunk(4, 2000);
+  big.set_action(1, 2.0f);
+  EXPECT_EQ(table->InsertChunk(big).code(), StatusCode::kInvalidArgument);
 }
 
 }  // namespace
