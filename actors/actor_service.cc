@@ -115,10 +115,19 @@ Status ActorProcess::Open() {
   const int n = c_.evaluator ? 1 : c_.num_envs;
   num_envs_ = n;
   for (int i = 0; i < n; ++i) {
-    COL_ASSIGN_OR_RETURN(auto env, FlagValueError(envsim::MakeEnvironment(c_.env)));
-    envs.push_back(std::move(env));
+    if (c_.make_env) {
+      COL_ASSIGN_OR_RETURN(auto env, c_.make_env());
+      envs.push_back(std::move(env));
+    } else {
+      COL_ASSIGN_OR_RETURN(auto env, FlagValueError(envsim::MakeEnvironment(c_.env)));
+      envs.push_back(std::move(env));
+    }
   }
   const EnvironmentSpec spec = envs.front()->spec();
+  if (c_.make_env && spec.name != c_.env) {
+    return InvalidArgument("the actor's environment is '" + spec.name + "', --env is '" + c_.env +
+                           "'");
+  }
   if (!c_.evaluator) {
     // The replay's rate limiter holds inserts back when the learner is behind; a
     // chunk is then retried until it is accepted or the actor stops, never dropped.

@@ -10,6 +10,8 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <string>
 
 #include "actors/adder.h"
@@ -17,13 +19,18 @@
 #include "actors/intervention_adder.h"
 #include "actors/noise_factory.h"
 #include "actors/pilot_seat.h"
+#include "envsim/environment.h"
 #include "idl/base/status.h"
 #include "idl/dds/participant.h"
 
 namespace col::actors {
 
 struct ActorServiceConfig {
-  std::string env = "lunar-lander-continuous";  // registry name or gym id
+  std::string env = "lunar-lander-continuous";  // registry name, gym id or external name
+  // Makes each of the actor's environments (called on the actor's thread, before
+  // it steps). Empty: envsim::MakeEnvironment(env). col.RemoteActor sets it to
+  // wrap a Python object; the made environment's spec must be that of `env`.
+  std::function<Result<std::unique_ptr<envsim::Environment>>()> make_env;
   uint32_t actor_id = 0;  // unique per actor process (tags chunks and episodes)
   uint64_t seed = 0;      // base of this actor's episode-seed and noise streams
   int num_envs = 1;       // environments stepped together

@@ -47,8 +47,14 @@ class Environment {
 const char* EndReasonName(EndReason end);
 
 // Makes an environment by registry name or gym alias ("LunarLanderContinuous-v2").
-// NotFound lists the known names.
+// NotFound lists the known names; FailedPrecondition for an external name
+// (envsim/external_spec.h): that environment steps outside col (col.RemoteActor).
 Result<std::unique_ptr<Environment>> MakeEnvironment(const std::string& name);
+
+// The spec of a registered environment (by name or gym alias) or of an external
+// one (the spec its name carries): what col-replay and col-learner size and check
+// by. NotFound lists the known names; InvalidArgument for a bad external name.
+Result<EnvironmentSpec> EnvironmentSpecFor(const std::string& name);
 
 // Specs of every registered environment (canonical names only).
 std::vector<EnvironmentSpec> ListEnvironments();

@@ -8,6 +8,7 @@
 #include "envsim/degraded_expert.h"
 #include "envsim/environment.h"
 #include "envsim/expert.h"
+#include "envsim/external_spec.h"
 #include "envsim/lunar_lander.h"
 #include "envsim/lunar_lander_expert.h"
 #include "envsim/quadrotor.h"
@@ -70,10 +71,21 @@ std::string KnownNames() {
 
 Result<std::unique_ptr<Environment>> MakeEnvironment(const std::string& name) {
   const EnvEntry* e = Find(name);
+  if (e == nullptr && IsExternalEnvName(name)) {
+    return FailedPrecondition("environment '" + name +
+                              "' is external: it steps outside col (run it with col.RemoteActor; "
+                              "docs/python.md)");
+  }
   if (e == nullptr) {
     return NotFound("unknown environment '" + name + "'; known: " + KnownNames());
   }
   return e->make();
+}
+
+Result<EnvironmentSpec> EnvironmentSpecFor(const std::string& name) {
+  if (IsExternalEnvName(name) && Find(name) == nullptr) return ParseExternalEnvName(name);
+  COL_ASSIGN_OR_RETURN(std::unique_ptr<Environment> env, MakeEnvironment(name));
+  return env->spec();
 }
 
 std::vector<EnvironmentSpec> ListEnvironments() {

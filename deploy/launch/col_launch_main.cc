@@ -22,6 +22,7 @@
 #include "deploy/launch/discovery_server.h"
 #include "deploy/launch/supervisor.h"
 #include "deploy/launch/topology.h"
+#include "envsim/external_spec.h"
 #include "idl/base/log.h"
 #include "idl/base/main_runner.h"
 #include "idl/base/signals.h"
@@ -304,8 +305,9 @@ int main(int argc, char** argv) {
   LaunchOptions o;
   col::dds::ParticipantConfig dds;
   dds.domain_id = 1 + static_cast<int>(::getpid() % 200);  // private per run unless given
-  app.add_option("--actors", o.actors, "Rollout actor processes")
-      ->check(CLI::Range(1, 64))
+  app.add_option("--actors", o.actors,
+                 "Rollout actor processes (0: actors join from outside, e.g. col.RemoteActor)")
+      ->check(CLI::Range(0, 64))
       ->capture_default_str();
   app.add_option("--evaluators", o.evaluators, "Evaluator processes")
       ->check(CLI::Range(0, 8))
@@ -343,6 +345,12 @@ int main(int argc, char** argv) {
       return col::InvalidArgument(
           "config refused: variant: dapg trains in col-train only (its distributed path is not "
           "built)");
+    }
+    if (col::envsim::IsExternalEnvName(train.env) && (o.actors > 0 || o.evaluators > 0)) {
+      return col::InvalidArgument(
+          "--env " + train.env +
+          " is external: it steps outside col, so its actors join from Python (col.RemoteActor); "
+          "give --actors 0 --evaluators 0");
     }
     const bool profile_flags =
         app.count("--dds-profile") > 0 || app.count("--dds-profile-file") > 0;

@@ -75,8 +75,8 @@ class LearnerProcess {
 };
 
 Status LearnerProcess::Open(const std::string& config_text) {
-  COL_ASSIGN_OR_RETURN(auto probe, FlagValueError(envsim::MakeEnvironment(t_.env)));
-  const EnvironmentSpec spec = probe->spec();
+  COL_ASSIGN_OR_RETURN(const EnvironmentSpec spec,
+                       FlagValueError(envsim::EnvironmentSpecFor(t_.env)));
 
   dds::ParticipantConfig pc = c_.dds;
   pc.name = std::string(kName);

@@ -119,8 +119,9 @@ Status ProbeWritable(const std::string& path) {
 
 Status ReplayProcess::Setup() {
   // An unknown --env is a config error (exit 2), as in every col binary.
-  COL_ASSIGN_OR_RETURN(auto env, FlagValueError(envsim::MakeEnvironment(c_.env)));
-  const EnvironmentSpec spec = env->spec();
+  // An external environment (col.RemoteActor's) is known by the spec its name carries.
+  COL_ASSIGN_OR_RETURN(const EnvironmentSpec spec,
+                       FlagValueError(envsim::EnvironmentSpecFor(c_.env)));
   COL_ASSIGN_OR_RETURN(table_, ReplayTable::Create(spec.ToProto(), c_.table));
   if (!c_.checkpoint_path.empty()) COL_RETURN_IF_ERROR(ProbeWritable(c_.checkpoint_path));
   bool restored = false;
