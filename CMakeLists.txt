@@ -19,6 +19,10 @@ endif()
 option(COL_WERROR "Treat warnings in col's own code as errors" ON)
 option(COL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(COL_BUILD_TESTS "Build tests and benchmarks" ON)
+# The Python package (python/, docs/python.md). Not under the sanitizers or the
+# clang presets: an extension loaded into an unsanitized interpreter needs
+# LD_PRELOAD of libasan, and the tsa/fuzz presets build libraries only.
+option(COL_BUILD_PYTHON "Build the col Python module (pybind11)" ON)
 # clang only: checks the COL_GUARDED_BY / COL_REQUIRES annotations (idl/base/thread_annotations.h)
 # and fails the build on a violation, even with COL_WERROR off (deploy/tsa-check.sh).
 option(COL_THREAD_SAFETY_ANALYSIS "Build col's own code with clang -Wthread-safety -Werror=thread-safety" OFF)
@@ -89,6 +93,10 @@ add_subdirectory(actors)
 add_subdirectory(deploy/train)
 add_subdirectory(deploy/launch)
 add_subdirectory(deploy/env)
+if(COL_BUILD_PYTHON AND NOT COL_SANITIZE AND NOT COL_FUZZ AND NOT COL_THREAD_SAFETY_ANALYSIS)
+  add_subdirectory(python)
+  set(COL_HAVE_PYTHON ON)
+endif()
 
 if(COL_BUILD_TESTS)
   enable_testing()

@@ -54,7 +54,10 @@ std::string Floats(const std::vector<float>& v) {
   for (float f : v) same = same && f == v.front();
   if (same && !v.empty()) return Float(v.front());
   std::string s;
-  for (float f : v) s += (s.empty() ? "" : ",") + Float(f);
+  for (float f : v) {
+    if (!s.empty()) s += ',';
+    s += Float(f);
+  }
   return s;
 }
 
@@ -116,10 +119,14 @@ Result<std::string> ExternalEnvName(const std::string& label, int obs_dim, int a
     return InvalidArgument("external environment label '" + label +
                            "': must be non-empty and hold no ':'");
   }
-  const std::string name = std::string(kExternalPrefix) + label +
-                           ":obs=" + std::to_string(obs_dim) + ":act=" + std::to_string(action_dim) +
-                           ":low=" + Floats(low) + ":high=" + Floats(high) +
-                           ":steps=" + std::to_string(max_episode_steps);
+  // Appended piece by piece: GCC 12 warns (-Wrestrict) on long operator+ chains.
+  std::string name = kExternalPrefix;
+  for (const std::string& piece :
+       {label, std::string(":obs="), std::to_string(obs_dim), std::string(":act="),
+        std::to_string(action_dim), std::string(":low="), Floats(low), std::string(":high="),
+        Floats(high), std::string(":steps="), std::to_string(max_episode_steps)}) {
+    name += piece;
+  }
   COL_ASSIGN_OR_RETURN(const EnvironmentSpec spec, ParseExternalEnvName(name));
   if (spec.action_low != low || spec.action_high != high) {
     return InvalidArgument("external environment '" + label + "': bounds do not round-trip");

@@ -30,7 +30,7 @@ col_test(base_test
           base/main_runner_test.cc base/toml_config_test.cc proto/roundtrip_test.cc
   LIBS col_base col_proto col_files CLI11::CLI11)
 
-foreach(sub dds envsim replay learner actors integration deploy bench golden style)
+foreach(sub dds envsim replay learner actors integration deploy bench golden style python)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()
