@@ -23,6 +23,8 @@ PACKAGES=(
   libsdl2-dev                                    # col-pilot: the window, keyboard and game controllers
   xvfb xdotool                                   # tests/actors/pilot: a headless X display, real key events
   python3 python3-matplotlib                     # deploy/plot.py figures
+  python3-dev pybind11-dev python3-pybind11      # the col Python module (python/, docs/python.md)
+  python3-numpy python3-pytest                   # its arrays and its tests (tests/python, from ctest)
   iproute2 procps                                # network namespaces for multi-host tests; pgrep/ps
   docker-compose                                 # tests/deploy: validates deploy/docker-compose.yml (no engine)
   openssl                                        # deploy/security/make-credentials.sh: DDS Security CA, identities, signed permissions

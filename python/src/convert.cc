@@ -24,9 +24,8 @@ std::string ShapeText(const std::vector<pyb::ssize_t>& shape) {
 
 void RegisterErrors(pyb::module_& m) {
   DataLossErrorType() = pyb::reinterpret_borrow<pyb::object>(
-      PyErr_NewExceptionWithDoc("col.DataLossError",
-                                "A damaged or truncated file (a ValueError).", PyExc_ValueError,
-                                nullptr));
+      PyErr_NewExceptionWithDoc("col.DataLossError", "A damaged or truncated file (a ValueError).",
+                                PyExc_ValueError, nullptr));
   m.attr("DataLossError") = DataLossErrorType();
 }
 
@@ -74,8 +73,8 @@ pyb::array_t<float> ToFloatArray(const pyb::handle& value, const std::vector<pyb
   const float* p = a.data();
   for (pyb::ssize_t i = 0; i < a.size(); ++i) {
     if (!std::isfinite(p[i])) {
-      throw pyb::value_error(what + ": value " + std::to_string(i) + " is " +
-                             std::to_string(p[i]) + " (NaN and Inf are refused)");
+      throw pyb::value_error(what + ": value " + std::to_string(i) + " is " + std::to_string(p[i]) +
+                             " (NaN and Inf are refused)");
     }
   }
   return a;

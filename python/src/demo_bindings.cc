@@ -91,8 +91,7 @@ DemoEpisode EpisodeFrom(const pyb::handle& item, const EnvironmentSpec& spec, si
   if (!pyb::isinstance<pyb::dict>(item)) throw pyb::type_error(where + ": expected a dict");
   const pyb::dict ep = pyb::reinterpret_borrow<pyb::dict>(item);
   DemoEpisode e;
-  const pyb::ssize_t t =
-      Field(ep, "obs", -1, {spec.obs_dim}, where, e.mutable_obs());
+  const pyb::ssize_t t = Field(ep, "obs", -1, {spec.obs_dim}, where, e.mutable_obs());
   e.set_num_steps(static_cast<uint32_t>(t));
   Field(ep, "action", t, {spec.action_dim}, where, e.mutable_action());
   Field(ep, "reward", t, {}, where, e.mutable_reward());
@@ -118,7 +117,8 @@ pyb::object ReadDemos(const std::string& path) {
   {
     pyb::gil_scoped_release nogil;
     Result<envsim::DemoFile> r = envsim::ReadDemoFile(path);
-    if (r.ok()) file = std::move(r).value();
+    if (r.ok())
+      file = std::move(r).value();
     else {
       pyb::gil_scoped_acquire gil;
       ThrowIfError(r.status(), /*file=*/true);

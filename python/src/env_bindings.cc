@@ -128,14 +128,14 @@ class PyVecEnv {
     infos["episode_length"] = lengths;
     infos["episode_return"] = returns;
     infos["reset"] = reset;
-    return pyb::make_tuple(NewArray(batch_->obs().data(), {n_, spec().obs_dim}), reward,
-                           terminated, truncated, infos);
+    return pyb::make_tuple(NewArray(batch_->obs().data(), {n_, spec().obs_dim}), reward, terminated,
+                           truncated, infos);
   }
 
  private:
   void Make(uint64_t seed) {
-    batch_ = ValueOrThrow(
-        envsim::EnvironmentBatch::Make(name_, {.num_envs = n_, .first_seed = seed}));
+    batch_ =
+        ValueOrThrow(envsim::EnvironmentBatch::Make(name_, {.num_envs = n_, .first_seed = seed}));
   }
 
   std::string name_;
@@ -147,7 +147,8 @@ class PyVecEnv {
 class PyExpert {
  public:
   PyExpert(const std::string& env, const std::string& name, float noise, float sluggish)
-      : expert_(ValueOrThrow(envsim::MakeExpert(env, name, {.noise = noise, .sluggish = sluggish}))),
+      : expert_(
+            ValueOrThrow(envsim::MakeExpert(env, name, {.noise = noise, .sluggish = sluggish}))),
         spec_(ValueOrThrow(envsim::EnvironmentSpecFor(env))) {}
 
   void Reset(uint64_t seed) { expert_->Reset(seed); }
@@ -191,7 +192,10 @@ void RegisterEnvironments(pyb::module_& m) {
       .def("reset", &PyExpert::Reset, pyb::arg("seed"))
       .def("__call__", &PyExpert::Act, pyb::arg("obs"));
   m.def(
-      "spec_of", [](const std::string& name) { return SpecDict(ValueOrThrow(envsim::EnvironmentSpecFor(name))); },
+      "spec_of",
+      [](const std::string& name) {
+        return SpecDict(ValueOrThrow(envsim::EnvironmentSpecFor(name)));
+      },
       pyb::arg("name"), "The spec of a registered or external environment name.");
   m.def(
       "external_env_name",

@@ -13,6 +13,7 @@
 
 #include <atomic>
 #include <exception>
+
 #include "envsim/environment.h"
 #include "idl/base/mutex.h"
 #include "idl/base/thread_annotations.h"

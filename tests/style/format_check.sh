@@ -8,7 +8,7 @@ command -v clang-format-14 >/dev/null || { echo "clang-format-14 missing: run de
 bad=()
 while IFS= read -r -d '' f; do
   clang-format-14 --dry-run --Werror "$f" >/dev/null 2>&1 || bad+=("$f")
-done < <(find idl envsim replay learner actors deploy tests -name build -prune -o \( -name '*.cc' -o -name '*.h' \) -print0)
+done < <(find idl envsim replay learner actors deploy python tests -name build -prune -o \( -name '*.cc' -o -name '*.h' \) -print0)
 if (( ${#bad[@]} > 0 )); then
   echo "format_check: ${#bad[@]} file(s) differ from .clang-format:"
   printf '  %s\n' "${bad[@]}"

@@ -12,7 +12,7 @@ import pathlib
 import re
 import sys
 
-FOLDERS = ("idl", "envsim", "replay", "learner", "actors", "deploy")
+FOLDERS = ("idl", "envsim", "replay", "learner", "actors", "deploy", "python")
 # A sentence: starts with a capital letter (or a quote, backtick or bracket before
 # one), holds three or more words, and ends in terminal punctuation.
 SENTENCE = re.compile(r"[\"'`(\[]?[A-Z][^.!?]*[.!?](?=[\s\"')\]`]|$)")

@@ -11,9 +11,9 @@ import os
 import re
 import sys
 
-FOLDERS = ["idl", "envsim", "replay", "learner", "actors", "deploy"]
+FOLDERS = ["idl", "envsim", "replay", "learner", "actors", "deploy", "python"]
 ROLES = {"envsim", "replay", "learner", "actors"}
-COMPOSITION_ROOTS = {"deploy"}
+COMPOSITION_ROOTS = {"deploy", "python"}  # python/: the col package binds every role
 FORBIDDEN = {("learner", "actors"): "the learner must not see the actors (actors may use learner/nn)"}
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([a-z_]+)/([^"]+)"', re.M)
 
