@@ -46,7 +46,8 @@ class PyRemoteActor {
       return std::unique_ptr<envsim::Environment>(
           std::make_unique<PyEnvironment>(env, spec_, &failure));
     };
-    ThrowIfError(SetupLogging("col.RemoteActor/" + std::to_string(c.actor_id), log_level_));
+    // One pattern per process (spdlog's): the messages name the actor themselves.
+    ThrowIfError(SetupLogging("col.RemoteActor", log_level_));
     Status s;
     {
       pyb::gil_scoped_release nogil;
