@@ -20,7 +20,7 @@ SEED = int(os.environ.get("COL_PY_SEED", "0"))
 ENV_STEPS = 3000
 EVAL_EVERY = 500        # env steps; the evaluator runs every EVAL_EVERY * 0.5 updates
 EVAL_EPISODES = 5
-MARGIN = 10.0           # return units; docs/python.md has the measured gains
+MARGIN = 25.0           # return units: the gain was 38.9-40.3 over seeds 0-4 (docs/python.md)
 
 
 class Exploding(point_mass.PointMass):
