@@ -2,6 +2,12 @@
 # actor-critic learners (learner/col) and DAPG (learner/dapg). Eigen stays inside these sources and
 # learner/nn/{mlp,adam,snapshot}.h; actors include only learner/nn/policy.h.
 option(COL_NATIVE_ARCH "Compile the learner for the build machine's CPU (-march=native)" ON)
+# The CPU floor of a portable build (COL_NATIVE_ARCH=OFF: images, binaries copied to other
+# hosts). x86-64-v3 = AVX2 + FMA + BMI2 (Intel Haswell 2013+, AMD Zen 1 2017+): the learner's
+# Eigen products keep their 256-bit FMA kernels (docs/performance.md, Portable build). Empty:
+# the compiler's default (x86-64, SSE2 only), for older CPUs, at a cost in update rate.
+set(COL_PORTABLE_ARCH "x86-64-v3" CACHE STRING
+    "-march of a portable build (COL_NATIVE_ARCH=OFF) on x86-64; empty for the compiler's default")
 find_package(OpenMP COMPONENTS CXX)
 
 add_library(col_learner STATIC
@@ -34,6 +40,10 @@ if(COL_NATIVE_ARCH)
     target_compile_options(col_learner PUBLIC
       -Wno-uninitialized -Wno-maybe-uninitialized -Wno-restrict)
   endif()
+elseif(COL_PORTABLE_ARCH AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  # No warning is switched off here: the portable build is the one CI compiles with every
+  # warning an error (the std::string code PR105651 trips on is written around it).
+  target_compile_options(col_learner PUBLIC -march=${COL_PORTABLE_ARCH})
 endif()
 # Eigen's matrix products take their packing buffers from the stack up to this
 # size instead of malloc/free per product (which trimmed and regrew the heap on

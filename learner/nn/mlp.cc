@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
+
+#include <fmt/format.h>
 
 #include "idl/base/status.h"
 
@@ -64,15 +67,18 @@ Activation MlpSpec::LayerActivation(int k) const {
   return k == num_layers() - 1 ? output_activation : hidden_activation;
 }
 
+// Formatted with fmt, not std::string's operator+: GCC 12 at -O3 raises a false -Wrestrict on
+// "literal" + std::string (GCC PR105651), which fails the portable build's -Werror.
 std::string MlpSpec::Architecture() const {
-  std::string s = "mlp " + std::to_string(input_dim);
-  for (int h : hidden) s += "-" + std::to_string(h);
-  s += "-" + std::to_string(output_dim) + " " + ActivationName(hidden_activation) + " " +
-       ActivationName(output_activation);
+  fmt::memory_buffer s;
+  fmt::format_to(std::back_inserter(s), "mlp {}", input_dim);
+  for (int h : hidden) fmt::format_to(std::back_inserter(s), "-{}", h);
+  fmt::format_to(std::back_inserter(s), "-{} {} {}", output_dim, ActivationName(hidden_activation),
+                 ActivationName(output_activation));
   if (side_input_dim > 0) {
-    s += " side " + std::to_string(side_input_dim) + "@" + std::to_string(side_input_layer);
+    fmt::format_to(std::back_inserter(s), " side {}@{}", side_input_dim, side_input_layer);
   }
-  return s;
+  return fmt::to_string(s);
 }
 
 MlpParams MlpParams::Zeros(const MlpSpec& spec) {

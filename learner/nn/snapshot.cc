@@ -2,11 +2,15 @@
 
 #include <string>
 
+#include <fmt/format.h>
+
 namespace col::learner::nn {
 namespace {
 
+// Strings here are formatted with fmt, not std::string's operator+: GCC 12 at -O3 raises a
+// false -Wrestrict on "literal" + std::string (GCC PR105651), which fails the portable build.
 std::string TensorName(std::string_view net, size_t layer, const char* kind) {
-  return std::string(net) + "/" + std::to_string(layer) + "/" + kind;
+  return fmt::format("{}/{}/{}", net, layer, kind);
 }
 
 const Tensor* FindTensor(const google::protobuf::RepeatedPtrField<Tensor>& tensors,
@@ -18,9 +22,7 @@ const Tensor* FindTensor(const google::protobuf::RepeatedPtrField<Tensor>& tenso
 }
 
 std::string ShapeString(const Tensor& t) {
-  std::string s = "[";
-  for (int i = 0; i < t.shape_size(); ++i) s += (i ? "," : "") + std::to_string(t.shape(i));
-  return s + "]";
+  return fmt::format("[{}]", fmt::join(t.shape(), ","));
 }
 
 }  // namespace
@@ -54,18 +56,17 @@ Status ReadTensors(const google::protobuf::RepeatedPtrField<Tensor>& tensors, st
     for (const char* kind : {"w", "b"}) {
       const std::string name = TensorName(net, k, kind);
       const Tensor* t = FindTensor(tensors, name);
-      if (t == nullptr) return InvalidArgument("weights: tensor '" + name + "' is missing");
+      if (t == nullptr) return InvalidArgument(fmt::format("weights: tensor '{}' is missing", name));
       const bool is_w = kind[0] == 'w';
       const bool shape_ok =
           is_w ? (t->shape_size() == 2 && t->shape(0) == w.rows() && t->shape(1) == w.cols())
                : (t->shape_size() == 1 && t->shape(0) == b.size());
       const auto expected = static_cast<int>(is_w ? w.size() : b.size());
       if (!shape_ok || t->data_size() != expected) {
-        return InvalidArgument(
-            "weights: tensor '" + name + "' has shape " + ShapeString(*t) + " and " +
-            std::to_string(t->data_size()) + " values, expected " +
-            (is_w ? "[" + std::to_string(w.rows()) + "," + std::to_string(w.cols()) + "]"
-                  : "[" + std::to_string(b.size()) + "]"));
+        return InvalidArgument(fmt::format(
+            "weights: tensor '{}' has shape {} and {} values, expected {}", name, ShapeString(*t),
+            t->data_size(),
+            is_w ? fmt::format("[{},{}]", w.rows(), w.cols()) : fmt::format("[{}]", b.size())));
       }
       found.push_back(t);
     }
@@ -89,8 +90,9 @@ WeightSnapshot ToSnapshot(const Mlp& mlp, std::string_view net) {
 Status FromSnapshot(const WeightSnapshot& snapshot, std::string_view net, Mlp* mlp) {
   const std::string expected = mlp->spec().Architecture();
   if (snapshot.architecture() != expected) {
-    return FailedPrecondition("weights for '" + std::string(net) + "' have architecture '" +
-                              snapshot.architecture() + "', this network is '" + expected + "'");
+    return FailedPrecondition(
+        fmt::format("weights for '{}' have architecture '{}', this network is '{}'", net,
+                    snapshot.architecture(), expected));
   }
   return ReadTensors(snapshot.tensors(), net, &mlp->mutable_params());
 }
