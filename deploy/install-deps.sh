@@ -1,15 +1,14 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages col needs to build, test and run. Idempotent:
 # when everything is present it prints one line and touches nothing.
-# Usage: deploy/install-deps.sh [--quiet]
+# Usage: deploy/install-deps.sh [--quiet] [--build-only]
+#   --build-only   only what building col needs (BUILD_PACKAGES; the image's from-source build)
 set -euo pipefail
 
-# Build toolchain and the libraries of the fixed dependency list (see README).
-PACKAGES=(
+# What building col needs (the container image's from-source build installs only these).
+BUILD_PACKAGES=(
   g++ cmake ninja-build pkg-config
   ccache                                         # CI's fresh clone reuses earlier builds' objects
-  clang-14 clang-format-14                       # thread-safety build (-Wthread-safety), format check
-  libclang-rt-14-dev                             # libFuzzer and the sanitizers' runtimes (preset fuzz)
   libfastrtps-dev libfastcdr-dev fastdds-tools   # Fast DDS 2.9.1 and its CLI (shm clean, discovery server)
   libeigen3-dev                                  # neural networks
   libbox2d-dev                                   # LunarLander physics
@@ -21,15 +20,29 @@ PACKAGES=(
   libbenchmark-dev                               # benchmarks
   libcairo2-dev libgif-dev fonts-dejavu-core     # col-env render: frames (Cairo), GIFs, the heads-up font
   libsdl2-dev                                    # col-pilot: the window, keyboard and game controllers
+)
+# What testing, CI and the tools around col need besides.
+TOOL_PACKAGES=(
+  clang-14 clang-format-14                       # thread-safety build (-Wthread-safety), format check
+  libclang-rt-14-dev                             # libFuzzer and the sanitizers' runtimes (preset fuzz)
   xvfb xdotool                                   # tests/actors/pilot: a headless X display, real key events
   python3 python3-matplotlib                     # deploy/plot.py figures
   iproute2 procps                                # network namespaces for multi-host tests; pgrep/ps
-  docker-compose                                 # tests/deploy: validates deploy/docker-compose.yml (no engine)
+  docker-compose                                 # deploy/docker-compose.yml: validated by tests/deploy, run by the docker test
+  docker.io                                      # the engine of the docker test (deploy/docker/engine.sh; no systemd needed)
+  debootstrap                                    # deploy/docker/base-image.sh: the debian:12 base image without a registry
   openssl                                        # deploy/security/make-credentials.sh: DDS Security CA, identities, signed permissions
 )
 
 quiet=0
-[[ "${1:-}" == "--quiet" ]] && quiet=1
+PACKAGES=("${BUILD_PACKAGES[@]}" "${TOOL_PACKAGES[@]}")
+for arg in "$@"; do
+  case "$arg" in
+    --quiet) quiet=1 ;;
+    --build-only) PACKAGES=("${BUILD_PACKAGES[@]}") ;;
+    *) echo "install-deps: unknown argument '$arg'" >&2; exit 2 ;;
+  esac
+done
 
 if [[ $(id -u) -ne 0 ]]; then
   SUDO=sudo
