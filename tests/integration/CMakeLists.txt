@@ -25,6 +25,7 @@ target_compile_definitions(parity_test PRIVATE
   COL_CONFIG_DIR="${CMAKE_SOURCE_DIR}/deploy/configs")
 add_dependencies(parity_test col-train col-launch col-replay col-learner col-actor)
 include(${CMAKE_CURRENT_SOURCE_DIR}/netns_tests.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/docker_tests.cmake)
 # col-pilot intervene in a col-launch run: takeover, refusal, timeout, accounting (docs/pilot.md).
 col_test(intervene_test SOURCES intervene_test.cc ${COL_ASAN_OPTIONS_SRC} LIBS col_dds col_envsim col_proto)
 target_compile_definitions(intervene_test PRIVATE
