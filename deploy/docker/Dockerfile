@@ -47,7 +47,7 @@ FROM debian:12-slim
 RUN apt-get update -qq \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
       libfastrtps2.9 libprotobuf32 libspdlog1.10 libbox2d2 libgomp1 \
-      libcairo2 libgif7 fonts-dejavu-core \
+      libtomlplusplus3 libcairo2 libgif7 fonts-dejavu-core \
       fastdds-tools iproute2 \
  && rm -rf /var/lib/apt/lists/*
 COPY --from=build /out/bin/ /usr/local/bin/
