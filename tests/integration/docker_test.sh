@@ -117,7 +117,10 @@ export COL_IMAGE=$image
 export COL_LEARNER_FLAGS="$COL_LEARNER_FLAGS --pretrain-steps 30 --env-steps 10000000 --min-replay-size 200 --batch-size 64"
 export COL_REPLAY_FLAGS="$COL_REPLAY_FLAGS --min-size 200 --samples-per-insert 64"
 export COL_EVALUATOR_FLAGS="${COL_EVALUATOR_FLAGS/--eval-every-updates 1000/--eval-every-updates 200}"
-export COL_EVALUATOR_FLAGS="${COL_EVALUATOR_FLAGS/--eval-episodes 5/--eval-episodes 2}"
+export COL_EVALUATOR_FLAGS="${COL_EVALUATOR_FLAGS/--eval-episodes $COL_EVAL_EPISODES/--eval-episodes 2}"
+export COL_LEARNER_FLAGS="${COL_LEARNER_FLAGS/--eval-episodes $COL_EVAL_EPISODES/--eval-episodes 2}"
+[[ $COL_EVALUATOR_FLAGS == *"--eval-episodes 2"* && $COL_LEARNER_FLAGS == *"--eval-episodes 2"* ]] ||
+  fail "topology.env's --eval-episodes flags changed shape; update this test"
 
 note "recording demonstrations"
 "${compose[@]}" run --rm demos > "$work/demos.log" 2>&1 || { cat "$work/demos.log" >&2; fail "demos"; }
