@@ -9,6 +9,19 @@
 #   docker build -f deploy/docker/Dockerfile --build-arg COL_PREBUILT=build/portable/bin -t col .
 # Without a registry, deploy/docker/base-image.sh makes debian:12 first; a build whose engine
 # has no route out for apt needs `docker build --network host` (docs/deploy.md).
+# The runtime libraries alone, first: `docker build --target runtime -t col-runtime .` builds
+# only this stage, so an engine can keep it tagged as a cache across image builds (the docker
+# test does). Runtime libraries of the binaries (their own dependencies come along), the
+# Discovery Server, and iproute2 for the entry point's interface lookup. col-pilot (a window
+# and a person) is not in the image.
+FROM debian:12-slim AS runtime
+RUN apt-get update -qq \
+ && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
+      libfastrtps2.9 libprotobuf32 libspdlog1.10 libbox2d2 libgomp1 \
+      libtomlplusplus3 libcairo2 libgif7 fonts-dejavu-core \
+      fastdds-tools iproute2 \
+ && rm -rf /var/lib/apt/lists/*
+
 FROM debian:12 AS build
 # Empty: compile here. A folder of the context: take its binaries as they are (the portable
 # preset's, built on Debian 12 against the same packages as the runtime stage installs).
@@ -40,16 +53,7 @@ RUN set -e; \
     cp deploy/topology.env /out/share/col/; \
     cp deploy/docker/entrypoint.sh /out/bin/col-entrypoint
 
-FROM debian:12-slim
-# Runtime libraries of the binaries (their own dependencies come along), the Discovery
-# Server, and iproute2 for the entry point's interface lookup. col-pilot (a window and a
-# person) is not in the image.
-RUN apt-get update -qq \
- && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
-      libfastrtps2.9 libprotobuf32 libspdlog1.10 libbox2d2 libgomp1 \
-      libtomlplusplus3 libcairo2 libgif7 fonts-dejavu-core \
-      fastdds-tools iproute2 \
- && rm -rf /var/lib/apt/lists/*
+FROM runtime
 COPY --from=build /out/bin/ /usr/local/bin/
 COPY --from=build /out/share/col/ /usr/local/share/col/
 # Fails the build, naming the library, when the list above lacks one the binaries link.

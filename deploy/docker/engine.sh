@@ -69,6 +69,9 @@ case "${1:-}" in
       kill -KILL "$pid"
     fi
     rm -f "$pidfile"
+    # dockerd leaves its host-network namespace bind-mounted (exec/netns/default) after a
+    # `docker build --network host`; unmount what is left under its exec root.
+    findmnt -rn -o TARGET | grep "^$run/exec/" | sort -r | while read -r m; do umount "$m"; done
     ;;
   status)
     answers && echo "engine: answers on $sock (data root $root)" || { echo "engine: not answering on $sock"; exit 1; }

@@ -5,7 +5,7 @@
 # COL_DOCKER_ROOT, default /var/lib/col-docker, so the debootstrapped base image is reused).
 #   1. the image builds from the portable preset's binaries (--bin-dir, inside the repository,
 #      as `docker build --build-arg COL_PREBUILT=...`), on debian:12 made by base-image.sh
-#      when the engine has none;
+#      when the engine has none; the image's ldd check finds every library it links;
 #   2. deploy/docker-compose.yml with deploy/topology.env (a short CoL run: fewer pre-training
 #      steps, batch 64) comes up: demonstrations recorded, discovery server, replay, learner,
 #      two actors and the evaluator;
@@ -17,8 +17,9 @@
 #      container and its episodes arrive again, acting with weights, after the restart;
 #   6. stopped, the replay reports inserts from the actors and no rejected chunk;
 #   7. down -v: no container, network or volume of the project is left, the image is
-#      removed, the engine stopped, and the host's iptables and ip6tables rules are exactly
-#      as before; no new network interface is left on the host.
+#      removed, the engine stopped with no mount left, and the host's iptables and ip6tables
+#      rules are exactly as before; no new network interface is left on the host.
+# Kept in the data root between runs, as caches: debian:12 (-slim) and col-runtime:cache.
 # Fails (never skips) without root, docker.io, docker-compose or debootstrap.
 # Cleans up everything it made, also on failure; the compose logs of a failed run are kept
 # in $COL_BINARY_DIR/Testing/docker (or /tmp/col-docker-test-logs).
@@ -50,7 +51,7 @@ prebuilt=$(realpath --relative-to="$src" "$bin_dir")
 [[ $prebuilt != ../* ]] || fail "--bin-dir must be inside $src (the build context)"
 
 export DOCKER=/usr/bin/docker  # Debian's client; a newer one first on PATH also works
-run=$(head -c 64 /dev/urandom | tr -dc 'a-z0-9' | head -c 6)
+run=$(od -An -N3 -tx1 /dev/urandom | tr -d ' \n')
 project=coltest$run
 image=col:test-$run
 work=$(mktemp -d "/tmp/col-docker-test-$run.XXXX")
@@ -89,6 +90,7 @@ cleanup() {
     fi
     "${compose[@]}" --profile setup down -v --remove-orphans --timeout 10 >/dev/null 2>&1
     "$DOCKER" image rm -f "$image" >/dev/null 2>&1
+    "$DOCKER" image prune -f >/dev/null 2>&1
     "$src/deploy/docker/engine.sh" stop
   fi
   rm -rf "$work" "$COL_DOCKER_RUN" "$COL_DOCKER_SOCK"
@@ -102,8 +104,13 @@ engine_started=1
 
 note "building $image from $prebuilt"
 t0=$SECONDS
-(cd "$src" && timeout 480 "$DOCKER" build --network host -q -f deploy/docker/Dockerfile \
-   --build-arg COL_PREBUILT="$prebuilt" -t "$image" .) > "$work/build.log" 2>&1 ||
+# The runtime stage alone first, kept tagged as col-runtime:cache in the engine's data root
+# (as debian:12 is): a later run reuses its apt layer instead of downloading it again.
+(cd "$src" && timeout 300 "$DOCKER" build --network host -q -f deploy/docker/Dockerfile \
+   --target runtime -t col-runtime:cache .) > "$work/build.log" 2>&1 ||
+  { tail -30 "$work/build.log" >&2; fail "docker build --target runtime"; }
+(cd "$src" && timeout 300 "$DOCKER" build --network host -q -f deploy/docker/Dockerfile \
+   --build-arg COL_PREBUILT="$prebuilt" -t "$image" .) >> "$work/build.log" 2>&1 ||
   { tail -30 "$work/build.log" >&2; fail "docker build"; }
 size=$("$DOCKER" image inspect -f '{{.Size}}' "$image")
 note "image built in $((SECONDS - t0)) s, $((size / 1000000)) MB"
@@ -192,9 +199,10 @@ note "scaling to 3 actors"
   { cat "$work/scale.log" >&2; fail "scale to 3"; }
 wait_for 180 "3 actor replicas, each one's episodes acting with weights" every_actor_has_weights 3
 
-victim=$("${compose[@]}" ps -q actor | head -1)
+victim=$("${compose[@]}" ps -q actor | awk 'NR == 1')
 [[ -n $victim ]] || fail "no actor container to kill"
-victim_id=$("$DOCKER" logs "$victim" 2>&1 | sed -n 's/.*col-actor id \([0-9]*\) .*/\1/p' | head -1)
+victim_id=$("$DOCKER" logs "$victim" 2>&1 | sed -n 's/.*col-actor id \([0-9]*\) .*/\1/p' | awk 'NR == 1')
+[[ -n $victim_id ]] || fail "actor container $victim logged no actor id"
 pid=$("$DOCKER" inspect -f '{{.State.Pid}}' "$victim")
 [[ $pid =~ ^[1-9][0-9]*$ ]] || fail "actor container $victim has no process"
 restarts_before=$("$DOCKER" inspect -f '{{.RestartCount}}' "$victim")
@@ -230,9 +238,13 @@ left=$("$DOCKER" network ls -q --filter "label=com.docker.compose.project=$proje
 left=$("$DOCKER" volume ls -q --filter "label=com.docker.compose.project=$project")
 [[ -z $left ]] || fail "volumes left after down: $left"
 "$DOCKER" image rm "$image" >/dev/null || fail "could not remove $image"
+# Untagged layers of earlier runtime stages; debian:12 and col-runtime:cache stay as caches.
+"$DOCKER" image prune -f >/dev/null
 "$src/deploy/docker/engine.sh" stop
 engine_started=0
 [[ ! -e $COL_DOCKER_RUN/dockerd.pid ]] || fail "the engine's pid file is left"
+left=$(findmnt -rn -o TARGET | grep -e "^$COL_DOCKER_RUN" -e "^$COL_DOCKER_ROOT" || true)
+[[ -z $left ]] || fail "mounts left by the engine: $left"
 
 iptables-save 2>/dev/null | grep -v '^#' > "$work/iptables.after" || true
 ip6tables-save 2>/dev/null | grep -v '^#' > "$work/ip6tables.after" || true
