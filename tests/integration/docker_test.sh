@@ -63,7 +63,7 @@ test_deadline=$((SECONDS + 900))
 
 # Two engines must not share a data root: refuse if another dockerd already uses this one.
 for cmdline in /proc/[0-9]*/cmdline; do
-  args=$(tr '\0' ' ' < "$cmdline" 2>/dev/null || true)
+  args=$(tr '\0' ' ' 2>/dev/null < "$cmdline" || true)
   if [[ $args == *dockerd* && $args == *"--data-root $COL_DOCKER_ROOT "* ]]; then
     fail "a dockerd already uses $COL_DOCKER_ROOT ($(dirname "$cmdline")); stop it or set COL_DOCKER_ROOT"
   fi
@@ -106,10 +106,10 @@ note "building $image from $prebuilt"
 t0=$SECONDS
 # The runtime stage alone first, kept tagged as col-runtime:cache in the engine's data root
 # (as debian:12 is): a later run reuses its apt layer instead of downloading it again.
-(cd "$src" && timeout 300 "$DOCKER" build --network host -q -f deploy/docker/Dockerfile \
+(cd "$src" && timeout 300 "$DOCKER" build --network host --force-rm -q -f deploy/docker/Dockerfile \
    --target runtime -t col-runtime:cache .) > "$work/build.log" 2>&1 ||
   { tail -30 "$work/build.log" >&2; fail "docker build --target runtime"; }
-(cd "$src" && timeout 300 "$DOCKER" build --network host -q -f deploy/docker/Dockerfile \
+(cd "$src" && timeout 300 "$DOCKER" build --network host --force-rm -q -f deploy/docker/Dockerfile \
    --build-arg COL_PREBUILT="$prebuilt" -t "$image" .) >> "$work/build.log" 2>&1 ||
   { tail -30 "$work/build.log" >&2; fail "docker build"; }
 size=$("$DOCKER" image inspect -f '{{.Size}}' "$image")
