@@ -238,9 +238,9 @@ Result<LearnerCheckpoint> Learner::MakeCheckpoint() const {
   run.set_interventions(interventions_);
   run.set_intervention_steps(intervention_steps_);
   if (Status finite = nn::CheckFinite(ck); !finite.ok()) {
-    return FailedPrecondition(fmt::format(
-        "not checkpointing update {}: {}; the last checkpoint written stays as it was",
-        algorithm_->learner_step(), finite.message()));
+    return FailedPrecondition(
+        fmt::format("not checkpointing update {}: {}; the last checkpoint written stays as it was",
+                    algorithm_->learner_step(), finite.message()));
   }
   return ck;
 }

@@ -154,8 +154,12 @@ void ReplayTable::LogRejection(const std::string& reason, const Status& status) 
 
 Status ReplayTable::InsertChunk(const TransitionChunk& chunk, std::chrono::milliseconds timeout) {
   std::string reason;
-  // Validation reads only the chunk and the immutable env: no lock needed.
-  if (Status st = ValidateChunk(env_, chunk, config_.max_chunk_steps, &reason); !st.ok()) {
+  // Validation reads only the chunk and the immutable env: no lock needed. A
+  // queue holds a Gaussian policy's samples, unclipped by design (validation.h).
+  const float action_tolerance =
+      config_.selector.name == "queue" ? kPolicySampleTolerance : kClippedActionTolerance;
+  if (Status st = ValidateChunk(env_, chunk, config_.max_chunk_steps, action_tolerance, &reason);
+      !st.ok()) {
     CountRejection(reason, st);
     return st;
   }

@@ -8,7 +8,6 @@ namespace col::replay {
 namespace {
 
 // Slack of the action bounds, as a fraction of each dimension's range.
-constexpr float kActionTolerance = 1e-3f;
 
 Status Reject(std::string* reason, const char* key, std::string message) {
   *reason = key;
@@ -66,9 +65,8 @@ Status CheckFinite(const Field& field, int dim, const char* name, const std::str
 
 // |values| <= bound everywhere (bound 0: not checked). Runs after CheckFinite.
 template <typename Field>
-Status CheckMagnitude(const EnvSpec& env, const Field& field, int dim, float bound,
-                      const char* key, const char* name, const std::string& what,
-                      std::string* reason) {
+Status CheckMagnitude(const EnvSpec& env, const Field& field, int dim, float bound, const char* key,
+                      const char* name, const std::string& what, std::string* reason) {
   if (bound <= 0.0f) return Status::Ok();
   const float* p = field.data();
   const int n = field.size();
@@ -87,11 +85,10 @@ Status CheckMagnitude(const EnvSpec& env, const Field& field, int dim, float bou
   return Status::Ok();
 }
 
-// Every action inside the env's bounds (widened by kActionTolerance of the range:
-// actors, pilots and demo files clip, so only a broken or hostile sender misses).
+// Every action inside the env's bounds, widened by `tolerance` of the range.
 template <typename Field>
-Status CheckActionBounds(const EnvSpec& env, const Field& action, const std::string& what,
-                         std::string* reason) {
+Status CheckActionBounds(const EnvSpec& env, const Field& action, float tolerance,
+                         const std::string& what, std::string* reason) {
   const int dim = static_cast<int>(env.action_dim());
   if (env.action_low_size() != dim || env.action_high_size() != dim) return Status::Ok();
   const float* p = action.data();
@@ -99,13 +96,12 @@ Status CheckActionBounds(const EnvSpec& env, const Field& action, const std::str
   for (int i = 0; i < n; ++i) {
     const int k = i % dim;
     const float lo = env.action_low(k), hi = env.action_high(k);
-    const float slack = kActionTolerance * (hi - lo);
+    const float slack = tolerance * (hi - lo);
     if (p[i] < lo - slack || p[i] > hi + slack) {
       return Reject(reason, "action_out_of_bounds",
                     what + ": action of step " + std::to_string(i / dim) + " [" +
                         std::to_string(k) + "] is " + std::to_string(p[i]) + ", outside [" +
-                        std::to_string(lo) + ", " + std::to_string(hi) + "] of env " +
-                        env.name());
+                        std::to_string(lo) + ", " + std::to_string(hi) + "] of env " + env.name());
     }
   }
   return Status::Ok();
@@ -113,8 +109,8 @@ Status CheckActionBounds(const EnvSpec& env, const Field& action, const std::str
 
 // The arrays TransitionChunk and DemoEpisode share.
 template <typename Msg>
-Status CheckSteps(const EnvSpec& env, const Msg& m, uint32_t max_steps, const std::string& what,
-                  std::string* reason) {
+Status CheckSteps(const EnvSpec& env, const Msg& m, uint32_t max_steps, float action_tolerance,
+                  const std::string& what, std::string* reason) {
   const uint64_t n = m.num_steps();
   if (n == 0 || n > max_steps) {
     return Reject(
@@ -133,14 +129,14 @@ Status CheckSteps(const EnvSpec& env, const Msg& m, uint32_t max_steps, const st
   COL_RETURN_IF_ERROR(CheckFinite(m.action(), static_cast<int>(ad), "action", what, reason));
   COL_RETURN_IF_ERROR(CheckFinite(m.reward(), 1, "reward", what, reason));
   COL_RETURN_IF_ERROR(CheckFinite(m.next_obs(), static_cast<int>(od), "next_obs", what, reason));
-  COL_RETURN_IF_ERROR(CheckActionBounds(env, m.action(), what, reason));
+  COL_RETURN_IF_ERROR(CheckActionBounds(env, m.action(), action_tolerance, what, reason));
   const float obs_max = env.obs_abs_max(), reward_max = env.reward_abs_max();
-  COL_RETURN_IF_ERROR(CheckMagnitude(env, m.obs(), static_cast<int>(od), obs_max,
-                                     "obs_implausible", "obs", what, reason));
+  COL_RETURN_IF_ERROR(CheckMagnitude(env, m.obs(), static_cast<int>(od), obs_max, "obs_implausible",
+                                     "obs", what, reason));
   COL_RETURN_IF_ERROR(CheckMagnitude(env, m.next_obs(), static_cast<int>(od), obs_max,
                                      "obs_implausible", "next_obs", what, reason));
-  COL_RETURN_IF_ERROR(CheckMagnitude(env, m.reward(), 1, reward_max, "reward_implausible",
-                                     "reward", what, reason));
+  COL_RETURN_IF_ERROR(
+      CheckMagnitude(env, m.reward(), 1, reward_max, "reward_implausible", "reward", what, reason));
   for (uint64_t i = 0; i < n; ++i) {
     if (m.terminal(static_cast<int>(i)) && m.truncated(static_cast<int>(i))) {
       return Reject(reason, "terminal_and_truncated",
@@ -153,11 +149,11 @@ Status CheckSteps(const EnvSpec& env, const Msg& m, uint32_t max_steps, const st
 }  // namespace
 
 Status ValidateChunk(const EnvSpec& env, const TransitionChunk& c, uint32_t max_steps,
-                     std::string* reason) {
+                     float action_tolerance, std::string* reason) {
   const std::string what = "chunk of actor " + std::to_string(c.actor_id()) + " sequence " +
                            std::to_string(c.sequence());
   COL_RETURN_IF_ERROR(CheckEnv(env, c.env(), what, reason));
-  COL_RETURN_IF_ERROR(CheckSteps(env, c, max_steps, what, reason));
+  COL_RETURN_IF_ERROR(CheckSteps(env, c, max_steps, action_tolerance, what, reason));
   if (c.step_policy_version_size() != 0 &&
       c.step_policy_version_size() != static_cast<int>(c.num_steps())) {
     return Reject(reason, "step_policy_version_length",
@@ -170,14 +166,15 @@ Status ValidateChunk(const EnvSpec& env, const TransitionChunk& c, uint32_t max_
 
 Status ValidateDemoEpisode(const EnvSpec& env, const DemoEpisode& e, uint32_t max_steps,
                            std::string* reason) {
-  return CheckSteps(env, e, max_steps, "demo episode seed " + std::to_string(e.seed()), reason);
+  return CheckSteps(env, e, max_steps, kClippedActionTolerance,
+                    "demo episode seed " + std::to_string(e.seed()), reason);
 }
 
 Status ValidateDemonstration(const EnvSpec& env, const Demonstration& d, uint32_t max_steps,
                              std::string* reason) {
   const std::string what = "demonstration from '" + d.source() + "'";
   COL_RETURN_IF_ERROR(CheckEnv(env, d.env(), what, reason));
-  return CheckSteps(env, d.episode(), max_steps, what, reason);
+  return CheckSteps(env, d.episode(), max_steps, kClippedActionTolerance, what, reason);
 }
 
 }  // namespace col::replay

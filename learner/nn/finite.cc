@@ -33,12 +33,12 @@ Status CheckFinite(const WeightSnapshot& snapshot) {
 }
 
 Status CheckFinite(const LearnerCheckpoint& ck) {
-  for (const WeightSnapshot* w : {&ck.actor(), &ck.critic(), &ck.actor_target(),
-                                  &ck.critic_target()}) {
+  for (const WeightSnapshot* w :
+       {&ck.actor(), &ck.critic(), &ck.actor_target(), &ck.critic_target()}) {
     COL_RETURN_IF_ERROR(CheckFinite(*w));
   }
-  for (const auto& [adam, name] : {std::pair{&ck.actor_adam(), "actor"},
-                                   std::pair{&ck.critic_adam(), "critic"}}) {
+  for (const auto& [adam, name] :
+       {std::pair{&ck.actor_adam(), "actor"}, std::pair{&ck.critic_adam(), "critic"}}) {
     COL_RETURN_IF_ERROR(CheckTensors(adam->m(), std::string(name) + " Adam first moment "));
     COL_RETURN_IF_ERROR(CheckTensors(adam->v(), std::string(name) + " Adam second moment "));
   }

@@ -1,10 +1,10 @@
 #include "learner/nn/mlp.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <iterator>
-
-#include <fmt/format.h>
 
 #include "idl/base/status.h"
 

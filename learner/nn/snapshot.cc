@@ -1,8 +1,8 @@
 #include "learner/nn/snapshot.h"
 
-#include <string>
-
 #include <fmt/format.h>
+
+#include <string>
 
 namespace col::learner::nn {
 namespace {
@@ -21,9 +21,7 @@ const Tensor* FindTensor(const google::protobuf::RepeatedPtrField<Tensor>& tenso
   return nullptr;
 }
 
-std::string ShapeString(const Tensor& t) {
-  return fmt::format("[{}]", fmt::join(t.shape(), ","));
-}
+std::string ShapeString(const Tensor& t) { return fmt::format("[{}]", fmt::join(t.shape(), ",")); }
 
 }  // namespace
 
@@ -56,7 +54,8 @@ Status ReadTensors(const google::protobuf::RepeatedPtrField<Tensor>& tensors, st
     for (const char* kind : {"w", "b"}) {
       const std::string name = TensorName(net, k, kind);
       const Tensor* t = FindTensor(tensors, name);
-      if (t == nullptr) return InvalidArgument(fmt::format("weights: tensor '{}' is missing", name));
+      if (t == nullptr)
+        return InvalidArgument(fmt::format("weights: tensor '{}' is missing", name));
       const bool is_w = kind[0] == 'w';
       const bool shape_ok =
           is_w ? (t->shape_size() == 2 && t->shape(0) == w.rows() && t->shape(1) == w.cols())

@@ -28,7 +28,7 @@ struct LearnerServiceConfig {
   // Seconds to look, at start, for another learner on the domain (a writer of
   // col/weights from another participant): found, this one refuses. 0 = do not look.
   double exclusive_check_seconds = 2.0;
-  dds::ParticipantConfig dds;   // profile, domain
+  dds::ParticipantConfig dds;  // profile, domain
 };
 
 Status RunLearner(const LearnerServiceConfig& config, const std::string& resolved_config_text,

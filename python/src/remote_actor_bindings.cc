@@ -34,6 +34,10 @@ class PyRemoteActor {
   // Runs until col-launch's shutdown, stop(), max_env_steps or a failure of a
   // Python environment (re-raised here).
   void Run() {
+    if (running_) throw pyb::value_error("RemoteActor.run: already running");
+    // One pattern per process (spdlog's): the messages name the actor themselves. Before
+    // the running flag, so a bad log level leaves the actor runnable.
+    ThrowIfError(SetupLogging("col.RemoteActor", log_level_));
     if (running_.exchange(true)) throw pyb::value_error("RemoteActor.run: already running");
     stop_ = false;
     PyFailure failure(&stop_);
@@ -46,8 +50,6 @@ class PyRemoteActor {
       return std::unique_ptr<envsim::Environment>(
           std::make_unique<PyEnvironment>(env, spec_, &failure));
     };
-    // One pattern per process (spdlog's): the messages name the actor themselves.
-    ThrowIfError(SetupLogging("col.RemoteActor", log_level_));
     Status s;
     {
       pyb::gil_scoped_release nogil;

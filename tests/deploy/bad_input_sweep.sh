@@ -67,7 +67,7 @@ expect 1 col-train --demos "$work/missing.pb" --out "$work/r10"
 expect 2 col-launch --config "$work/unclosed-array.toml" --out "$work/l1"
 expect 2 col-launch --out "$work/a-file/run" --demos "$work/missing.pb"
 expect 2 col-launch --max-seconds -5 --out "$work/l2"
-expect 2 col-launch --actors 0 --out "$work/l3"
+expect 2 col-launch --actors 65 --out "$work/l3"  # 0 is valid: actors join from outside
 expect 2 col-launch --config "$work/huge-network.toml" --out "$work/l4"
 # col-learner, col-actor
 expect 2 col-learner --config "$work/unclosed-quote.toml" --out "$work/n1"

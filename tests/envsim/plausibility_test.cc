@@ -63,10 +63,11 @@ TEST(PlausibilityTest, BoundsSitTenTimesAboveRandomAndExpertRollouts) {
     ASSERT_TRUE(expert.ok()) << expert.status().ToString();
     const Extremes random = Roll(**env, nullptr, 40, 1);
     const Extremes scripted = Roll(**env, expert->get(), 20, 1000);
-    std::printf("%s: max |obs| random %.3g expert %.3g (bound %g); max |reward| random %.3g "
-                "expert %.3g (bound %g)\n",
-                spec.name.c_str(), random.obs, scripted.obs, spec.obs_abs_max, random.reward,
-                scripted.reward, spec.reward_abs_max);
+    std::printf(
+        "%s: max |obs| random %.3g expert %.3g (bound %g); max |reward| random %.3g "
+        "expert %.3g (bound %g)\n",
+        spec.name.c_str(), random.obs, scripted.obs, spec.obs_abs_max, random.reward,
+        scripted.reward, spec.reward_abs_max);
     for (const Extremes& x : {random, scripted}) {
       EXPECT_LE(10.0f * x.obs, spec.obs_abs_max);
       EXPECT_LE(10.0f * x.reward, spec.reward_abs_max);

@@ -81,8 +81,6 @@ TEST_F(DefenceTest, RogueShutdownForgedAndNaNWeightsAreStopped) {
   ASSERT_TRUE(weights_in.ok());
   auto control = dds::Writer<Control>::Create(*rogue_, dds::kControl);
   ASSERT_TRUE(control.ok());
-  auto weights_out = dds::Writer<WeightSnapshot>::Create(*rogue_, dds::kWeights);
-  ASSERT_TRUE(weights_out.ok());
 
   const std::string out = dir_ + "/run";
   const int env_steps = 6000;
@@ -141,6 +139,12 @@ TEST_F(DefenceTest, RogueShutdownForgedAndNaNWeightsAreStopped) {
   }
   ASSERT_TRUE(all_acting() && real.version() > 0) << ReadFile(dir_ + "/launch.log");
   const uint64_t attacked_at = real.version();
+  // The rogue's weights writer joins once the run is up: a second writer of col/weights
+  // present at the learner's start is refused as a second topology (one_topology_test).
+  auto weights_out = dds::Writer<WeightSnapshot>::Create(*rogue_, dds::kWeights);
+  ASSERT_TRUE(weights_out.ok());
+  // Two actors and the rogue's own reader.
+  (void)weights_out->WaitForReaders(3, milliseconds(10000));
 
   // 1. The shutdown that stopped the whole run.
   Control k;

@@ -18,7 +18,10 @@
 #include "idl/dds/reader.h"
 #include "idl/dds/topics.h"
 #include "idl/dds/writer.h"
+#include "idl/proto/replay.pb.h"
 #include "idl/proto/stats.pb.h"
+#include "idl/proto/transitions.pb.h"
+#include "idl/proto/weights.pb.h"
 #include "tests/integration/launch_util.h"
 
 namespace col {
@@ -31,7 +34,8 @@ class OneTopologyTest : public ::testing::Test {
  protected:
   void SetUp() override {
     domain_ = 100 + static_cast<int>((::getpid() * 7 + 3) % 120);
-    dir_ = std::filesystem::temp_directory_path() / ("col_one_topology_" + std::to_string(::getpid()));
+    dir_ =
+        std::filesystem::temp_directory_path() / ("col_one_topology_" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir_);
     dds::ParticipantConfig pc;
     pc.profile = "local-udp";
@@ -46,11 +50,26 @@ class OneTopologyTest : public ::testing::Test {
   }
 
   std::vector<std::string> ReplayArgs(const std::string& name) const {
-    return {"--log-level", "info", "serve", "--dds-profile", "local-udp", "--dds-domain",
-            std::to_string(domain_), "--agent-capacity", "1000", "--min-size", "10",
-            "--no-ratio", "--stats-seconds", "0.2", "--checkpoint",
-            (dir_ / (name + ".ckpt")).string(), "--checkpoint-seconds", "0",
-            "--exclusive-check-seconds", integration::kSanitized ? "6" : "3"};
+    return {"--log-level",
+            "info",
+            "serve",
+            "--dds-profile",
+            "local-udp",
+            "--dds-domain",
+            std::to_string(domain_),
+            "--agent-capacity",
+            "1000",
+            "--min-size",
+            "10",
+            "--no-ratio",
+            "--stats-seconds",
+            "0.2",
+            "--checkpoint",
+            (dir_ / (name + ".ckpt")).string(),
+            "--checkpoint-seconds",
+            "0",
+            "--exclusive-check-seconds",
+            integration::kSanitized ? "6" : "3"};
   }
   std::string Bin(const char* name) const {
     return (std::filesystem::read_symlink("/proc/self/exe").parent_path() / name).string();
@@ -91,7 +110,8 @@ TEST_F(OneTopologyTest, ASecondReplayIsRefusedAndAbsurdValuesAreRejectedByReason
 
   integration::ChildProcess first(Bin("col-replay"), ReplayArgs("first"),
                                   (dir_ / "first.log").string());
-  ASSERT_TRUE(batches->WaitForWriters(1, milliseconds(60000)).ok()) << "the first replay never came up";
+  ASSERT_TRUE(batches->WaitForWriters(1, milliseconds(60000)).ok())
+      << "the first replay never came up";
   const std::vector<dds::WriterId> writers = batches->matched_writer_ids();
   ASSERT_EQ(writers.size(), 1u);
   const std::string first_guid = writers[0].participant;
@@ -104,9 +124,11 @@ TEST_F(OneTopologyTest, ASecondReplayIsRefusedAndAbsurdValuesAreRejectedByReason
   EXPECT_NE(log.find("another col-replay already serves DDS domain " + std::to_string(domain_)),
             std::string::npos)
       << log;
-  EXPECT_NE(log.find(first_guid), std::string::npos) << "the refusal does not name " << first_guid
-                                                      << ":\n" << log;
-  EXPECT_FALSE(std::filesystem::exists(dir_ / "second.ckpt")) << "the refused replay wrote a checkpoint";
+  EXPECT_NE(log.find(first_guid), std::string::npos)
+      << "the refusal does not name " << first_guid << ":\n"
+      << log;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "second.ckpt"))
+      << "the refused replay wrote a checkpoint";
 
   // The first one is still the only replay and still serves: good chunks go in,
   // absurd ones are counted by reason.
@@ -118,7 +140,8 @@ TEST_F(OneTopologyTest, ASecondReplayIsRefusedAndAbsurdValuesAreRejectedByReason
   action.set_action(5, 1e9f);
   TransitionChunk obs = PlausibleChunk(3, 16);
   obs.set_next_obs(17, -1e9f);
-  for (const TransitionChunk* c : {&reward, &action, &obs}) ASSERT_TRUE(transitions->Write(*c).ok());
+  for (const TransitionChunk* c : {&reward, &action, &obs})
+    ASSERT_TRUE(transitions->Write(*c).ok());
   ASSERT_TRUE(transitions->Write(PlausibleChunk(4, 16)).ok());
   std::optional<ReplayStats> seen;
   const auto until = std::chrono::steady_clock::now() + seconds(60);

@@ -133,3 +133,11 @@ def test_remote_actor_refuses_bad_setup():
         col.RemoteActor(point_mass.PointMass(), "no-such-env")
     with pytest.raises(ValueError, match="chunk_steps"):
         col.RemoteActor(point_mass.PointMass(), chunk_steps=0)
+
+
+def test_a_bad_log_level_leaves_the_actor_runnable():
+    actor = col.RemoteActor(point_mass.PointMass(), log_level="loud")
+    for _ in range(2):  # the second call must fail the same way, not with "already running"
+        with pytest.raises(ValueError) as e:
+            actor.run()
+        assert "already running" not in str(e.value)

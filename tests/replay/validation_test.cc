@@ -1,10 +1,11 @@
+#include "replay/validation.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <functional>
 #include <limits>
 
-#include "replay/validation.h"
 #include "tests/replay/test_util.h"
 
 namespace col::replay {
@@ -128,10 +129,10 @@ TEST(ValidationTest, ActionBoundsAndPlausibilityBoundsRejectAbsurdValues) {
   ASSERT_TRUE(made.ok()) << made.status().ToString();
   ReplayTable& table = **made;
   const std::vector<BadChunk> cases = {
-      {"reward_implausible", "reward of step 1 [0]", [](TransitionChunk* c) {
-         c->set_reward(1, 3e38f);
-       }},
-      {"reward_implausible", "reward of step 3", [](TransitionChunk* c) { c->set_reward(3, -2001.f); }},
+      {"reward_implausible", "reward of step 1 [0]",
+       [](TransitionChunk* c) { c->set_reward(1, 3e38f); }},
+      {"reward_implausible", "reward of step 3",
+       [](TransitionChunk* c) { c->set_reward(3, -2001.f); }},
       {"action_out_of_bounds", "action of step 2 [1] is 1000000000",
        [](TransitionChunk* c) { c->set_action(5, 1e9f); }},
       {"action_out_of_bounds", "outside [-1.000000, 1.000000]",
@@ -184,6 +185,23 @@ TEST(ValidationTest, ZeroBoundsMeanUnchecked) {
   big = IndexedChunk(4, 2000);
   big.set_action(1, 2.0f);
   EXPECT_EQ(table->InsertChunk(big).code(), StatusCode::kInvalidArgument);
+}
+
+// A queue holds a Gaussian policy's samples, stored unclipped (DAPG): a sample a
+// few std outside the bounds goes in, an absurd one does not. Every other
+// selector keeps the clipped senders' 0.1 % tolerance.
+TEST(ValidationTest, AQueueAcceptsUnclippedPolicySamplesButNotAbsurdOnes) {
+  auto queue = testing::MakeTable(testing::OpenConfig("queue", 1000));
+  TransitionChunk sample = IndexedChunk(4, 1000);
+  sample.set_action(0, -3.5f);  // 2.5 std of a std-1 policy outside [-1, 1]
+  EXPECT_TRUE(queue->InsertChunk(sample).ok());
+  TransitionChunk absurd = IndexedChunk(4, 2000);
+  absurd.set_action(1, 1e9f);
+  EXPECT_EQ(queue->InsertChunk(absurd).code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(queue->Stats().rejected().at("action_out_of_bounds"), 1u);
+
+  auto uniform = testing::MakeTable(testing::OpenConfig("uniform", 1000));
+  EXPECT_EQ(uniform->InsertChunk(sample).code(), StatusCode::kInvalidArgument);
 }
 
 }  // namespace
