@@ -129,7 +129,7 @@ inline std::vector<int> ProcessesMentioning(const std::string& needle) {
 }
 
 // A col binary as a child process with stdout and stderr in `log` and
-// `extra_env` ("NAME=value") added to this process's environment; sent SIGTERM
+// `extra_env` ("NAME=value") added to (or replacing in) this process's environment; sent SIGTERM
 // (then SIGKILL after 60 s) by pid if it still runs when destroyed.
 class ChildProcess {
  public:
@@ -145,9 +145,15 @@ class ChildProcess {
     posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
                                      0644);
     posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
-    std::vector<std::string> env_strings;
-    for (char** e = environ; *e != nullptr; ++e) env_strings.emplace_back(*e);
-    env_strings.insert(env_strings.end(), extra_env.begin(), extra_env.end());
+    // `extra_env` replaces inherited variables of the same name.
+    std::vector<std::string> env_strings(extra_env.begin(), extra_env.end());
+    for (char** e = environ; *e != nullptr; ++e) {
+      const std::string_view var(*e);
+      const std::string_view name = var.substr(0, var.find('='));
+      bool replaced = false;
+      for (const std::string& x : extra_env) replaced |= x.starts_with(std::string(name) + "=");
+      if (!replaced) env_strings.emplace_back(var);
+    }
     std::vector<char*> envp;
     for (auto& e : env_strings) envp.push_back(e.data());
     envp.push_back(nullptr);

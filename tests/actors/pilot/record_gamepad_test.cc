@@ -21,6 +21,13 @@
 #include "envsim/expert.h"
 #include "tests/actors/pilot/xvfb.h"
 
+#ifdef COL_SANITIZED
+// LeakSanitizer off for pilot_test (read by the sanitizer runtime at exit): the
+// in-process window leaves SDL2's 240 bytes in an unloaded module that no
+// suppression can name (tests/actors/pilot/xvfb.h, PilotEnv). ASan stays on.
+extern "C" int __lsan_is_turned_off() { return 1; }
+#endif
+
 namespace col::pilot {
 namespace {
 

@@ -68,7 +68,7 @@ TEST_F(RecordKeyboardTest, KeyScriptEpisodesAreKeptAsHumanDemonstrations) {
   integration::ChildProcess pilot(COL_PILOT_BINARY,
                                   {"record", "--env", "lunar-lander-continuous", "--episodes", "2",
                                    "--seed", "10", "--out", out, "--screenshot-dir", dir_.string()},
-                                  (dir_ / "pilot.log").string(), {"DISPLAY=" + display_});
+                                  (dir_ / "pilot.log").string(), PilotEnv(display_));
   // The window, then the pointer into it: without a window manager the keyboard
   // focus follows the pointer.
   ASSERT_EQ(Xdo("search --sync --name 'col-pilot record' mousemove --window %1 300 200"), 0)

@@ -11,6 +11,7 @@
 
 #include <chrono>
 #include <string>
+#include <vector>
 
 #include "idl/base/subprocess.h"
 
@@ -57,5 +58,19 @@ class Xvfb {
   pid_t pid_ = -1;
   std::string display_;
 };
+
+// The environment of a col-pilot child on `display`. Under the sanitizers its
+// LeakSanitizer is off: at SDL_Quit, SDL2 unloads a module it loaded that keeps
+// 240 bytes for the process's lifetime, and a leak whose frames lie in an
+// unloaded module (<unknown module>) cannot be named by any suppression
+// (tests/lsan.supp). ASan's memory-error checks stay on. pilot_test itself
+// turns LeakSanitizer off for the same reason (record_gamepad_test.cc).
+inline std::vector<std::string> PilotEnv(const std::string& display) {
+  std::vector<std::string> env = {"DISPLAY=" + display};
+#ifdef COL_SANITIZED
+  env.push_back("ASAN_OPTIONS=detect_leaks=0:abort_on_error=1");
+#endif
+  return env;
+}
 
 }  // namespace col::pilot
