@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -147,6 +148,12 @@ TEST_F(SecurityTest, SecuredRunTrainsAndStrangersNeitherReadNorSteer) {
                                    "--progress-seconds",
                                    "1",
                                    "--no-plot"};
+  if (integration::kSanitized) {  // 16x less work per update (ASan: 574 s with the full size)
+    for (const char* flag : {"--actor-hidden", "--critic-hidden"}) {
+      args.insert(args.end(), {flag, "64", "64"});
+    }
+    *(std::find(args.begin(), args.end(), "--batch-size") + 1) = "128";
+  }
   ChildProcess launch(COL_LAUNCH_BIN, args, dir_ + "/launch.log",
                       {"COL_DDS_DOMAIN=" + std::to_string(domain_)});
 
