@@ -29,6 +29,7 @@
 #include "idl/dds/endpoints.h"
 #include "idl/dds/flags.h"
 #include "idl/dds/reader.h"
+#include "idl/dds/shm_ports.h"
 #include "idl/dds/topics.h"
 #include "idl/dds/writer.h"
 #include "idl/proto/control.pb.h"
@@ -296,6 +297,17 @@ col::Status Supervise(const col::learner::TrainConfig& train, const LaunchOption
   return col::Status::Ok();
 }
 
+// col-launch --clean: the stale ports of `domain` (negative: of every domain).
+col::Status Clean(int domain) {
+  const std::vector<std::string> removed = col::dds::RemoveStaleShmPorts(domain);
+  const std::string which = domain < 0 ? "any DDS domain" : "DDS domain " + std::to_string(domain);
+  std::printf("col-launch --clean: removed %zu stale shared-memory port(s) of %s\n", removed.size(),
+              which.c_str());
+  for (const std::string& name : removed) std::printf("  /dev/shm/%s\n", name.c_str());
+  std::fflush(stdout);
+  return col::Status::Ok();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -332,6 +344,11 @@ int main(int argc, char** argv) {
                  "--dds-profile and --dds-profile-file");
   bool no_plot = false;
   app.add_flag("--no-plot", no_plot, "Do not draw the figure at the end");
+  bool clean = false;
+  app.add_flag("--clean", clean,
+               "Remove the shared-memory files that killed DDS processes left in /dev/shm (of "
+               "--dds-domain if given, else of every domain; files of live processes are kept) "
+               "and exit. A run does this for its own domain at start");
   col::dds::AddDdsFlags(app, &dds);
   app.get_option("--security")
       ->description(
@@ -340,6 +357,12 @@ int main(int argc, char** argv) {
   return col::RunMain("col-launch", app, argc, argv, [&]() -> col::Status {
     o.plot = !no_plot;
     COL_RETURN_IF_ERROR(col::SetupLogging("col-launch", flags.log_level()));
+    if (clean) {
+      int domain = -1;
+      if (app.count("--dds-domain") > 0)
+        COL_ASSIGN_OR_RETURN(domain, col::dds::ResolveDomainId(dds));
+      return Clean(domain);
+    }
     COL_RETURN_IF_ERROR(col::FlagValueError(flags.Resolve()).WithContext("config refused"));
     if (col::learner::IsDapg(train)) {
       return col::InvalidArgument(
@@ -365,6 +388,12 @@ int main(int argc, char** argv) {
     {
       std::ofstream f(ctx.config_path);
       f << flags.ToToml();
+    }
+    // A col-launch killed with SIGKILL leaves its own ports (its children, told by
+    // PR_SET_PDEATHSIG, end cleanly): remove what the last run on this domain left.
+    if (const auto stale = col::dds::RemoveStaleShmPorts(dds.domain_id); !stale.empty()) {
+      spdlog::info("removed {} stale shared-memory port(s) of DDS domain {} (a killed run's)",
+                   stale.size(), dds.domain_id);
     }
     COL_ASSIGN_OR_RETURN(auto participant, LauncherParticipant(dds));
     ctx.launcher_guid = participant->guid_prefix();

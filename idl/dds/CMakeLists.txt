@@ -9,6 +9,7 @@ add_library(col_dds STATIC
   flags.cc
   participant.cc
   proto_type.cc
+  shm_ports.cc
   reader.cc
   sole_writer.cc
   stats_publisher.cc

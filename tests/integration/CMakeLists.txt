@@ -18,7 +18,7 @@ target_compile_definitions(security_test PRIVATE
   COL_CONFIG_DIR="${CMAKE_SOURCE_DIR}/deploy/configs")
 add_dependencies(security_test col-launch col-replay col-learner col-actor)
 # col-train and col-launch on one config: the same metrics.csv (docs/operations.md).
-col_test(parity_test SOURCES parity_test.cc LIBS col_envsim col_base col_proto)
+col_test(parity_test SOURCES parity_test.cc LIBS col_dds col_envsim col_base col_proto)
 target_compile_definitions(parity_test PRIVATE
   COL_LAUNCH_BIN="$<TARGET_FILE:col-launch>"
   COL_TRAIN_BIN="$<TARGET_FILE:col-train>"
@@ -37,3 +37,9 @@ add_dependencies(intervene_test col-launch col-replay col-learner col-actor col-
 # rejected by a real col-replay (docs/reliability.md).
 col_test(one_topology_test SOURCES one_topology_test.cc ${COL_ASAN_OPTIONS_SRC} LIBS col_dds col_envsim col_proto)
 add_dependencies(one_topology_test col-replay col-learner)
+# col-launch SIGKILLed: the children's final checkpoints, no process left, --clean.
+col_test(launch_kill_test SOURCES launch_kill_test.cc ${COL_ASAN_OPTIONS_SRC} LIBS col_dds col_envsim col_proto)
+target_compile_definitions(launch_kill_test PRIVATE
+  COL_LAUNCH_BIN="$<TARGET_FILE:col-launch>"
+  COL_CONFIG_DIR="${CMAKE_SOURCE_DIR}/deploy/configs")
+add_dependencies(launch_kill_test col-launch col-replay col-learner col-actor)

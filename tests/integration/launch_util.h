@@ -8,7 +8,6 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
-#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -27,6 +26,7 @@
 #include "envsim/expert.h"
 #include "idl/base/status.h"
 #include "idl/base/subprocess.h"
+#include "idl/dds/shm_ports.h"
 
 extern char** environ;
 
@@ -59,55 +59,13 @@ inline long long NumberAfter(const std::string& text, const std::string& prefix,
   return std::stoll(text.substr(i, j - i));
 }
 
-// Shared-memory files of one DDS domain: Fast DDS names them after the port,
-// and a domain owns ports 7400 + 250 * domain .. + 249.
-inline std::vector<std::string> ShmFilesOfDomain(int domain) {
-  std::vector<std::string> out;
-  std::error_code ec;
-  for (const auto& e : std::filesystem::directory_iterator("/dev/shm", ec)) {
-    const std::string name = e.path().filename().string();
-    const long long port = NumberAfter(name, "fastrtps_port");
-    if (port < 0) continue;
-    if (port >= 7400 + 250 * domain && port < 7400 + 250 * (domain + 1)) out.push_back(name);
-  }
-  return out;
-}
-
-// True if a live process holds `lock` (a Fast DDS port's "_el"/"_sl" listener
-// lock file): its owner keeps an flock on it while the port is open.
-inline bool LockHeld(const std::string& lock) {
-  const int fd = ::open(lock.c_str(), O_RDONLY);
-  if (fd < 0) return false;
-  const bool held = ::flock(fd, LOCK_EX | LOCK_NB) != 0;
-  ::close(fd);
-  return held;
-}
-
-// Removes the port files of `domain` that no live listener holds, except
-// `keep`, and returns their names. A process killed with SIGKILL never drops
-// its references to the ports of the peers it wrote to, so once those peers end
-// cleanly (removing their lock files) the ports stay in /dev/shm with no lock
-// file: `fastdds shm clean` only judges ports that have one.
+// Shared-memory files of one DDS domain, and removing the stale ones: the
+// library's (idl/dds/shm_ports.h), which col-launch uses at start and --clean.
+using dds::RemoveStaleShmPorts;
+using dds::ShmFilesOfDomain;
 inline std::vector<std::string> RemoveUnusedPortsOfDomain(int domain,
                                                           const std::set<std::string>& keep) {
-  std::vector<std::string> removed;
-  for (const std::string& name : ShmFilesOfDomain(domain)) {
-    // Only the port itself ("fastrtps_portN"), not its lock or "sem.*_mutex" files.
-    constexpr std::string_view kPort = "fastrtps_port";
-    if (keep.count(name) || !name.starts_with(kPort) ||
-        name.find_first_not_of("0123456789", kPort.size()) != std::string::npos) {
-      continue;
-    }
-    const std::string path = "/dev/shm/" + name;
-    if (LockHeld(path + "_el") || LockHeld(path + "_sl")) continue;
-    for (const std::string& f :
-         {path, path + "_el", path + "_sl", "/dev/shm/sem." + name + "_mutex"}) {
-      std::error_code ec;
-      std::filesystem::remove(f, ec);
-    }
-    removed.push_back(name);
-  }
-  return removed;
+  return RemoveStaleShmPorts(domain, keep);
 }
 
 // Processes whose command line names `needle` (a run folder).
