@@ -359,8 +359,9 @@ int main(int argc, char** argv) {
     COL_RETURN_IF_ERROR(col::SetupLogging("col-launch", flags.log_level()));
     if (clean) {
       int domain = -1;
-      if (app.count("--dds-domain") > 0)
+      if (app.count("--dds-domain") > 0) {
         COL_ASSIGN_OR_RETURN(domain, col::dds::ResolveDomainId(dds));
+      }
       return Clean(domain);
     }
     COL_RETURN_IF_ERROR(col::FlagValueError(flags.Resolve()).WithContext("config refused"));
