@@ -11,7 +11,10 @@ std::atomic<bool> g_stop{false};
 std::atomic<int> g_signal{0};
 
 void OnSignal(int sig) {
-  if (g_stop.exchange(true)) _exit(130);
+  if (g_stop.exchange(true)) {
+    if (sig == SIGINT) _exit(130);
+    return;
+  }
   g_signal.store(sig);
 }
 

@@ -8,7 +8,11 @@
 namespace col {
 
 // Installs the handlers (idempotent) and returns the flag they set. A second
-// signal while the flag is already set exits at once with status 130.
+// SIGINT while the flag is already set (Ctrl-C twice) exits at once with status
+// 130; SIGTERM only ever asks for the orderly stop, however often it comes: a
+// child of col-launch gets one per thread of col-launch that dies when
+// col-launch is killed (PR_SET_PDEATHSIG fires on every reparenting), and must
+// still write its final checkpoint.
 const std::atomic<bool>& InstallStopSignals();
 
 // The signal that set the flag (0 if none).

@@ -1,7 +1,9 @@
 // col-launch killed with SIGKILL (issue 14): its children, told by
-// PR_SET_PDEATHSIG, end by themselves and no process of the run is left; the
-// shared-memory ports col-launch itself leaves are removed by `col-launch
-// --clean --dds-domain D`, which touches nothing of a live participant.
+// PR_SET_PDEATHSIG (once per dying thread of col-launch), end in order and write
+// their final checkpoints (the replay's and the learner's files are rewritten
+// after the kill); no process of the run is left; the shared-memory ports
+// col-launch itself leaves are removed by `col-launch --clean --dds-domain D`,
+// which touches nothing of a live participant.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
@@ -57,7 +59,7 @@ class LaunchKillTest : public ::testing::Test {
   std::set<std::string> shm_before_;
 };
 
-TEST_F(LaunchKillTest, ChildrenEndAndCleanRemovesWhatTheLauncherLeft) {
+TEST_F(LaunchKillTest, ChildrenCheckpointAndCleanRemovesWhatTheLauncherLeft) {
   const std::string out = dir_ + "/run";
   std::vector<std::string> args = {"--config",
                                    std::string(COL_CONFIG_DIR) + "/col-lunar-dense.toml",
@@ -106,11 +108,13 @@ TEST_F(LaunchKillTest, ChildrenEndAndCleanRemovesWhatTheLauncherLeft) {
       << ReadFile(dir_ + "/launch.log");
   std::this_thread::sleep_for(seconds(2));
 
+  const std::string replay_ckpt = out + "/checkpoints/replay.ckpt";
   const std::string learner_ckpt = out + "/checkpoints/learner.ckpt";
+  const auto killed_at = fs::file_time_type::clock::now();
   ASSERT_EQ(::kill(launch.pid(), SIGKILL), 0);
   EXPECT_NE(launch.Wait(seconds(10)), -1) << "col-launch outlived SIGKILL";
 
-  // Every child ends by itself (its parent is gone).
+  // Every child ends by itself (its parent is gone), checkpointing on the way.
   auto left = integration::ProcessesMentioning(out);
   const auto children_until = Clock::now() + seconds(integration::kSanitized ? 120 : 60);
   while (!left.empty() && Clock::now() < children_until) {
@@ -119,11 +123,13 @@ TEST_F(LaunchKillTest, ChildrenEndAndCleanRemovesWhatTheLauncherLeft) {
   }
   ASSERT_TRUE(left.empty()) << left.size() << " process(es) of the run still up, first pid "
                             << left.front();
-  // Not asserted yet (issue 14, open): that the learner and the replay write their
-  // final checkpoints here. Seen on this machine: the actors log their stop, the
-  // learner and the replay end without their final lines and learner.ckpt keeps
-  // its start-of-RL time.
+  ASSERT_TRUE(fs::exists(replay_ckpt));
   ASSERT_TRUE(fs::exists(learner_ckpt));
+  EXPECT_GE(fs::last_write_time(replay_ckpt), killed_at) << "no final replay checkpoint";
+  EXPECT_GE(fs::last_write_time(learner_ckpt), killed_at) << "no final learner checkpoint";
+  const std::string replay_log = ReadFile(out + "/logs/col-replay.log");
+  EXPECT_NE(replay_log.find("checkpoint " + replay_ckpt + " written"), std::string::npos)
+      << replay_log;
 
   // The launcher's own ports stay behind (it had no chance to close them) ...
   const std::set<std::string> stale = NewShmFiles();
