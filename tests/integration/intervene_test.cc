@@ -278,9 +278,12 @@ TEST_F(InterveneTest, APilotTakesOverActor0ForKStepsAndGivesItBack) {
   EXPECT_EQ(from0, static_cast<uint64_t>(kHoldSteps));
   EXPECT_GE(from1, 20u);
   ASSERT_TRUE(have_replay);
-  EXPECT_EQ(first_replay.expert_inserts_runtime(), 0u);
+  // The first stats the test sees may come after a pilot segment went in (a loaded
+  // machine): the demo file's part of the expert buffer is what was there before any.
+  EXPECT_LE(first_replay.expert_inserts_runtime(), from0 + from1);
   EXPECT_EQ(last_replay.expert_inserts_runtime(), from0 + from1);
-  EXPECT_EQ(last_replay.expert_size(), first_replay.expert_size() + from0 + from1);
+  EXPECT_EQ(last_replay.expert_size(),
+            first_replay.expert_size() - first_replay.expert_inserts_runtime() + from0 + from1);
   EXPECT_TRUE(last_replay.rejected().empty()) << last_replay.ShortDebugString();
   const std::string replay_log = ReadFile(out + "/logs/col-replay.log");
   EXPECT_NE(replay_log.find("demonstration from 'human:pilot-a' added"), std::string::npos);
