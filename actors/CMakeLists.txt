@@ -6,7 +6,7 @@ col_warnings(col_actors_noise)
 # col_actors: the actor side: adder, rollout loop, the policy backed by the
 # learner's network, and the actor service.
 add_library(col_actors STATIC actor.cc adder.cc credit_gate.cc environment_loop.cc
-  intervention_adder.cc network_policy.cc noise_factory.cc takeover.cc)
+  intervention_adder.cc network_policy.cc noise_factory.cc retained_chunks.cc takeover.cc)
 target_link_libraries(col_actors PUBLIC col_envsim col_actors_noise col_base col_core col_proto
   PRIVATE col_learner)
 col_warnings(col_actors)

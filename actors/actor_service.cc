@@ -57,6 +57,11 @@ class ActorProcess {
   Status PublishStats();
   // True when the actor may step now (always, without pacing by credit).
   Result<bool> MayStep();
+  // Writes `chunk` to col/transitions, retrying while the replay holds it back.
+  Status SendChunk(const TransitionChunk& chunk);
+  // After a new credit message: forgets what the replay holds durably and sends
+  // again what it lacks (RetainedChunks).
+  Status ResendIfDue();
   Status RunTraining();
   Status RunEvaluator();
   bool Stopping() const { return stop_.load() || shutdown_; }
@@ -80,6 +85,9 @@ class ActorProcess {
   std::unique_ptr<PilotSeat> seat_;                           // training actors with pilot_seat
   int num_envs_ = 1;
   std::unique_ptr<ChunkAdder> adder_;
+  std::unique_ptr<RetainedChunks> retained_;  // training actors paced by credit
+  uint64_t credits_handled_ = 0;              // pacer_->credits_taken() at the last ResendIfDue
+  uint64_t dropped_logged_ = 0;               // retained_->dropped_chunks() last logged
   std::unique_ptr<InterventionAdder> interventions_;
   std::unique_ptr<Actor> actor_;
   std::unique_ptr<EnvironmentLoop> loop_;
@@ -88,6 +96,7 @@ class ActorProcess {
   uint64_t stats_steps0_ = 0;  // env steps at the previous stats report
   uint64_t incarnation_ = 0;   // this process's nonce (chunks and intervention segments)
   uint64_t backpressure_waits_ = 0;
+  std::optional<Clock::time_point> stopping_since_;  // first write retry after the stop
   EveryPeriod backpressure_log_{std::chrono::seconds(30)};
 };
 
@@ -107,9 +116,6 @@ Status ActorProcess::Open() {
   stats_.emplace(std::move(stats));
   COL_ASSIGN_OR_RETURN(variables_, dds::DdsVariableClient::Create(*participant_));
   COL_RETURN_IF_ERROR(dds::Open(*participant_, dds::kControl, &control_));
-  if (!c_.evaluator && c_.pace_by_credit) {
-    COL_ASSIGN_OR_RETURN(pacer_, CreditPacer::Create(*participant_, c_.actor_id, c_.credit));
-  }
 
   std::vector<std::unique_ptr<envsim::Environment>> envs;
   const int n = c_.evaluator ? 1 : c_.num_envs;
@@ -134,23 +140,15 @@ Status ActorProcess::Open() {
     AdderConfig adder = c_.adder;
     adder.incarnation = NewIncarnation();  // a restart after a crash is new data, not a retransmit
     incarnation_ = adder.incarnation;
+    if (c_.pace_by_credit) {
+      COL_ASSIGN_OR_RETURN(
+          pacer_, CreditPacer::Create(*participant_, c_.actor_id, c_.credit, incarnation_));
+      if (c_.retention.max_bytes > 0) retained_ = std::make_unique<RetainedChunks>(c_.retention);
+    }
     adder_ =
         std::make_unique<ChunkAdder>(c_.actor_id, spec, n, adder, [this](TransitionChunk&& chunk) {
-          for (;;) {
-            Status s = replay_->Insert(chunk);
-            if (s.code() != StatusCode::kDeadlineExceeded) return s;
-            // Between steps here: keep the newest weights and shutdown requests current.
-            COL_RETURN_IF_ERROR(PollControl());
-            COL_RETURN_IF_ERROR(PollWeights().status());
-            COL_RETURN_IF_ERROR(PublishStats());
-            if (Stopping()) return s;
-            ++backpressure_waits_;
-            if (backpressure_log_.ShouldLog("backpressure")) {
-              spdlog::info(
-                  "col-replay is holding transitions back (learner behind the "
-                  "update-to-data ratio); retrying");
-            }
-          }
+          if (retained_) retained_->Sent(chunk, Clock::now());
+          return SendChunk(chunk);
         });
   }
   if (!c_.evaluator && c_.pilot_seat) {
@@ -177,6 +175,57 @@ Status ActorProcess::Open() {
   actor_ = std::make_unique<Actor>(variables_.get(), adder_.get(), interventions_.get());
   loop_ = std::make_unique<EnvironmentLoop>(std::move(envs), actor_.get(), lc, on_episode);
   loop_->set_cockpit(seat_.get());
+  return Status::Ok();
+}
+
+Status ActorProcess::SendChunk(const TransitionChunk& chunk) {
+  for (;;) {
+    Status s = replay_->Insert(chunk);
+    if (s.code() != StatusCode::kDeadlineExceeded) return s;
+    // Between steps here: keep the newest weights and shutdown requests current.
+    COL_RETURN_IF_ERROR(PollControl());
+    COL_RETURN_IF_ERROR(PollWeights().status());
+    COL_RETURN_IF_ERROR(PublishStats());
+    // Stopping: the replay, told on the same shutdown, takes the last chunks past its
+    // rate limiter; give it a few seconds.
+    if (Stopping()) {
+      if (!stopping_since_) stopping_since_ = Clock::now();
+      if (Clock::now() - *stopping_since_ > std::chrono::seconds(5)) return s;
+    }
+    ++backpressure_waits_;
+    if (backpressure_log_.ShouldLog("backpressure")) {
+      spdlog::info(
+          "col-replay is holding transitions back (learner behind the "
+          "update-to-data ratio); retrying");
+    }
+  }
+}
+
+Status ActorProcess::ResendIfDue() {
+  if (!retained_ || pacer_->credits_taken() == credits_handled_) return Status::Ok();
+  credits_handled_ = pacer_->credits_taken();
+  const uint64_t restarts = retained_->replay_restarts();
+  const auto again =
+      retained_->Update(*pacer_->gate().credit(), pacer_->gate().Grant(), Clock::now());
+  if (retained_->dropped_chunks() != dropped_logged_) {
+    spdlog::warn(
+        "{} chunks ({} transitions) dropped from the {} MiB kept for a replay restart since "
+        "start: the replay's checkpoints are too far apart for this rate; a replay crash "
+        "now would lose them",
+        retained_->dropped_chunks(), retained_->dropped_steps(),
+        c_.retention.max_bytes >> 20);
+    dropped_logged_ = retained_->dropped_chunks();
+  }
+  if (again.empty()) return Status::Ok();
+  spdlog::info("sending {} chunks (sequences {}..{}) again: {}", again.size(),
+               again.front()->sequence(), again.back()->sequence(),
+               retained_->replay_restarts() != restarts
+                   ? "col-replay was restarted and its checkpoint lacks them"
+                   : "col-replay lacks them (lost on the way)");
+  for (const TransitionChunk* chunk : again) {
+    Status s = SendChunk(*chunk);
+    if (!s.ok()) return s;
+  }
   return Status::Ok();
 }
 
@@ -223,6 +272,11 @@ Status ActorProcess::PublishStats() {
       a->set_weights_latency_p90_ms(Percentile(latencies_ms_, 0.9));
     }
     a->set_write_retries(backpressure_waits_);
+    if (retained_) {
+      a->set_chunks_retained(retained_->size());
+      a->set_chunks_resent(retained_->resent());
+      a->set_retention_dropped_steps(retained_->dropped_steps());
+    }
     if (!c_.evaluator) {
       a->set_pacing(std::string(PacingName(pacer_ ? pacer_->pacing(now) : Pacing::kNone)));
       a->set_credit_pauses(pacer_ ? pacer_->pauses() : 0);
@@ -244,7 +298,7 @@ Status ActorProcess::PublishStats() {
 Result<bool> ActorProcess::MayStep() {
   if (!pacer_) return true;
   return pacer_->MayStep(
-      adder_->steps_added(), num_envs_, [this] { return adder_->Flush(); },
+      adder_->steps_added(), adder_->steps_sent(), num_envs_, [this] { return adder_->Flush(); },
       [this] { return PublishStats(); });
 }
 
@@ -268,6 +322,8 @@ Status ActorProcess::RunTraining() {
       continue;
     }
     COL_ASSIGN_OR_RETURN(const bool may_step, MayStep());
+    // Before any new chunk can go out: what a restarted replay lacks goes first.
+    COL_RETURN_IF_ERROR(ResendIfDue());
     if (!may_step) continue;
     if (seat_) COL_RETURN_IF_ERROR(seat_->WaitForStep());
     Status s = loop_->StepAll();
@@ -280,7 +336,15 @@ Status ActorProcess::RunTraining() {
   if (demonstrations_) {
     COL_RETURN_IF_ERROR(demonstrations_->WaitForAcknowledgments(std::chrono::seconds(5)));
   }
-  return replay_->WaitForAcknowledgments(std::chrono::seconds(5));
+  // A replay killed within its lease is still matched and never acknowledges: say so,
+  // but it is no error of this actor's.
+  if (Status s = replay_->WaitForAcknowledgments(std::chrono::seconds(5)); !s.ok()) {
+    spdlog::warn(
+        "not every chunk was acknowledged by col-replay within 5 s ({}); {} chunks were "
+        "still kept for a replay restart",
+        s.ToString(), retained_ ? retained_->size() : 0);
+  }
+  return Status::Ok();
 }
 
 Status ActorProcess::RunEvaluator() {

@@ -16,6 +16,7 @@
 
 #include "actors/adder.h"
 #include "actors/credit_gate.h"
+#include "actors/retained_chunks.h"
 #include "actors/intervention_adder.h"
 #include "actors/noise_factory.h"
 #include "actors/pilot_seat.h"
@@ -48,6 +49,10 @@ struct ActorServiceConfig {
   // blocking in a chunk write. Off: always step (the replay's back-pressure applies).
   bool pace_by_credit = true;
   CreditGateConfig credit;  // staleness and resume threshold of the pacing
+  // Chunks kept until a durable replay checkpoint holds them, and sent again to a
+  // restarted replay or when lost on the way (needs pace_by_credit: the horizons
+  // come with the credit). max_bytes 0: keep none.
+  RetentionConfig retention;
 
   // Let pilots watch and fly this actor (training actors only; evaluators never).
   bool pilot_seat = true;

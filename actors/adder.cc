@@ -1,15 +1,10 @@
 #include "actors/adder.h"
 
-#include <random>
+#include "idl/base/nonce.h"
 
 namespace col::actors {
 
-uint64_t NewIncarnation() {
-  std::random_device rd;
-  uint64_t x = 0;
-  while (x == 0) x = (static_cast<uint64_t>(rd()) << 32) ^ rd();
-  return x;
-}
+uint64_t NewIncarnation() { return NewNonce(); }
 
 ChunkAdder::ChunkAdder(uint32_t actor_id, const EnvironmentSpec& spec, int slots,
                        AdderConfig config, Sink sink)
@@ -87,6 +82,7 @@ Status ChunkAdder::Send(Open& o) {
   o.active = false;
   if (o.chunk.num_steps() == 0) return Status::Ok();
   o.chunk.set_sequence(sequence_++);
+  o.chunk.set_steps_before(steps_sent_);
   steps_sent_ += o.chunk.num_steps();
   return sink_(std::move(o.chunk));
 }

@@ -9,10 +9,12 @@ namespace col::actors {
 
 Result<std::unique_ptr<CreditPacer>> CreditPacer::Create(dds::Participant& participant,
                                                          uint32_t actor_id,
-                                                         CreditGateConfig config) {
+                                                         CreditGateConfig config,
+                                                         uint64_t incarnation) {
   COL_ASSIGN_OR_RETURN(auto reader,
                        dds::Reader<InsertCredit>::Create(participant, dds::kInsertCredit));
-  return std::unique_ptr<CreditPacer>(new CreditPacer(std::move(reader), actor_id, config));
+  return std::unique_ptr<CreditPacer>(
+      new CreditPacer(std::move(reader), actor_id, config, incarnation));
 }
 
 void CreditPacer::LogPacing(Pacing p) {
@@ -33,6 +35,13 @@ void CreditPacer::LogPacing(Pacing p) {
     case Pacing::kUnlimited:
       spdlog::info("col-replay does not limit inserts: stepping unpaced");
       break;
+    case Pacing::kLost:
+      spdlog::warn(
+          "no insert credit from col-replay for {} ms after it had come (it died, was "
+          "stopped or is cut off): paused until it is back; the chunks it may lack are kept "
+          "and sent again",
+          config_.stale_after.count());
+      break;
     case Pacing::kCredit:
       spdlog::info(
           "pacing by insert credit from col-replay: {} active actors share up to {} "
@@ -51,9 +60,10 @@ void CreditPacer::Take(const InsertCredit& credit, Clock::time_point now) {
   }
   last_credit_ = {now, credit.sequence()};
   gate_.Update(credit, now);
+  ++credits_taken_;
 }
 
-Result<bool> CreditPacer::MayStep(uint64_t added, int num_envs,
+Result<bool> CreditPacer::MayStep(uint64_t added, uint64_t sent, int num_envs,
                                   const std::function<Status()>& on_pause,
                                   const std::function<Status()>& between) {
   COL_ASSIGN_OR_RETURN(auto credits, credit_->Take());
@@ -69,7 +79,7 @@ Result<bool> CreditPacer::MayStep(uint64_t added, int num_envs,
     return false;
   }
   LogPacing(gate_.pacing(now));
-  if (gate_.MayStep(added, num_envs, now)) {
+  if (gate_.MayStep(added, num_envs, now, sent)) {
     if (paused_since_) {
       wait_s_ += ToSeconds(now - *paused_since_);
       paused_since_.reset();

@@ -27,15 +27,23 @@ class CreditPacer {
   using Clock = std::chrono::steady_clock;
 
   // Opens col/insert_credit on `participant` (which outlives the pacer).
+  // `incarnation`: the actor process's nonce (CreditGate).
   static Result<std::unique_ptr<CreditPacer>> Create(dds::Participant& participant,
-                                                     uint32_t actor_id, CreditGateConfig config);
+                                                     uint32_t actor_id, CreditGateConfig config,
+                                                     uint64_t incarnation = 0);
 
-  // True when the actor, which has added `added` transitions, may step its
-  // `num_envs` environments now. Otherwise: on the first refusal of a pause
-  // `on_pause` ran (granted steps waiting in open chunks go out now); every
-  // refusal waited at most 1 ms for new credit; `between` (stats) ran.
-  Result<bool> MayStep(uint64_t added, int num_envs, const std::function<Status()>& on_pause,
+  // True when the actor, which has added `added` transitions and sent `sent` of
+  // them, may step its `num_envs` environments now. Otherwise: on the first
+  // refusal of a pause `on_pause` ran (granted steps waiting in open chunks go out
+  // now); every refusal waited at most 1 ms for new credit; `between` (stats) ran.
+  Result<bool> MayStep(uint64_t added, uint64_t sent, int num_envs,
+                       const std::function<Status()>& on_pause,
                        const std::function<Status()>& between);
+
+  // The newest credit and this actor's grant in it.
+  const CreditGate& gate() const { return gate_; }
+  // Credit messages taken so far (a change means a new one arrived).
+  uint64_t credits_taken() const { return credits_taken_; }
   // Stepping (re)starts now: the grace before "no credit" is logged, and the
   // wait for a first credit, count from here.
   void Restart() { pacing_since_ = Clock::now(); }
@@ -49,8 +57,9 @@ class CreditPacer {
   }
 
  private:
-  CreditPacer(dds::Reader<InsertCredit> reader, uint32_t actor_id, CreditGateConfig config)
-      : credit_(std::move(reader)), gate_(actor_id, config), config_(config) {}
+  CreditPacer(dds::Reader<InsertCredit> reader, uint32_t actor_id, CreditGateConfig config,
+              uint64_t incarnation)
+      : credit_(std::move(reader)), gate_(actor_id, config, incarnation), config_(config) {}
   void Take(const InsertCredit& credit, Clock::time_point now);
   void LogPacing(Pacing p);
 
@@ -62,6 +71,7 @@ class CreditPacer {
   std::optional<Clock::time_point> paused_since_;
   std::optional<std::pair<Clock::time_point, uint64_t>> last_credit_;  // receipt time, sequence
   uint64_t pauses_ = 0;
+  uint64_t credits_taken_ = 0;
   double wait_s_ = 0;
 };
 

@@ -13,9 +13,14 @@ namespace col::envsim {
 namespace {
 
 // Plausibility bounds (EnvironmentSpec), measured by tests/envsim/plausibility_test.cc:
-// max |obs| 5.15 (random) / 1.53 (heuristic); max |reward| 100 dense, 483 sparse
-// (its whole return at the end).
-constexpr float kObsAbsMax = 100.0f;
+// max |obs| 5.15 (random) / 1.53 (heuristic) / 14.4 (actions held at the box's
+// corners); max |reward| 100 dense, 483 sparse (its whole return at the end).
+// The observation bound is physical, not typical: an early policy that holds the
+// main engine and balances climbs for the whole episode (obs[1] 100.3 was seen in
+// a real run, refused by the first bound, 100). Box2D moves a body at most 2 m
+// and turns it at most pi/2 per step, so in 1,000 steps |obs[1]| <= 2013 m / 6.67
+// = 302, |obs[2]|, |obs[3]| <= 20, |obs[4]| (the angle) <= 1571, |obs[5]| <= 31.4.
+constexpr float kObsAbsMax = 1e4f;
 constexpr float kRewardAbsMax = 1e4f;
 
 // SPEC.md §1. Python evaluates these in double; the expressions below keep its

@@ -5,8 +5,12 @@
 namespace col::replay {
 
 Status SaveCheckpoint(const ReplayTable& table, const std::string& path) {
+  return WriteCheckpoint(table.ToCheckpoint(), path);
+}
+
+Status WriteCheckpoint(const ReplayCheckpoint& checkpoint, const std::string& path) {
   std::string payload;
-  if (!table.ToCheckpoint().SerializeToString(&payload)) {
+  if (!checkpoint.SerializeToString(&payload)) {
     return Internal("replay checkpoint " + path + ": serializing the payload failed (over 2 GiB?)");
   }
   return WriteCheckpointFile(path, kReplayCheckpointFormat, payload);

@@ -19,6 +19,8 @@ inline constexpr char kReplayCheckpointFormat[] = "col.replay.v1";
 // Writes `table`'s state to `path` (via path + ".tmp" and rename). Unavailable
 // names the failing system call.
 Status SaveCheckpoint(const ReplayTable& table, const std::string& path);
+// Writes `checkpoint` (ReplayTable::ToCheckpoint's) to `path`, as SaveCheckpoint.
+Status WriteCheckpoint(const ReplayCheckpoint& checkpoint, const std::string& path);
 
 // Reads and checks a checkpoint file: NotFound, DataLoss for a truncated or
 // corrupt file (bad envelope, format or checksum).

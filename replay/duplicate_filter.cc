@@ -18,18 +18,39 @@ int64_t DuplicateFilter::episodes() const {
 Status DuplicateFilter::Check(const TransitionChunk& c) const {
   auto it = streams_.find({c.actor_id(), c.incarnation()});
   if (it == streams_.end()) return Status::Ok();
+  const uint64_t begin = c.first_step(), end = begin + c.num_steps();
   for (const Episode& e : it->second.episodes) {
     if (e.episode_id != c.episode_id()) continue;
-    if (c.first_step() >= e.next_step) return Status::Ok();
-    return InvalidArgument(
-        "chunk of actor " + std::to_string(c.actor_id()) + " sequence " +
-        std::to_string(c.sequence()) + ": episode " + std::to_string(c.episode_id()) + " steps " +
-        std::to_string(c.first_step()) + ".." +
-        std::to_string(static_cast<uint64_t>(c.first_step()) + c.num_steps() - 1) +
-        " repeat steps already accepted (up to " + std::to_string(e.next_step - 1) +
-        "): a retransmitted chunk");
+    for (const auto& [b, r_end] : e.ranges) {
+      if (end <= b || begin >= r_end) continue;
+      return InvalidArgument("chunk of actor " + std::to_string(c.actor_id()) + " sequence " +
+                             std::to_string(c.sequence()) + ": episode " +
+                             std::to_string(c.episode_id()) + " steps " + std::to_string(begin) +
+                             ".." + std::to_string(end - 1) +
+                             " repeat steps already accepted (" + std::to_string(b) + " up to " +
+                             std::to_string(r_end - 1) + "): a retransmitted chunk");
+    }
+    return Status::Ok();
   }
   return Status::Ok();
+}
+
+void DuplicateFilter::AddRange(std::vector<Range>* ranges, uint32_t begin, uint32_t end) {
+  auto it = std::lower_bound(ranges->begin(), ranges->end(), Range{begin, end});
+  it = ranges->insert(it, {begin, end});
+  // Merge with the neighbours it touches.
+  if (it != ranges->begin() && std::prev(it)->second >= it->first) {
+    std::prev(it)->second = std::max(std::prev(it)->second, it->second);
+    it = std::prev(ranges->erase(it));
+  }
+  while (std::next(it) != ranges->end() && std::next(it)->first <= it->second) {
+    it->second = std::max(it->second, std::next(it)->second);
+    ranges->erase(std::next(it));
+  }
+  if (ranges->size() > kMaxRanges) {
+    (*ranges)[0].second = (*ranges)[1].second;
+    ranges->erase(ranges->begin() + 1);
+  }
 }
 
 void DuplicateFilter::Accept(const TransitionChunk& c) {
@@ -51,18 +72,19 @@ void DuplicateFilter::Accept(const TransitionChunk& c) {
   const auto next = static_cast<uint32_t>(std::min<uint64_t>(end, UINT32_MAX));
   for (Episode& e : s.episodes) {
     if (e.episode_id == c.episode_id()) {
-      e.next_step = std::max(e.next_step, next);
+      AddRange(&e.ranges, c.first_step(), next);
       e.last_use = tick_;
       return;
     }
   }
+  Episode fresh{c.episode_id(), {{c.first_step(), next}}, tick_};
   if (static_cast<int>(s.episodes.size()) >= config_.episodes_per_stream) {
     auto lru = std::min_element(
         s.episodes.begin(), s.episodes.end(),
         [](const Episode& a, const Episode& b) { return a.last_use < b.last_use; });
-    *lru = {c.episode_id(), next, tick_};
+    *lru = std::move(fresh);
   } else {
-    s.episodes.push_back({c.episode_id(), next, tick_});
+    s.episodes.push_back(std::move(fresh));
   }
 }
 
@@ -81,7 +103,12 @@ void DuplicateFilter::Save(google::protobuf::RepeatedPtrField<ChunkStreamState>*
               [](const Episode& a, const Episode& b) { return a.last_use < b.last_use; });
     for (const Episode& e : episodes) {
       st->add_episode_id(e.episode_id);
-      st->add_next_step(e.next_step);
+      st->add_next_step(e.ranges.empty() ? 0 : e.ranges.back().second);
+      st->add_range_count(static_cast<uint32_t>(e.ranges.size()));
+      for (const auto& [b, end] : e.ranges) {
+        st->add_range_begin(b);
+        st->add_range_end(end);
+      }
     }
   }
 }
@@ -96,8 +123,23 @@ void DuplicateFilter::Restore(const google::protobuf::RepeatedPtrField<ChunkStre
     Stream& s = streams_[{st.actor_id(), st.incarnation()}];
     s.episodes.clear();
     const int n = std::min(st.episode_id_size(), st.next_step_size());
-    for (int k = std::max(0, n - config_.episodes_per_stream); k < n; ++k) {
-      s.episodes.push_back({st.episode_id(k), st.next_step(k), ++tick_});
+    // Ranges when the checkpoint has them (all of them consistent), else [0, next_step).
+    const bool ranged = st.range_count_size() == n && st.range_begin_size() == st.range_end_size();
+    int r = 0;
+    for (int k = 0; k < n; ++k) {
+      Episode e{st.episode_id(k), {}, 0};
+      if (ranged) {
+        for (uint32_t j = 0; j < st.range_count(k) && r < st.range_begin_size(); ++j, ++r) {
+          if (st.range_begin(r) < st.range_end(r)) {
+            AddRange(&e.ranges, st.range_begin(r), st.range_end(r));
+          }
+        }
+      } else if (st.next_step(k) > 0) {
+        e.ranges.push_back({0, st.next_step(k)});
+      }
+      if (k < n - config_.episodes_per_stream) continue;
+      e.last_use = ++tick_;
+      s.episodes.push_back(std::move(e));
     }
     s.last_use = ++tick_;
   }

@@ -1,10 +1,12 @@
 // DuplicateFilter: recognises a TransitionChunk the replay has already accepted
-// (a retransmit, e.g. a write the sender retried after a timeout although it had
-// gone through). The key is (actor_id, incarnation, episode_id, first_step): an
-// actor's chunks of one episode arrive in step order, so a chunk whose first
-// step is below the end of the episode's last accepted chunk repeats steps
-// already stored. `incarnation` is the nonce an actor process draws at start, so
-// a restarted actor (same actor_id, episodes and steps from 0 again) is new data.
+// (a retransmit: a write the sender retried after a timeout although it had gone
+// through, or a chunk an actor sent again to a restarted replay). The key is
+// (actor_id, incarnation, episode_id) and the chunk's steps [first_step,
+// first_step + num_steps): a chunk overlapping steps of the episode already
+// accepted is a repeat. The accepted steps are kept as ranges, so a chunk that
+// arrives after later ones of its episode (it was lost and sent again) is new
+// data. `incarnation` is the nonce an actor process draws at start, so a
+// restarted actor (same actor_id, episodes and steps from 0 again) is new data.
 //
 // Memory is bounded: per actor incarnation (a "stream") the episodes_per_stream
 // most recently active episodes, and at most max_streams streams; the least
@@ -54,11 +56,16 @@ class DuplicateFilter {
 
  private:
   using Key = std::pair<uint32_t, uint64_t>;  // actor_id, incarnation
+  using Range = std::pair<uint32_t, uint32_t>;  // steps [first, second)
   struct Episode {
     uint64_t episode_id = 0;
-    uint32_t next_step = 0;  // first step after the last accepted chunk
+    std::vector<Range> ranges;  // accepted steps, ascending, disjoint, not adjacent
     uint64_t last_use = 0;
   };
+  // Adds [begin, end) to `ranges`, merging; at most kMaxRanges (the two lowest
+  // merge, the steps between them then count as accepted).
+  static void AddRange(std::vector<Range>* ranges, uint32_t begin, uint32_t end);
+  static constexpr size_t kMaxRanges = 16;
   struct Stream {
     std::vector<Episode> episodes;  // at most episodes_per_stream; linear scan
     uint64_t last_use = 0;

@@ -6,13 +6,17 @@ namespace col::replay {
 
 CreditLedger::CreditLedger(CreditLedgerConfig config) : config_(config) {}
 
-void CreditLedger::Processed(uint32_t actor, uint64_t sequence, uint64_t steps,
-                             Clock::time_point now) {
+void CreditLedger::Processed(const TransitionChunk& chunk, Clock::time_point now) {
   MutexLock lock(&mu_);
-  auto [it, added] = actors_.try_emplace(actor);
-  if (sequence == 0) it->second.processed = 0;
-  it->second.processed += steps;
-  it->second.last_seen = now;
+  auto [it, added] = actors_.try_emplace(chunk.actor_id());
+  Actor& actor = it->second;
+  if (actor.incarnation != chunk.incarnation() ||
+      (chunk.incarnation() == 0 && chunk.sequence() == 0)) {
+    actor.incarnation = chunk.incarnation();
+    actor.processed = 0;
+  }
+  actor.processed = std::max(actor.processed, chunk.steps_before() + chunk.num_steps());
+  actor.last_seen = now;
   if (added && actors_.size() > config_.max_actors) {
     auto idle = std::min_element(actors_.begin(), actors_.end(), [](const auto& a, const auto& b) {
       return a.second.last_seen < b.second.last_seen;
@@ -22,10 +26,25 @@ void CreditLedger::Processed(uint32_t actor, uint64_t sequence, uint64_t steps,
 }
 
 InsertCredit CreditLedger::Grant(const ReplayTable::Credit& credit, Clock::time_point now,
-                                 int connected) const {
+                                 int connected, const std::vector<StreamHorizon>& horizons) const {
   InsertCredit m;
+  auto fill_horizons = [&](ActorCredit* c, uint64_t incarnation) {
+    for (const StreamHorizon& h : horizons) {
+      if (h.actor_id != c->actor_id() || h.incarnation != incarnation) continue;
+      c->set_incarnation(h.incarnation);
+      c->set_received_sequence(h.received);
+      c->set_received_after_gap(h.after_gap);
+      c->set_durable_sequence(h.durable);
+    }
+  };
   if (credit.unlimited) {
+    // No pacing, but the horizons still tell the actors what to keep and send again.
     m.set_unlimited(true);
+    for (const StreamHorizon& h : horizons) {
+      ActorCredit* c = m.add_actors();
+      c->set_actor_id(h.actor_id);
+      fill_horizons(c, h.incarnation);
+    }
     return m;
   }
   const uint64_t steps = static_cast<uint64_t>(std::max<int64_t>(0, credit.steps));
@@ -47,6 +66,8 @@ InsertCredit CreditLedger::Grant(const ReplayTable::Credit& credit, Clock::time_
     c->set_actor_id(id);
     c->set_processed_steps(a.processed);
     c->set_limit_steps(a.processed + (active(a) ? share : joining_share));
+    c->set_incarnation(a.incarnation);
+    fill_horizons(c, a.incarnation);
   }
   m.set_new_actor_limit_steps(joining_share);
   return m;

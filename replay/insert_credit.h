@@ -13,9 +13,11 @@
 #include <chrono>
 #include <cstdint>
 #include <map>
+#include <vector>
 
 #include "idl/base/mutex.h"
 #include "idl/proto/credit.pb.h"
+#include "idl/proto/transitions.pb.h"
 #include "replay/table.h"
 
 namespace col::replay {
@@ -35,21 +37,26 @@ class CreditLedger {
 
   explicit CreditLedger(CreditLedgerConfig config = {});
 
-  // The replay took a chunk of `steps` transitions of `actor` off the wire
-  // (accepted or rejected: no longer in flight). Sequence 0 is a new start of the
-  // actor (a restarted process), which restarts its count.
-  void Processed(uint32_t actor, uint64_t sequence, uint64_t steps, Clock::time_point now);
+  // The replay took `chunk` off the wire (accepted or rejected: no longer in
+  // flight). The actor's processed count is the chunk's steps_before + num_steps
+  // when that is more than it had, so a chunk lost on the way (or one this
+  // replay never saw, before a restart) does not hold the count back. Another
+  // incarnation of the actor (a restarted process) restarts its count; so does
+  // sequence 0 of an actor without one.
+  void Processed(const TransitionChunk& chunk, Clock::time_point now);
 
-  // The message for `credit` at `now` (sequence and wall_time left to the sender).
-  // `connected` is how many transition writers are matched (DDS): actors that are up
-  // but have not sent anything yet. The credit is shared among at least that many,
-  // so the first actor to start cannot take a share meant for the ones still
-  // starting (0: count only the active ones).
-  InsertCredit Grant(const ReplayTable::Credit& credit, Clock::time_point now,
-                     int connected = 0) const;
+  // The message for `credit` at `now` (sequence, wall_time and replay_incarnation
+  // left to the sender). `connected` is how many transition writers are matched
+  // (DDS): actors that are up but have not sent anything yet. The credit is shared
+  // among at least that many, so the first actor to start cannot take a share
+  // meant for the ones still starting (0: count only the active ones). `horizons`
+  // (ReplayTable::Horizons) fill each listed actor's sequence horizons.
+  InsertCredit Grant(const ReplayTable::Credit& credit, Clock::time_point now, int connected = 0,
+                     const std::vector<StreamHorizon>& horizons = {}) const;
 
  private:
   struct Actor {
+    uint64_t incarnation = 0;
     uint64_t processed = 0;
     Clock::time_point last_seen;
   };

@@ -72,6 +72,7 @@ ReplayTable::ReplayTable(const EnvSpec& env, const ReplayTableConfig& config,
       limiter_(config.rate_limiter),
       rng_(config.seed),
       duplicates_(config.duplicates),
+      horizons_({.max_streams = config.duplicates.max_streams}),
       last_stats_time_(Clock::now()) {}
 
 ReplayTable::~ReplayTable() { Close(); }
@@ -96,6 +97,14 @@ Status ReplayTable::WaitLocked(MutexLock& lock, std::condition_variable& cv,
   --*waiters;
   *waited_s += std::chrono::duration<double>(Clock::now() - start).count();
   return st;
+}
+
+void ReplayTable::AdmitAllInserts() {
+  {
+    MutexLock lock(&mu_);
+    admit_all_ = true;
+  }
+  can_insert_.notify_all();
 }
 
 void ReplayTable::Close() {
@@ -161,6 +170,11 @@ Status ReplayTable::InsertChunk(const TransitionChunk& chunk, std::chrono::milli
   if (Status st = ValidateChunk(env_, chunk, config_.max_chunk_steps, action_tolerance, &reason);
       !st.ok()) {
     CountRejection(reason, st);
+    {
+      // Taken off the wire all the same: sending it again would not help.
+      MutexLock lock(&mu_);
+      sequence_gaps_ += horizons_.Taken(chunk.actor_id(), chunk.incarnation(), chunk.sequence());
+    }
     return st;
   }
   const auto n = static_cast<int64_t>(chunk.num_steps());
@@ -168,7 +182,8 @@ Status ReplayTable::InsertChunk(const TransitionChunk& chunk, std::chrono::milli
     MutexLock lock(&mu_);
     if (limiter_.CanBlockInserts()) {
       Status st = WaitLocked(
-          lock, can_insert_, timeout, [&]() COL_REQUIRES(mu_) { return limiter_.CheckInsert(n); },
+          lock, can_insert_, timeout,
+          [&]() COL_REQUIRES(mu_) { return admit_all_ ? Status::Ok() : limiter_.CheckInsert(n); },
           &insert_waiters_, &insert_wait_s_);
       if (closed_) return Cancelled("replay is closed");
       if (!st.ok()) return DeadlineExceeded(st.message());
@@ -177,6 +192,7 @@ Status ReplayTable::InsertChunk(const TransitionChunk& chunk, std::chrono::milli
     }
     // Checked after the wait, under the same lock as the append: two copies of a
     // chunk held by the limiter cannot both pass.
+    sequence_gaps_ += horizons_.Taken(chunk.actor_id(), chunk.incarnation(), chunk.sequence());
     if (Status dup = duplicates_.Check(chunk); !dup.ok()) {
       ++rejected_["duplicate"];
       lock.Unlock();
@@ -195,9 +211,6 @@ Status ReplayTable::InsertChunk(const TransitionChunk& chunk, std::chrono::milli
     }
     limiter_.Inserted(n);
     inserts_total_ += static_cast<uint64_t>(n);
-    auto it = actor_next_sequence_.try_emplace(chunk.actor_id(), 0).first;
-    if (chunk.sequence() > it->second) sequence_gaps_ += chunk.sequence() - it->second;
-    it->second = chunk.sequence() + 1;
   }
   can_sample_.notify_all();
   return Status::Ok();

@@ -33,6 +33,7 @@
 #include "replay/expert_buffer.h"
 #include "replay/rate_limiter.h"
 #include "replay/selectors/registry.h"
+#include "replay/sequence_horizons.h"
 
 namespace col::replay {
 
@@ -110,6 +111,11 @@ class ReplayTable {
   // since the previous Stats call (or since creation).
   ReplayStats Stats();
 
+  // Inserts no longer wait on the rate limiter (they are still counted): the
+  // replay's shutdown takes the actors' last chunks, which the limiter would hold
+  // back for samples no learner will draw any more.
+  void AdmitAllInserts();
+
   // Wakes every waiter; later inserts and samples return Cancelled.
   void Close();
 
@@ -119,6 +125,13 @@ class ReplayTable {
   // differs; DataLoss when its blocks are inconsistent. On error nothing changes.
   // A smaller agent_capacity than the checkpoint's keeps the newest items.
   Status Restore(const ReplayCheckpoint& checkpoint);
+
+  // A checkpoint made by ToCheckpoint is durable now (written and renamed): its
+  // chunk-sequence horizons become the durable ones the insert credit carries.
+  void MarkDurable(const ReplayCheckpoint& checkpoint);
+  // Per actor, how far its newest incarnation's chunks have been taken and are
+  // durable (SequenceHorizons::Newest).
+  std::vector<StreamHorizon> Horizons() const;
 
   // Reseeds the sampling RNG.
   void Seed(uint64_t seed);
@@ -173,6 +186,7 @@ class ReplayTable {
   std::condition_variable can_sample_;  // signalled on inserts and Close
   std::condition_variable can_insert_;  // signalled on samples and Close
   bool closed_ COL_GUARDED_BY(mu_) = false;
+  bool admit_all_ COL_GUARDED_BY(mu_) = false;
   int sample_waiters_ COL_GUARDED_BY(mu_) = 0;
   int insert_waiters_ COL_GUARDED_BY(mu_) = 0;
   std::unique_ptr<ExpertBuffer> expert_ COL_GUARDED_BY(mu_);
@@ -183,8 +197,8 @@ class ReplayTable {
   std::vector<Selection> selection_ COL_GUARDED_BY(mu_);  // reused per batch
   uint64_t next_item_id_ COL_GUARDED_BY(mu_) = 1;
   uint64_t next_demo_episode_ COL_GUARDED_BY(mu_) = 0;
-  std::map<uint32_t, uint64_t> actor_next_sequence_ COL_GUARDED_BY(mu_);
   DuplicateFilter duplicates_ COL_GUARDED_BY(mu_);
+  SequenceHorizons horizons_ COL_GUARDED_BY(mu_);
 
   // Counters.
   uint64_t inserts_total_ COL_GUARDED_BY(mu_) = 0;  // agent transitions accepted

@@ -85,9 +85,8 @@ ReplayCheckpoint ReplayTable::ToCheckpoint() const {
   c.set_samples_total(samples_total_);
   c.set_limiter_inserts(limiter_.inserts());
   c.set_limiter_samples(limiter_.samples());
-  for (const auto& [actor, seq] : actor_next_sequence_)
-    (*c.mutable_actor_next_sequence())[actor] = seq;
   duplicates_.Save(c.mutable_chunk_streams());
+  horizons_.Save(c.mutable_stream_horizons());
   std::ostringstream rng;
   rng << rng_;
   c.set_rng_state(rng.str());
@@ -152,9 +151,8 @@ Status ReplayTable::Restore(const ReplayCheckpoint& c) {
   for (int64_t i = 0; i < expert_->size(); ++i) {
     next_demo_episode_ = std::max(next_demo_episode_, expert_->storage().episode_id(i) + 1);
   }
-  actor_next_sequence_.clear();
-  for (const auto& [actor, seq] : c.actor_next_sequence()) actor_next_sequence_[actor] = seq;
   duplicates_.Restore(c.chunk_streams());
+  horizons_.Restore(c.stream_horizons());
   limiter_.Restore(c.limiter_inserts(), c.limiter_samples());
   rng_ = rng;
   inserts_total_ = c.inserts_total();
@@ -172,6 +170,16 @@ Status ReplayTable::Restore(const ReplayCheckpoint& c) {
   can_sample_.notify_all();
   can_insert_.notify_all();
   return Status::Ok();
+}
+
+void ReplayTable::MarkDurable(const ReplayCheckpoint& checkpoint) {
+  MutexLock lock(&mu_);
+  horizons_.MarkDurable(checkpoint.stream_horizons());
+}
+
+std::vector<StreamHorizon> ReplayTable::Horizons() const {
+  MutexLock lock(&mu_);
+  return horizons_.Newest();
 }
 
 }  // namespace col::replay

@@ -20,6 +20,8 @@ int main(int argc, char** argv) {
   bool no_credit_pacing = false;
   int credit_stale_ms = static_cast<int>(c.credit.stale_after.count());
   bool no_pilot_seat = false;
+  int retain_mb = static_cast<int>(c.retention.max_bytes >> 20);
+  int resend_ms = static_cast<int>(c.retention.resend_after.count());
   int pilot_timeout_ms = static_cast<int>(c.pilot.takeover.pilot_timeout.count());
   col::SetTomlConfig(app, "--config", "TOML file with these flags as keys");
   app.add_option("--env", c.env, "Environment (registry name or gym id)")->capture_default_str();
@@ -50,6 +52,16 @@ int main(int argc, char** argv) {
                  "A paused actor resumes when this many transitions are granted (capped to "
                  "half its share)")
       ->check(CLI::Range(1, 1 << 20))
+      ->capture_default_str();
+  app.add_option("--retain-mb", retain_mb,
+                 "Keep sent chunks up to this many MiB until a durable replay checkpoint "
+                 "holds them, to send again to a restarted col-replay (0: keep none; needs "
+                 "credit pacing)")
+      ->check(CLI::Range(0, 1 << 16))
+      ->capture_default_str();
+  app.add_option("--resend-ms", resend_ms,
+                 "Send a chunk col-replay still lacks again after this long (lost on the way)")
+      ->check(CLI::Range(100, 600000))
       ->capture_default_str();
   app.add_flag("--no-pilot-seat", no_pilot_seat,
                "Refuse pilots (col-pilot intervene): never stream or hand over control");
@@ -87,6 +99,8 @@ int main(int argc, char** argv) {
     c.pace_by_credit = !no_credit_pacing;
     c.credit.stale_after = std::chrono::milliseconds(credit_stale_ms);
     c.pilot_seat = !no_pilot_seat;
+    c.retention.max_bytes = static_cast<uint64_t>(retain_mb) << 20;
+    c.retention.resend_after = std::chrono::milliseconds(resend_ms);
     c.pilot.takeover.pilot_timeout = std::chrono::milliseconds(pilot_timeout_ms);
     COL_RETURN_IF_ERROR(col::SetupLogging("col-actor/" + std::to_string(c.actor_id), log_level));
     const std::atomic<bool>& stop = col::InstallStopSignals();

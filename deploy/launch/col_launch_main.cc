@@ -263,6 +263,8 @@ col::Status Supervise(const col::learner::TrainConfig& train, const LaunchOption
   // learner (final checkpoint), then the replay (final checkpoint). After the
   // learner's own CONTROL_SHUTDOWN most are already gone.
   const auto grace = std::chrono::milliseconds(learner_done ? 15000 : 10000);
+  // A child that fails on its way out is not started again.
+  sup.DisableRestarts();
   if (learner_done) {
     SendShutdown(*control);
     const auto until = Clock::now() + std::chrono::seconds(10);

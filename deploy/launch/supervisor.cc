@@ -40,6 +40,7 @@ Status Supervisor::Spawn(Child& c) {
   std::vector<std::string> args;
   args.push_back(c.spec.binary);
   args.insert(args.end(), c.spec.args.begin(), c.spec.args.end());
+  if (c.restarts > 0) args.insert(args.end(), c.spec.restart_args.begin(), c.spec.restart_args.end());
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -102,6 +103,10 @@ std::vector<Supervisor::Exit> Supervisor::Poll() {
     out.push_back(e);
   }
   return out;
+}
+
+void Supervisor::DisableRestarts() {
+  for (auto& [name, c] : children_) c.spec.restart_on_crash = false;
 }
 
 bool Supervisor::Running(const std::string& name) const {

@@ -24,6 +24,8 @@ struct ChildSpec {
   std::string log_path;           // stdout and stderr go here (appended)
   bool restart_on_crash = false;  // restart when it dies by a signal or non-zero exit
   int max_restarts = 5;
+  // Appended to args when it is restarted (e.g. col-replay's --restore).
+  std::vector<std::string> restart_args = {};
 };
 
 class Supervisor {
@@ -44,6 +46,9 @@ class Supervisor {
     int signal = 0;     // killing signal, or 0
   };
   std::vector<Exit> Poll();
+
+  // No child is restarted any more (the run is shutting down).
+  void DisableRestarts();
 
   bool Running(const std::string& name) const;
   pid_t Pid(const std::string& name) const;

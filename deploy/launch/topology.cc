@@ -75,8 +75,15 @@ Topology BuildTopology(const learner::TrainConfig& train, const LaunchOptions& o
   if (!train.demos.empty()) Append(&replay_args, {"--demos", train.demos});
   if (o.stats_seconds > 0) Append(&replay_args, {"--stats-seconds", Fmt(o.stats_seconds)});
   if (train.resume) replay_args.push_back("--restore");
-  t.children.push_back({"col-replay", ctx.bin_dir + "/col-replay", with_dds(replay_args, "replay"),
-                        out + "/logs/col-replay.log", false, 0});
+  // A crashed replay comes back from its checkpoint; the actors send it again what
+  // that lacks (docs/reliability.md, "A killed replay"). The participant that
+  // died may still be in the Discovery Server's table for its lease: no
+  // one-topology check on a restart.
+  ChildSpec replay{"col-replay", ctx.bin_dir + "/col-replay", with_dds(replay_args, "replay"),
+                   out + "/logs/col-replay.log", true, 10};
+  if (!train.resume) replay.restart_args.push_back("--restore");
+  Append(&replay.restart_args, {"--exclusive-check-seconds", "0"});
+  t.children.push_back(std::move(replay));
 
   std::vector<std::string> learner_args = {"--config",        ctx.config_path,
                                            "--out",           out,

@@ -61,8 +61,9 @@ struct Topology {
 
 // The children of a run with `train` (its out folder, env, seeds, replay and
 // actor settings) and `options`. Logs go to OUT/logs/<name>.log, the replay
-// checkpoint to OUT/checkpoints/replay.ckpt; actors and evaluators restart on a
-// crash (10 times), the replay and the learner do not.
+// checkpoint to OUT/checkpoints/replay.ckpt; the replay (from its checkpoint),
+// the actors and the evaluators restart on a crash (10 times), the learner does
+// not.
 Topology BuildTopology(const learner::TrainConfig& train, const LaunchOptions& options,
                        const LaunchContext& context);
 

@@ -19,6 +19,7 @@
 #include "idl/base/clock.h"
 #include "idl/base/main_runner.h"
 #include "idl/base/mutex.h"
+#include "idl/base/nonce.h"
 #include "idl/dds/control.h"
 #include "idl/dds/endpoints.h"
 #include "idl/dds/reader.h"
@@ -66,8 +67,12 @@ class ReplayProcess {
   bool Stopping() const { return stopping_.load() || stop_.load(); }
   void RequestStop() {
     stopping_ = true;
+    ingest_done_ = true;
     if (table_) table_->Close();
   }
+  // Before the stop: takes the actors' last chunks (sent on the same shutdown)
+  // past the rate limiter, until none came for 500 ms (at most 5 s).
+  void DrainTransitions();
   // Records the first error of a worker and stops the process.
   void Fail(const Status& s) {
     {
@@ -81,6 +86,8 @@ class ReplayProcess {
   const ReplayServiceConfig c_;
   const std::atomic<bool>& stop_;
   std::atomic<bool> stopping_{false};
+  std::atomic<bool> ingest_done_{false};
+  std::atomic<int64_t> last_chunk_{0};  // steady_clock ticks of the last chunk taken
   Mutex error_mu_;
   Status error_ COL_GUARDED_BY(error_mu_);
 
@@ -97,6 +104,8 @@ class ReplayProcess {
   std::optional<dds::StatsPublisher> stats_;
   std::optional<dds::Writer<InsertCredit>> credit_;  // credit thread; unset without limited inserts
   CreditLedger ledger_{c_.credit};
+  // This process's nonce on col/insert_credit: a restarted replay has another.
+  const uint64_t incarnation_ = NewNonce();
   std::vector<std::jthread> workers_;
 };
 
@@ -173,14 +182,16 @@ Status ReplayProcess::Setup() {
 }
 
 void ReplayProcess::IngestLoop() {
-  while (!Stopping()) {
+  // Runs on past a stop request while Run drains the actors' last chunks.
+  while (!ingest_done_.load()) {
     auto chunks = transitions_->WaitTake(milliseconds(50));
     if (!chunks.ok()) return Fail(chunks.status());
+    if (!chunks->empty()) last_chunk_ = Clock::now().time_since_epoch().count();
     for (const TransitionChunk& chunk : *chunks) {
       // Rejections are counted and logged by the table; only shutdown ends the loop.
       const Status s = table_->InsertChunk(chunk);
       if (s.code() == StatusCode::kCancelled) return;
-      ledger_.Processed(chunk.actor_id(), chunk.sequence(), chunk.num_steps(), Clock::now());
+      ledger_.Processed(chunk, Clock::now());
     }
     auto demos = demonstrations_->Take();
     if (!demos.ok()) return Fail(demos.status());
@@ -223,7 +234,9 @@ void ReplayProcess::CreditLoop() {
   EveryPeriod log_every(std::chrono::seconds(60));
   while (!Stopping()) {
     const auto now = Clock::now();
-    InsertCredit m = ledger_.Grant(table_->InsertCredit(), now, transitions_->matched_writers());
+    InsertCredit m = ledger_.Grant(table_->InsertCredit(), now, transitions_->matched_writers(),
+                                   table_->Horizons());
+    m.set_replay_incarnation(incarnation_);
     if (now - last_sent >= heartbeat || m.SerializeAsString() != last.SerializeAsString()) {
       last = m;
       last_sent = now;
@@ -252,10 +265,24 @@ void ReplayProcess::FillStats(Stats& s) const {
 Status ReplayProcess::Checkpoint() {
   if (c_.checkpoint_path.empty()) return Status::Ok();
   const auto start = Clock::now();
-  COL_RETURN_IF_ERROR(SaveCheckpoint(*table_, c_.checkpoint_path));
+  const ReplayCheckpoint checkpoint = table_->ToCheckpoint();
+  COL_RETURN_IF_ERROR(WriteCheckpoint(checkpoint, c_.checkpoint_path));
+  // Written, fsynced and renamed: the actors may forget what it holds.
+  table_->MarkDurable(checkpoint);
   spdlog::info("checkpoint {} written in {:.2f} s", c_.checkpoint_path,
                std::chrono::duration<double>(Clock::now() - start).count());
   return Status::Ok();
+}
+
+void ReplayProcess::DrainTransitions() {
+  if (ingest_done_.load()) return;  // a worker failed
+  table_->AdmitAllInserts();
+  const auto start = Clock::now();
+  last_chunk_ = start.time_since_epoch().count();
+  while (Clock::now() - start < std::chrono::seconds(5) &&
+         Clock::now() - Clock::time_point(Clock::duration(last_chunk_.load())) < milliseconds(500)) {
+    std::this_thread::sleep_for(milliseconds(20));
+  }
 }
 
 Status ReplayProcess::Run() {
@@ -289,6 +316,7 @@ Status ReplayProcess::Run() {
       if (Status s = Checkpoint(); !s.ok()) spdlog::error("periodic {}", s.ToString());
     }
   }
+  DrainTransitions();
   RequestStop();
   workers_.clear();
   {

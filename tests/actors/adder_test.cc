@@ -76,6 +76,10 @@ TEST(ChunkAdderTest, SplitsEpisodesIntoFullChunksAndSendsTheRestAtTheEnd) {
   EXPECT_FALSE(rec.chunks[2].terminal(0));
   EXPECT_FLOAT_EQ(rec.chunks[1].obs(0), 4.0f);  // step 4's obs[0] == 4
   EXPECT_EQ(adder.steps_sent(), 10u);
+  // Each chunk says how many steps were sent before it (the replay's credit count).
+  EXPECT_EQ(rec.chunks[0].steps_before(), 0u);
+  EXPECT_EQ(rec.chunks[1].steps_before(), 4u);
+  EXPECT_EQ(rec.chunks[2].steps_before(), 8u);
 }
 
 TEST(ChunkAdderTest, SlotsKeepSeparateChunksAndFlushSendsPartials) {

@@ -72,14 +72,51 @@ TEST(CreditGateTest, AnUnlistedActorUsesTheNewcomersLimit) {
   EXPECT_FALSE(gate.MayStep(1, 7, t0));
 }
 
-TEST(CreditGateTest, StaleCreditFallsBackToUnpacedStepping) {
-  CreditGate gate(3, CreditGateConfig{.stale_after = milliseconds(500)});
+// A replay restarted from a checkpoint does not list an actor that has sent a lot
+// before: only its open steps count against the newcomer's share, so it steps and
+// its next chunk (which says how many came before it) puts it on the list.
+TEST(CreditGateTest, AnActorWithHistoryUnlistedByARestartedReplayStillGetsTheNewcomersShare) {
+  CreditGate gate(9, {}, /*incarnation=*/55);
+  const auto t0 = Clock::now();
+  gate.Update(Credit(3, 0, 100), t0);  // new_actor_limit 7
+  EXPECT_EQ(gate.Available(50000, 49998), 5);
+  EXPECT_TRUE(gate.MayStep(50000, 5, t0, 49998));
+  EXPECT_FALSE(gate.MayStep(50000, 6, t0, 49998));
+  // Listed for another incarnation of actor 9 (the process before a restart): not this one's.
+  InsertCredit m = Credit(9, 1000, 1100);
+  m.mutable_actors(0)->set_incarnation(54);
+  gate.Update(m, t0);
+  EXPECT_EQ(gate.Grant(), nullptr);
+  EXPECT_EQ(gate.Available(10, 10), 7);
+  m.mutable_actors(0)->set_incarnation(55);
+  gate.Update(m, t0);
+  ASSERT_NE(gate.Grant(), nullptr);
+  EXPECT_EQ(gate.Available(1050, 1050), 50);
+}
+
+TEST(CreditGateTest, StaleCreditFallsBackToUnpacedSteppingWhenAskedTo) {
+  CreditGate gate(3, CreditGateConfig{.stale_after = milliseconds(500), .pause_when_lost = false});
   const auto t0 = Clock::now();
   gate.Update(Credit(3, 0, 0), t0);
   EXPECT_FALSE(gate.MayStep(0, 1, t0 + milliseconds(400)));
   EXPECT_EQ(gate.pacing(t0 + milliseconds(600)), Pacing::kNone);
   EXPECT_TRUE(gate.MayStep(0, 1, t0 + milliseconds(600)));
   EXPECT_FALSE(gate.paused());
+}
+
+// By default credit that came and stopped (the replay died or was stopped) pauses
+// the actor until credit comes again, however much it was granted before.
+TEST(CreditGateTest, CreditThatStopsComingPausesUntilItIsBack) {
+  CreditGate gate(3, CreditGateConfig{.stale_after = milliseconds(500)});
+  const auto t0 = Clock::now();
+  gate.Update(Credit(3, 0, 1000), t0);
+  EXPECT_TRUE(gate.MayStep(0, 1, t0 + milliseconds(400)));
+  EXPECT_EQ(gate.pacing(t0 + milliseconds(600)), Pacing::kLost);
+  EXPECT_FALSE(gate.MayStep(0, 1, t0 + milliseconds(600)));
+  EXPECT_TRUE(gate.paused());
+  EXPECT_EQ(PacingName(Pacing::kLost), "lost");
+  gate.Update(Credit(3, 0, 1000), t0 + milliseconds(700));
+  EXPECT_TRUE(gate.MayStep(0, 1, t0 + milliseconds(700)));
 }
 
 TEST(CreditGateTest, UnlimitedInsertsAreNotPaced) {

@@ -69,7 +69,10 @@ TEST_F(LaunchTopologyTest, TwoActorsAndAnEvaluator) {
   const ChildSpec& replay = Child(t, "col-replay");
   EXPECT_EQ(replay.binary, "/opt/col/bin/col-replay");
   EXPECT_EQ(replay.log_path, "/runs/a/logs/col-replay.log");
-  EXPECT_FALSE(replay.restart_on_crash);
+  // A crashed replay comes back from its checkpoint, without the one-topology check.
+  EXPECT_TRUE(replay.restart_on_crash);
+  EXPECT_EQ(replay.restart_args,
+            (std::vector<std::string>{"--restore", "--exclusive-check-seconds", "0"}));
   // --log-level goes before the subcommand.
   ASSERT_GE(replay.args.size(), 3u);
   EXPECT_EQ(replay.args[0], "--log-level");

@@ -43,3 +43,10 @@ target_compile_definitions(launch_kill_test PRIVATE
   COL_LAUNCH_BIN="$<TARGET_FILE:col-launch>"
   COL_CONFIG_DIR="${CMAKE_SOURCE_DIR}/deploy/configs")
 add_dependencies(launch_kill_test col-launch col-replay col-learner col-actor)
+# col-replay SIGKILLed three times: restarted from its checkpoint, the actors send
+# again what it lacks, and no transition is lost or stored twice.
+col_test(replay_kill_test SOURCES replay_kill_test.cc ${COL_ASAN_OPTIONS_SRC} LIBS col_replay col_dds col_envsim col_proto)
+target_compile_definitions(replay_kill_test PRIVATE
+  COL_LAUNCH_BIN="$<TARGET_FILE:col-launch>"
+  COL_CONFIG_DIR="${CMAKE_SOURCE_DIR}/deploy/configs")
+add_dependencies(replay_kill_test col-launch col-replay col-learner col-actor)

@@ -29,7 +29,7 @@ TEST(DuplicateFilterTest, RejectsRepeatedStepsOfAnEpisodeAndNothingElse) {
   EXPECT_TRUE(Offer(&f, Chunk(3, 77, 5, 64, 64)));
   const Status st = f.Check(Chunk(3, 77, 5, 64, 64));  // the same chunk again
   EXPECT_EQ(st.code(), StatusCode::kInvalidArgument);
-  EXPECT_NE(st.message().find("episode 5 steps 64..127 repeat steps already accepted (up to 127)"),
+  EXPECT_NE(st.message().find("episode 5 steps 64..127 repeat steps already accepted (0 up to 127)"),
             std::string::npos)
       << st.message();
   EXPECT_FALSE(Offer(&f, Chunk(3, 77, 5, 0, 64)));    // an older one
@@ -39,6 +39,38 @@ TEST(DuplicateFilterTest, RejectsRepeatedStepsOfAnEpisodeAndNothingElse) {
   EXPECT_TRUE(Offer(&f, Chunk(4, 77, 5, 0, 64)));     // another actor
   EXPECT_EQ(f.streams(), 2);
   EXPECT_EQ(f.episodes(), 3);
+}
+
+// A chunk lost on the way and sent again after later chunks of its episode (to a
+// restarted replay, or after a stall) is new data; a second copy of it is not.
+TEST(DuplicateFilterTest, AChunkArrivingAfterLaterOnesOfItsEpisodeIsNewData) {
+  DuplicateFilter f;
+  EXPECT_TRUE(Offer(&f, Chunk(3, 77, 5, 0, 64)));
+  EXPECT_TRUE(Offer(&f, Chunk(3, 77, 5, 128, 64)));  // 64..127 lost on the way
+  EXPECT_TRUE(Offer(&f, Chunk(3, 77, 5, 64, 64)));   // sent again: fills the gap
+  EXPECT_FALSE(Offer(&f, Chunk(3, 77, 5, 64, 64)));
+  EXPECT_FALSE(Offer(&f, Chunk(3, 77, 5, 100, 64)));
+  EXPECT_TRUE(Offer(&f, Chunk(3, 77, 5, 192, 8)));
+  // The ranges survive a checkpoint.
+  EXPECT_TRUE(Offer(&f, Chunk(3, 77, 6, 32, 32)));  // 0..31 still missing
+  google::protobuf::RepeatedPtrField<ChunkStreamState> state;
+  f.Save(&state);
+  DuplicateFilter g;
+  g.Restore(state);
+  EXPECT_FALSE(Offer(&g, Chunk(3, 77, 6, 32, 32)));
+  EXPECT_TRUE(Offer(&g, Chunk(3, 77, 6, 0, 32)));
+  EXPECT_FALSE(Offer(&g, Chunk(3, 77, 5, 0, 200)));
+  // A checkpoint written before ranges existed: steps [0, next_step) were accepted.
+  ChunkStreamState old;
+  old.set_actor_id(1);
+  old.set_incarnation(2);
+  old.add_episode_id(0);
+  old.add_next_step(64);
+  state.Clear();
+  *state.Add() = old;
+  g.Restore(state);
+  EXPECT_FALSE(Offer(&g, Chunk(1, 2, 0, 0, 64)));
+  EXPECT_TRUE(Offer(&g, Chunk(1, 2, 0, 64, 64)));
 }
 
 TEST(DuplicateFilterTest, ARestartedActorWithANewIncarnationIsNewData) {

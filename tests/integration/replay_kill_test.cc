@@ -1,0 +1,191 @@
+// col-replay SIGKILLed three times during a run (issue 14): col-launch restarts it
+// from its checkpoint each time, the actors send it again every chunk its
+// checkpoint lacks (RetainedChunks; the replay publishes its durable horizon with
+// the insert credit), its duplicate filter drops what it had, and the run ends
+// its budget. At the end the replay's final checkpoint holds every transition
+// the actors sent exactly once: as many agent rows as the actors' logs say they
+// sent, none of them twice (no two rows of one actor's episode with the same
+// observation and action). The agent buffer is bigger than the run, so nothing
+// is evicted.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <random>
+#include <set>
+#include <string>
+#include <thread>
+#include <tuple>
+#include <vector>
+
+#include "replay/checkpoint.h"
+#include "tests/integration/launch_util.h"
+
+namespace col {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using integration::ChildProcess;
+using integration::NumberAfter;
+using integration::ReadFile;
+using std::chrono::milliseconds;
+using std::chrono::seconds;
+namespace fs = std::filesystem;
+
+constexpr seconds kDeadline{integration::kSanitized ? 500 : 240};
+
+// Occurrences of `needle` in `text`.
+int Count(const std::string& text, const std::string& needle) {
+  int n = 0;
+  for (size_t at = text.find(needle); at != std::string::npos; at = text.find(needle, at + 1)) ++n;
+  return n;
+}
+
+// The pid in the last "started NAME (pid N)" line of col-launch's log, or -1.
+int LastPid(const std::string& launch_log, const std::string& name) {
+  const std::string prefix = "started " + name + " (pid ";
+  const size_t at = launch_log.rfind(prefix);
+  return at == std::string::npos ? -1 : static_cast<int>(NumberAfter(launch_log, prefix, at));
+}
+
+class ReplayKillTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    domain_ = 10 + static_cast<int>((::getpid() * 11 + 5) % 80);
+    dir_ = (fs::temp_directory_path() / ("col-replay-kill." + std::to_string(::getpid()))).string();
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    demos_ = dir_ + "/demos.pb";
+    const Status demos = integration::WriteHeuristicDemos(demos_, 3);
+    ASSERT_TRUE(demos.ok()) << demos.ToString();
+    for (const auto& f : integration::ShmFilesOfDomain(domain_)) shm_before_.insert(f);
+  }
+  void TearDown() override {
+    integration::RemoveUnusedPortsOfDomain(domain_, shm_before_);
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+
+  int domain_ = 0;
+  std::string dir_, demos_;
+  std::set<std::string> shm_before_;
+};
+
+TEST_F(ReplayKillTest, AReplayKilledThreeTimesComesBackAndLosesNoTransition) {
+  const std::string out = dir_ + "/run";
+  // Long enough that the RL phase outlasts the kills by more than a DDS lease (10 s):
+  // a writer blocks on a dead replay's reader until the lease removes it.
+  const int env_steps = integration::kSanitized ? 15000 : 50000;
+  std::vector<std::string> args = {"--config",
+                                   std::string(COL_CONFIG_DIR) + "/col-lunar-dense.toml",
+                                   "--demos",
+                                   demos_,
+                                   "--out",
+                                   out,
+                                   "--pretrain-steps",
+                                   "100",
+                                   "--env-steps",
+                                   std::to_string(env_steps),
+                                   "--eval-every",
+                                   "1000000",
+                                   "--min-replay-size",
+                                   "500",
+                                   "--batch-size",
+                                   "64",
+                                   "--agent-capacity",
+                                   "1000000",
+                                   "--actors",
+                                   "2",
+                                   "--evaluators",
+                                   "0",
+                                   "--replay-checkpoint-seconds",
+                                   "1.5",
+                                   "--dds-domain",
+                                   std::to_string(domain_),
+                                   "--progress-seconds",
+                                   "2",
+                                   "--no-plot"};
+  for (const char* flag : {"--actor-hidden", "--critic-hidden"}) {
+    args.insert(args.end(), {flag, "64", "64"});
+  }
+  const std::string launch_log = dir_ + "/launch.log";
+  ChildProcess launch(COL_LAUNCH_BIN, args, launch_log);
+  ASSERT_GT(launch.pid(), 0);
+
+  const std::string replay_log = out + "/logs/col-replay.log";
+  const std::string learner_log = out + "/logs/col-learner.log";
+  const auto until = Clock::now() + kDeadline;
+  auto wait_for = [&](auto done) {
+    while (launch.running() && Clock::now() < until && !done()) {
+      std::this_thread::sleep_for(milliseconds(100));
+    }
+    return done();
+  };
+  ASSERT_TRUE(wait_for([&] {
+    return ReadFile(learner_log).find("RL phase: weights version") != std::string::npos;
+  })) << ReadFile(launch_log);
+
+  // Three kills at random moments of the RL phase, each once the previous replay is serving.
+  std::mt19937 rng(static_cast<unsigned>(::getpid()));
+  std::uniform_int_distribution<int> pause_ms(500, 3000);
+  for (int kill = 1; kill <= 3; ++kill) {
+    std::this_thread::sleep_for(milliseconds(pause_ms(rng)));
+    ASSERT_TRUE(launch.running()) << ReadFile(launch_log);
+    const int pid = LastPid(ReadFile(launch_log), "col-replay");
+    ASSERT_GT(pid, 0) << ReadFile(launch_log);
+    ASSERT_EQ(::kill(pid, SIGKILL), 0) << "replay pid " << pid;
+    ASSERT_TRUE(wait_for([&] {
+      return Count(ReadFile(replay_log), "col-replay serving env") == kill + 1;
+    })) << "replay not back after kill " << kill << "\n"
+        << ReadFile(launch_log) << ReadFile(replay_log);
+  }
+
+  // The run ends by its budget.
+  int rc = -1;
+  while (rc == -1 && Clock::now() < until) rc = launch.Wait(seconds(1));
+  ASSERT_EQ(rc, 0) << ReadFile(launch_log);
+  const std::string replay = ReadFile(replay_log);
+  EXPECT_EQ(Count(replay, "restored " + out + "/checkpoints/replay.ckpt"), 3) << replay;
+  EXPECT_NE(ReadFile(launch_log).find("col-replay (pid"), std::string::npos);
+  EXPECT_EQ(Count(ReadFile(launch_log), "restarting (") , 3) << ReadFile(launch_log);
+
+  // What the actors sent, by their own count, and what they sent again.
+  long long sent = 0;
+  int resent_to_restarted = 0;
+  for (int a = 0; a < 2; ++a) {
+    const std::string name = "col-actor-" + std::to_string(a);
+    const std::string log = ReadFile(out + "/logs/" + name + ".log");
+    const long long n = NumberAfter(log, "col-actor/" + std::to_string(a) + " sent ");
+    ASSERT_GT(n, 0) << log;
+    sent += n;
+    resent_to_restarted += Count(log, "col-replay was restarted");
+    EXPECT_EQ(log.find("dropped from the"), std::string::npos) << log;
+  }
+  EXPECT_GE(resent_to_restarted, 1) << "no actor had anything to send again: the test proves nothing";
+
+  // Everything is in the final checkpoint, once.
+  auto ckpt = replay::ReadCheckpoint(out + "/checkpoints/replay.ckpt");
+  ASSERT_TRUE(ckpt.ok()) << ckpt.status().ToString();
+  const TransitionBlock& agent = ckpt->agent();
+  EXPECT_EQ(static_cast<long long>(agent.item_id_size()), sent)
+      << "agent rows in the final checkpoint against transitions the actors sent";
+  EXPECT_EQ(static_cast<long long>(ckpt->inserts_total()), sent);
+  const int od = static_cast<int>(ckpt->env().obs_dim()), ad = static_cast<int>(ckpt->env().action_dim());
+  std::set<std::tuple<uint32_t, uint64_t, std::string>> rows;
+  for (int i = 0; i < agent.item_id_size(); ++i) {
+    std::string key(reinterpret_cast<const char*>(agent.obs().data() + i * od), od * sizeof(float));
+    key.append(reinterpret_cast<const char*>(agent.action().data() + i * ad), ad * sizeof(float));
+    rows.emplace(agent.actor_id(i), agent.episode_id(i), std::move(key));
+  }
+  EXPECT_EQ(static_cast<int>(rows.size()), agent.item_id_size()) << "a transition stored twice";
+  // The duplicates the actors sent again were recognised as such (or there were none).
+  const auto dup = ckpt->rejected().find("duplicate");
+  std::cout << "actors sent " << sent << " transitions; agent rows " << agent.item_id_size()
+            << "; duplicates refused " << (dup == ckpt->rejected().end() ? 0 : dup->second)
+            << "; resends to a restarted replay " << resent_to_restarted << "\n";
+}
+
+}  // namespace
+}  // namespace col
