@@ -7,7 +7,11 @@ namespace col::actors {
 Result<bool> Actor::Update() {
   COL_ASSIGN_OR_RETURN(std::optional<WeightSnapshot> w, variables_->Poll());
   if (!w) return false;
-  if (policy_.has_weights() && w->version() < policy_.version()) return false;
+  // Older versions only from a learner restarted from its checkpoint.
+  if (policy_.has_weights() && w->learner_incarnation() == learner_incarnation_ &&
+      w->version() < policy_.version()) {
+    return false;
+  }
   Status s = policy_.LoadWeights(*w);
   if (!s.ok()) {
     ++weights_refused_;
@@ -15,6 +19,7 @@ Result<bool> Actor::Update() {
     return false;
   }
   learner_step_ = w->learner_step();
+  learner_incarnation_ = w->learner_incarnation();
   publish_time_ = w->publish_time();
   ++weights_received_;
   return true;

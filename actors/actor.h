@@ -78,6 +78,7 @@ class Actor {
   InterventionAdder* interventions_;
   NetworkPolicy policy_;
   uint64_t learner_step_ = 0;
+  uint64_t learner_incarnation_ = 0;  // of the weights acting now (WeightSnapshot)
   double publish_time_ = 0;
   uint64_t weights_received_ = 0;
   uint64_t weights_refused_ = 0;

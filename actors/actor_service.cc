@@ -212,8 +212,7 @@ Status ActorProcess::ResendIfDue() {
         "{} chunks ({} transitions) dropped from the {} MiB kept for a replay restart since "
         "start: the replay's checkpoints are too far apart for this rate; a replay crash "
         "now would lose them",
-        retained_->dropped_chunks(), retained_->dropped_steps(),
-        c_.retention.max_bytes >> 20);
+        retained_->dropped_chunks(), retained_->dropped_steps(), c_.retention.max_bytes >> 20);
     dropped_logged_ = retained_->dropped_chunks();
   }
   if (again.empty()) return Status::Ok();

@@ -16,10 +16,10 @@
 
 #include "actors/adder.h"
 #include "actors/credit_gate.h"
-#include "actors/retained_chunks.h"
 #include "actors/intervention_adder.h"
 #include "actors/noise_factory.h"
 #include "actors/pilot_seat.h"
+#include "actors/retained_chunks.h"
 #include "envsim/environment.h"
 #include "idl/base/status.h"
 #include "idl/dds/participant.h"

@@ -8,8 +8,7 @@
 namespace col::actors {
 
 Result<std::unique_ptr<CreditPacer>> CreditPacer::Create(dds::Participant& participant,
-                                                         uint32_t actor_id,
-                                                         CreditGateConfig config,
+                                                         uint32_t actor_id, CreditGateConfig config,
                                                          uint64_t incarnation) {
   COL_ASSIGN_OR_RETURN(auto reader,
                        dds::Reader<InsertCredit>::Create(participant, dds::kInsertCredit));

@@ -4,8 +4,9 @@ namespace col::actors {
 
 uint64_t RetainedChunks::Bytes(const TransitionChunk& c) {
   // The arrays dominate; the fixed fields and the spec are under 100 bytes.
-  return 100 + 4 * static_cast<uint64_t>(c.obs_size() + c.next_obs_size() + c.action_size() +
-                                         c.reward_size()) +
+  return 100 +
+         4 * static_cast<uint64_t>(c.obs_size() + c.next_obs_size() + c.action_size() +
+                                   c.reward_size()) +
          c.terminal_size() + c.truncated_size() + 8 * c.step_policy_version_size();
 }
 
@@ -43,8 +44,8 @@ std::vector<const TransitionChunk*> RetainedChunks::Update(const InsertCredit& c
   // What this replay lacks: from its received horizon up to the end of the gap
   // (or everything when there is no gap, or it has nothing of this actor).
   const uint64_t from = grant ? grant->received_sequence() : 0;
-  const uint64_t to = grant && grant->received_after_gap() > from ? grant->received_after_gap()
-                                                                  : UINT64_MAX;
+  const uint64_t to =
+      grant && grant->received_after_gap() > from ? grant->received_after_gap() : UINT64_MAX;
   bool due = new_replay;
   if (!due) {
     for (const Kept& k : kept_) {

@@ -26,9 +26,9 @@ Status DuplicateFilter::Check(const TransitionChunk& c) const {
       return InvalidArgument("chunk of actor " + std::to_string(c.actor_id()) + " sequence " +
                              std::to_string(c.sequence()) + ": episode " +
                              std::to_string(c.episode_id()) + " steps " + std::to_string(begin) +
-                             ".." + std::to_string(end - 1) +
-                             " repeat steps already accepted (" + std::to_string(b) + " up to " +
-                             std::to_string(r_end - 1) + "): a retransmitted chunk");
+                             ".." + std::to_string(end - 1) + " repeat steps already accepted (" +
+                             std::to_string(b) + " up to " + std::to_string(r_end - 1) +
+                             "): a retransmitted chunk");
     }
     return Status::Ok();
   }

@@ -55,7 +55,7 @@ class DuplicateFilter {
   int64_t episodes() const;
 
  private:
-  using Key = std::pair<uint32_t, uint64_t>;  // actor_id, incarnation
+  using Key = std::pair<uint32_t, uint64_t>;    // actor_id, incarnation
   using Range = std::pair<uint32_t, uint32_t>;  // steps [first, second)
   struct Episode {
     uint64_t episode_id = 0;

@@ -32,9 +32,9 @@ struct SequenceHorizonsConfig {
 struct StreamHorizon {
   uint32_t actor_id = 0;
   uint64_t incarnation = 0;
-  uint64_t received = 0;     // every sequence below was taken
-  uint64_t after_gap = 0;    // lowest sequence taken above `received` (0 = none)
-  uint64_t durable = 0;      // every sequence below is in the newest durable checkpoint
+  uint64_t received = 0;   // every sequence below was taken
+  uint64_t after_gap = 0;  // lowest sequence taken above `received` (0 = none)
+  uint64_t durable = 0;    // every sequence below is in the newest durable checkpoint
 };
 
 class SequenceHorizons {

@@ -331,7 +331,13 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--bin-dir", o.bin_dir, "Folder of the col binaries (default: col-launch's own)");
   app.add_option("--replay-checkpoint-seconds", o.replay_checkpoint_seconds,
-                 "Replay checkpoint period")
+                 "Replay checkpoint period (a killed replay comes back from its newest)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--learner-checkpoint-seconds", o.learner_checkpoint_seconds,
+                 "Learner checkpoint period in the RL phase (a killed learner comes back from "
+                 "its newest)")
+      ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_option("--publish-every", o.publish_every, "Learner updates between weight snapshots")
       ->capture_default_str();

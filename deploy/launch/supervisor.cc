@@ -40,7 +40,8 @@ Status Supervisor::Spawn(Child& c) {
   std::vector<std::string> args;
   args.push_back(c.spec.binary);
   args.insert(args.end(), c.spec.args.begin(), c.spec.args.end());
-  if (c.restarts > 0) args.insert(args.end(), c.spec.restart_args.begin(), c.spec.restart_args.end());
+  if (c.restarts > 0)
+    args.insert(args.end(), c.spec.restart_args.begin(), c.spec.restart_args.end());
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);

@@ -79,21 +79,38 @@ Topology BuildTopology(const learner::TrainConfig& train, const LaunchOptions& o
   // that lacks (docs/reliability.md, "A killed replay"). The participant that
   // died may still be in the Discovery Server's table for its lease: no
   // one-topology check on a restart.
-  ChildSpec replay{"col-replay", ctx.bin_dir + "/col-replay", with_dds(replay_args, "replay"),
-                   out + "/logs/col-replay.log", true, 10};
+  ChildSpec replay{"col-replay",
+                   ctx.bin_dir + "/col-replay",
+                   with_dds(replay_args, "replay"),
+                   out + "/logs/col-replay.log",
+                   true,
+                   10};
   if (!train.resume) replay.restart_args.push_back("--restore");
   Append(&replay.restart_args, {"--exclusive-check-seconds", "0"});
   t.children.push_back(std::move(replay));
 
-  std::vector<std::string> learner_args = {"--config",        ctx.config_path,
-                                           "--out",           out,
-                                           "--publish-every", std::to_string(o.publish_every)};
+  std::vector<std::string> learner_args = {"--config",
+                                           ctx.config_path,
+                                           "--out",
+                                           out,
+                                           "--publish-every",
+                                           std::to_string(o.publish_every),
+                                           "--checkpoint-seconds",
+                                           Fmt(o.learner_checkpoint_seconds)};
   if (train.resume) learner_args.push_back("--resume");
   // The children obey only the launcher, which sends the shutdown once the learner is done.
   if (!ctx.launcher_guid.empty()) learner_args.push_back("--no-shutdown-at-end");
-  t.children.push_back({"col-learner", ctx.bin_dir + "/col-learner",
-                        with_log(with_dds(learner_args, "learner")), out + "/logs/col-learner.log",
-                        false, 0});
+  // A crashed learner resumes from its newest checkpoint (by time or env steps); the
+  // actors keep their weights meanwhile and take the restarted one's.
+  ChildSpec learner{"col-learner",
+                    ctx.bin_dir + "/col-learner",
+                    with_log(with_dds(learner_args, "learner")),
+                    out + "/logs/col-learner.log",
+                    true,
+                    10};
+  if (!train.resume) learner.restart_args.push_back("--resume");
+  Append(&learner.restart_args, {"--exclusive-check-seconds", "0"});
+  t.children.push_back(std::move(learner));
 
   for (int i = 0; i < o.actors; ++i) {
     const std::string name = fmt::format("col-actor-{}", i);

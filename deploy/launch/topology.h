@@ -24,9 +24,10 @@ struct LaunchOptions {
   double max_seconds = 0;  // orderly shutdown after this long (0: run to the budget)
   std::string bin_dir;     // where col-replay, col-learner, col-actor are ("" = next to col-launch)
   bool plot = true;        // draw OUT/figure.png with deploy/plot.py at the end
-  double replay_checkpoint_seconds = 60;  // replay checkpoint period
-  int publish_every = 50;                 // learner updates between weight snapshots
-  double stats_seconds = 0;               // every child's col/stats period (0: each one's default)
+  double replay_checkpoint_seconds = 60;   // replay checkpoint period
+  double learner_checkpoint_seconds = 60;  // learner checkpoint period in the RL phase
+  int publish_every = 50;                  // learner updates between weight snapshots
+  double stats_seconds = 0;                // every child's col/stats period (0: each one's default)
   // ADDR[:PORT]: run fast-discovery-server there (one of this host's IPv4
   // addresses) and give every process the discovery-server profile ("": none).
   std::string discovery_server;
@@ -61,9 +62,8 @@ struct Topology {
 
 // The children of a run with `train` (its out folder, env, seeds, replay and
 // actor settings) and `options`. Logs go to OUT/logs/<name>.log, the replay
-// checkpoint to OUT/checkpoints/replay.ckpt; the replay (from its checkpoint),
-// the actors and the evaluators restart on a crash (10 times), the learner does
-// not.
+// checkpoint to OUT/checkpoints/replay.ckpt; every child restarts on a crash (10
+// times), the replay and the learner from their checkpoints.
 Topology BuildTopology(const learner::TrainConfig& train, const LaunchOptions& options,
                        const LaunchContext& context);
 

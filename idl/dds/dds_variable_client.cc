@@ -48,7 +48,17 @@ Result<std::optional<WeightSnapshot>> DdsVariableClient::Poll() {
   std::optional<WeightSnapshot> newest;
   for (auto& s : snapshots) {
     const uint64_t version = s.message.version();
+    const std::optional<WriterId> before = gate_.learner();
     const WeightsGate::Verdict v = gate_.Judge(version, s.from, matched);
+    if (v == WeightsGate::Verdict::kTake && before && !(*before == s.from)) {
+      // Another learner (a restarted one, from its checkpoint): its versions count from
+      // its own, which may be older.
+      spdlog::info(
+          "col/weights: a new col-learner (participant {}) publishes from version {}; "
+          "the one before (participant {}) had reached {}",
+          s.from.participant, version, before->participant, newest_version_);
+      newest_version_ = version;
+    }
     if (v == WeightsGate::Verdict::kTake || v == WeightsGate::Verdict::kStale) {
       newest_version_ = std::max(newest_version_, version);
       if (v == WeightsGate::Verdict::kTake) newest = std::move(s.message);

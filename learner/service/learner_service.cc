@@ -14,6 +14,7 @@
 #include "envsim/environment.h"
 #include "idl/base/clock.h"
 #include "idl/base/main_runner.h"
+#include "idl/base/nonce.h"
 #include "idl/dds/control.h"
 #include "idl/dds/dds_replay_client.h"
 #include "idl/dds/endpoints.h"
@@ -71,7 +72,9 @@ class LearnerProcess {
   std::optional<dds::Reader<EpisodeSummary>> episodes_;
   std::optional<dds::Reader<Control>> control_;
   uint64_t last_log_steps_ = 0, last_ckpt_steps_ = 0;
-  uint64_t stats_updates0_ = 0;  // learner step at the previous stats report
+  Clock::time_point last_ckpt_time_ = Clock::now();
+  const uint64_t incarnation_ = NewNonce();  // WeightSnapshot.learner_incarnation
+  uint64_t stats_updates0_ = 0;              // learner step at the previous stats report
   Clock::time_point next_housekeeping_ = Clock::now();
 };
 
@@ -104,7 +107,11 @@ Status LearnerProcess::Open(const std::string& config_text) {
 
   LearnerOptions lo;
   lo.env_steps = [this] { return replay_->inserts_total(); };
-  lo.publish = [this](const WeightSnapshot& snapshot) { return weights_->Write(snapshot); };
+  lo.publish = [this](const WeightSnapshot& snapshot) {
+    WeightSnapshot stamped = snapshot;
+    stamped.set_learner_incarnation(incarnation_);
+    return weights_->Write(stamped);
+  };
   lo.publish_every = c_.publish_every;
   lo.sample_timeout = std::chrono::milliseconds(100);
   // The evaluator reports at any moment: its results fill the next log row.
@@ -203,6 +210,7 @@ Status LearnerProcess::Checkpoint() {
   COL_ASSIGN_OR_RETURN(LearnerCheckpoint ck, learner_->MakeCheckpoint());
   ck.set_phase(learner_->phase_name());
   last_ckpt_steps_ = ck.env_steps();
+  last_ckpt_time_ = Clock::now();
   return WriteLearnerCheckpoint(CheckpointPath(), ck);
 }
 
@@ -229,10 +237,11 @@ Status LearnerProcess::Run(const std::string& config_text) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
     COL_RETURN_IF_ERROR(Housekeeping(/*rl=*/true, /*force=*/!stepped));
-    if (t_.checkpoint_every > 0 &&
-        replay_->inserts_total() - last_ckpt_steps_ >= static_cast<uint64_t>(t_.checkpoint_every)) {
-      COL_RETURN_IF_ERROR(Checkpoint());
-    }
+    const bool by_steps = t_.checkpoint_every > 0 && replay_->inserts_total() - last_ckpt_steps_ >=
+                                                         static_cast<uint64_t>(t_.checkpoint_every);
+    const bool by_time = c_.checkpoint_seconds > 0 &&
+                         ToSeconds(Clock::now() - last_ckpt_time_) >= c_.checkpoint_seconds;
+    if (by_steps || by_time) COL_RETURN_IF_ERROR(Checkpoint());
   }
   // Collect the evaluations still arriving for a moment, then the final row and checkpoint.
   const auto until = Clock::now() + std::chrono::seconds(1);

@@ -28,6 +28,9 @@ struct LearnerServiceConfig {
   // Seconds to look, at start, for another learner on the domain (a writer of
   // col/weights from another participant): found, this one refuses. 0 = do not look.
   double exclusive_check_seconds = 2.0;
+  // Seconds between checkpoints in the RL phase, besides train.checkpoint_every's
+  // env steps (0 = by env steps only), so a killed learner loses little.
+  double checkpoint_seconds = 60.0;
   dds::ParticipantConfig dds;  // profile, domain
 };
 

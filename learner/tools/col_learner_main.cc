@@ -33,6 +33,11 @@ int main(int argc, char** argv) {
                  "run when one is there (0 = do not look)")
       ->check(CLI::Range(0.0, 600.0))
       ->capture_default_str();
+  app.add_option("--checkpoint-seconds", c.checkpoint_seconds,
+                 "Also checkpoint every this many seconds of the RL phase (0 = by env steps "
+                 "only)")
+      ->check(CLI::Range(0.0, 1e6))
+      ->capture_default_str();
   bool keep_running = false;
   app.add_flag("--no-shutdown-at-end", keep_running,
                "Do not send CONTROL_SHUTDOWN when the env-step budget is reached");

@@ -280,7 +280,8 @@ void ReplayProcess::DrainTransitions() {
   const auto start = Clock::now();
   last_chunk_ = start.time_since_epoch().count();
   while (Clock::now() - start < std::chrono::seconds(5) &&
-         Clock::now() - Clock::time_point(Clock::duration(last_chunk_.load())) < milliseconds(500)) {
+         Clock::now() - Clock::time_point(Clock::duration(last_chunk_.load())) <
+             milliseconds(500)) {
     std::this_thread::sleep_for(milliseconds(20));
   }
 }

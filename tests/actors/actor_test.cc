@@ -36,11 +36,13 @@ class Source : public VariableSource {
     WeightSnapshot w = learner_->ActorSnapshot();
     w.set_version(version);
     w.set_learner_step(version * 10);
+    w.set_learner_incarnation(incarnation);
     if (broken) w.set_architecture("mlp 3-3 elu tanh");
     if (poison != 0) w.mutable_tensors(0)->set_data(1, poison);
     return w;
   }
   uint64_t version = 1;
+  uint64_t incarnation = 0;  // WeightSnapshot.learner_incarnation
   bool broken = false;
   float poison = 0;  // not 0: written into the first tensor (a NaN or an infinity)
 
@@ -111,6 +113,26 @@ TEST(ActorTest, UpdatesBetweenStepsAndKeepsOldWeightsWhenASnapshotDoesNotFit) {
   EXPECT_EQ(actor.policy_version(), 1u);
   actor.SelectAction(obs, action);
   EXPECT_EQ(action, acted) << "the old weights stay in use";
+}
+
+// A learner restarted from its checkpoint publishes versions older than the ones
+// the actor acts with: taken, because they come from another learner incarnation;
+// an older version of the same incarnation is not.
+TEST(ActorTest, OlderVersionsAreTakenOnlyFromARestartedLearner) {
+  Source source(8, 2);
+  LocalVariableClient client(&source);
+  Actor actor(&client, nullptr);
+  source.version = 40;
+  source.incarnation = 7;
+  ASSERT_TRUE(actor.Update().value());
+  source.version = 39;
+  EXPECT_FALSE(actor.Update().value()) << "older, same learner";
+  EXPECT_EQ(actor.policy_version(), 40u);
+  source.version = 30;
+  source.incarnation = 8;  // restarted from a checkpoint at version 30
+  ASSERT_TRUE(actor.Update().value());
+  EXPECT_EQ(actor.policy_version(), 30u);
+  EXPECT_EQ(actor.learner_step(), 300u);
 }
 
 TEST(ActorTest, NonFiniteWeightsAreRefusedBeforeUseAndNewerGoodOnesStillLoad) {

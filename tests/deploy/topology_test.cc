@@ -96,7 +96,11 @@ TEST_F(LaunchTopologyTest, TwoActorsAndAnEvaluator) {
   EXPECT_EQ(FlagValue(learner.args, "--out"), "/runs/a");
   EXPECT_EQ(FlagValue(learner.args, "--publish-every"), "50");
   EXPECT_EQ(FlagValue(learner.args, "--log-level"), "debug");
-  EXPECT_FALSE(learner.restart_on_crash);
+  EXPECT_EQ(FlagValue(learner.args, "--checkpoint-seconds"), "60");
+  // A crashed learner resumes from its newest checkpoint.
+  EXPECT_TRUE(learner.restart_on_crash);
+  EXPECT_EQ(learner.restart_args,
+            (std::vector<std::string>{"--resume", "--exclusive-check-seconds", "0"}));
 
   for (int i = 0; i < 2; ++i) {
     const ChildSpec& a = Child(t, "col-actor-" + std::to_string(i));

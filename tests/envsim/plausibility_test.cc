@@ -103,8 +103,9 @@ TEST(PlausibilityTest, ActionsHeldAtTheCornersOfTheBoxStayInsideTheBounds) {
       worst.obs = std::max(worst.obs, x.obs);
       worst.reward = std::max(worst.reward, x.reward);
     }
-    std::printf("%s: max |obs| at the action corners %.3g (bound %g), max |reward| %.3g (bound %g)\n",
-                spec.name.c_str(), worst.obs, spec.obs_abs_max, worst.reward, spec.reward_abs_max);
+    std::printf(
+        "%s: max |obs| at the action corners %.3g (bound %g), max |reward| %.3g (bound %g)\n",
+        spec.name.c_str(), worst.obs, spec.obs_abs_max, worst.reward, spec.reward_abs_max);
     EXPECT_LE(2.0f * worst.obs, spec.obs_abs_max);
     EXPECT_LE(2.0f * worst.reward, spec.reward_abs_max);
   }

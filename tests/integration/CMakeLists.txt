@@ -43,10 +43,11 @@ target_compile_definitions(launch_kill_test PRIVATE
   COL_LAUNCH_BIN="$<TARGET_FILE:col-launch>"
   COL_CONFIG_DIR="${CMAKE_SOURCE_DIR}/deploy/configs")
 add_dependencies(launch_kill_test col-launch col-replay col-learner col-actor)
-# col-replay SIGKILLed three times: restarted from its checkpoint, the actors send
-# again what it lacks, and no transition is lost or stored twice.
-col_test(replay_kill_test SOURCES replay_kill_test.cc ${COL_ASAN_OPTIONS_SRC} LIBS col_replay col_dds col_envsim col_proto)
-target_compile_definitions(replay_kill_test PRIVATE
+# col-replay SIGKILLed three times and col-learner once: restarted from their
+# checkpoints, the actors send again what the replay lacks, no transition is lost
+# or stored twice, the actors take the restarted learner's weights.
+col_test(service_kill_test SOURCES service_kill_test.cc ${COL_ASAN_OPTIONS_SRC} LIBS col_replay col_dds col_envsim col_proto)
+target_compile_definitions(service_kill_test PRIVATE
   COL_LAUNCH_BIN="$<TARGET_FILE:col-launch>"
   COL_CONFIG_DIR="${CMAKE_SOURCE_DIR}/deploy/configs")
-add_dependencies(replay_kill_test col-launch col-replay col-learner col-actor)
+add_dependencies(service_kill_test col-launch col-replay col-learner col-actor)

@@ -29,8 +29,9 @@ TEST(DuplicateFilterTest, RejectsRepeatedStepsOfAnEpisodeAndNothingElse) {
   EXPECT_TRUE(Offer(&f, Chunk(3, 77, 5, 64, 64)));
   const Status st = f.Check(Chunk(3, 77, 5, 64, 64));  // the same chunk again
   EXPECT_EQ(st.code(), StatusCode::kInvalidArgument);
-  EXPECT_NE(st.message().find("episode 5 steps 64..127 repeat steps already accepted (0 up to 127)"),
-            std::string::npos)
+  EXPECT_NE(
+      st.message().find("episode 5 steps 64..127 repeat steps already accepted (0 up to 127)"),
+      std::string::npos)
       << st.message();
   EXPECT_FALSE(Offer(&f, Chunk(3, 77, 5, 0, 64)));    // an older one
   EXPECT_FALSE(Offer(&f, Chunk(3, 77, 5, 100, 64)));  // overlapping

@@ -1,12 +1,17 @@
-// col-replay SIGKILLed three times during a run (issue 14): col-launch restarts it
-// from its checkpoint each time, the actors send it again every chunk its
+// col-replay and col-learner SIGKILLed during a run (issue 14), each restarted by
+// col-launch from its own checkpoint while the run goes on to its budget.
+//
+// The replay, killed three times: the actors send it again every chunk its
 // checkpoint lacks (RetainedChunks; the replay publishes its durable horizon with
-// the insert credit), its duplicate filter drops what it had, and the run ends
-// its budget. At the end the replay's final checkpoint holds every transition
-// the actors sent exactly once: as many agent rows as the actors' logs say they
-// sent, none of them twice (no two rows of one actor's episode with the same
-// observation and action). The agent buffer is bigger than the run, so nothing
-// is evicted.
+// the insert credit), its duplicate filter drops what it had. At the end the
+// replay's final checkpoint holds every transition the actors sent exactly once:
+// as many agent rows as the actors' logs say they sent, none of them twice (no two
+// rows of one actor's episode with the same observation and action). The agent
+// buffer is bigger than the run, so nothing is evicted.
+//
+// The learner, killed once after a checkpoint by time: it resumes in the RL phase
+// from that checkpoint, every actor takes the restarted learner's weights (whose
+// versions are older than the ones it acted with), and the run ends its budget.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
@@ -51,11 +56,12 @@ int LastPid(const std::string& launch_log, const std::string& name) {
   return at == std::string::npos ? -1 : static_cast<int>(NumberAfter(launch_log, prefix, at));
 }
 
-class ReplayKillTest : public ::testing::Test {
+class ServiceKillTest : public ::testing::Test {
  protected:
   void SetUp() override {
     domain_ = 10 + static_cast<int>((::getpid() * 11 + 5) % 80);
-    dir_ = (fs::temp_directory_path() / ("col-replay-kill." + std::to_string(::getpid()))).string();
+    dir_ =
+        (fs::temp_directory_path() / ("col-service-kill." + std::to_string(::getpid()))).string();
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     demos_ = dir_ + "/demos.pb";
@@ -73,7 +79,7 @@ class ReplayKillTest : public ::testing::Test {
   std::set<std::string> shm_before_;
 };
 
-TEST_F(ReplayKillTest, AReplayKilledThreeTimesComesBackAndLosesNoTransition) {
+TEST_F(ServiceKillTest, AReplayKilledThreeTimesComesBackAndLosesNoTransition) {
   const std::string out = dir_ + "/run";
   // Long enough that the RL phase outlasts the kills by more than a DDS lease (10 s):
   // a writer blocks on a dead replay's reader until the lease removes it.
@@ -138,7 +144,8 @@ TEST_F(ReplayKillTest, AReplayKilledThreeTimesComesBackAndLosesNoTransition) {
     ASSERT_EQ(::kill(pid, SIGKILL), 0) << "replay pid " << pid;
     ASSERT_TRUE(wait_for([&] {
       return Count(ReadFile(replay_log), "col-replay serving env") == kill + 1;
-    })) << "replay not back after kill " << kill << "\n"
+    })) << "replay not back after kill "
+        << kill << "\n"
         << ReadFile(launch_log) << ReadFile(replay_log);
   }
 
@@ -149,7 +156,7 @@ TEST_F(ReplayKillTest, AReplayKilledThreeTimesComesBackAndLosesNoTransition) {
   const std::string replay = ReadFile(replay_log);
   EXPECT_EQ(Count(replay, "restored " + out + "/checkpoints/replay.ckpt"), 3) << replay;
   EXPECT_NE(ReadFile(launch_log).find("col-replay (pid"), std::string::npos);
-  EXPECT_EQ(Count(ReadFile(launch_log), "restarting (") , 3) << ReadFile(launch_log);
+  EXPECT_EQ(Count(ReadFile(launch_log), "restarting ("), 3) << ReadFile(launch_log);
 
   // What the actors sent, by their own count, and what they sent again.
   long long sent = 0;
@@ -163,7 +170,8 @@ TEST_F(ReplayKillTest, AReplayKilledThreeTimesComesBackAndLosesNoTransition) {
     resent_to_restarted += Count(log, "col-replay was restarted");
     EXPECT_EQ(log.find("dropped from the"), std::string::npos) << log;
   }
-  EXPECT_GE(resent_to_restarted, 1) << "no actor had anything to send again: the test proves nothing";
+  EXPECT_GE(resent_to_restarted, 1)
+      << "no actor had anything to send again: the test proves nothing";
 
   // Everything is in the final checkpoint, once.
   auto ckpt = replay::ReadCheckpoint(out + "/checkpoints/replay.ckpt");
@@ -172,7 +180,8 @@ TEST_F(ReplayKillTest, AReplayKilledThreeTimesComesBackAndLosesNoTransition) {
   EXPECT_EQ(static_cast<long long>(agent.item_id_size()), sent)
       << "agent rows in the final checkpoint against transitions the actors sent";
   EXPECT_EQ(static_cast<long long>(ckpt->inserts_total()), sent);
-  const int od = static_cast<int>(ckpt->env().obs_dim()), ad = static_cast<int>(ckpt->env().action_dim());
+  const int od = static_cast<int>(ckpt->env().obs_dim()),
+            ad = static_cast<int>(ckpt->env().action_dim());
   std::set<std::tuple<uint32_t, uint64_t, std::string>> rows;
   for (int i = 0; i < agent.item_id_size(); ++i) {
     std::string key(reinterpret_cast<const char*>(agent.obs().data() + i * od), od * sizeof(float));
@@ -185,6 +194,85 @@ TEST_F(ReplayKillTest, AReplayKilledThreeTimesComesBackAndLosesNoTransition) {
   std::cout << "actors sent " << sent << " transitions; agent rows " << agent.item_id_size()
             << "; duplicates refused " << (dup == ckpt->rejected().end() ? 0 : dup->second)
             << "; resends to a restarted replay " << resent_to_restarted << "\n";
+}
+
+TEST_F(ServiceKillTest, AKilledLearnerResumesFromItsCheckpointAndTheActorsTakeItsWeights) {
+  const std::string out = dir_ + "/run";
+  const int env_steps = integration::kSanitized ? 12000 : 40000;
+  std::vector<std::string> args = {"--config",
+                                   std::string(COL_CONFIG_DIR) + "/col-lunar-dense.toml",
+                                   "--demos",
+                                   demos_,
+                                   "--out",
+                                   out,
+                                   "--pretrain-steps",
+                                   "100",
+                                   "--env-steps",
+                                   std::to_string(env_steps),
+                                   "--eval-every",
+                                   "1000000",
+                                   "--min-replay-size",
+                                   "500",
+                                   "--batch-size",
+                                   "64",
+                                   "--actors",
+                                   "2",
+                                   "--evaluators",
+                                   "0",
+                                   "--learner-checkpoint-seconds",
+                                   "1",
+                                   "--dds-domain",
+                                   std::to_string(domain_),
+                                   "--progress-seconds",
+                                   "2",
+                                   "--no-plot"};
+  for (const char* flag : {"--actor-hidden", "--critic-hidden"}) {
+    args.insert(args.end(), {flag, "64", "64"});
+  }
+  const std::string launch_log = dir_ + "/launch.log";
+  ChildProcess launch(COL_LAUNCH_BIN, args, launch_log);
+  ASSERT_GT(launch.pid(), 0);
+  const std::string learner_log = out + "/logs/col-learner.log";
+  const std::string learner_ckpt = out + "/checkpoints/learner.ckpt";
+  const auto until = Clock::now() + kDeadline;
+  auto wait_for = [&](auto done) {
+    while (launch.running() && Clock::now() < until && !done()) {
+      std::this_thread::sleep_for(milliseconds(100));
+    }
+    return done();
+  };
+  ASSERT_TRUE(wait_for([&] {
+    return ReadFile(learner_log).find("RL phase: weights version") != std::string::npos;
+  })) << ReadFile(launch_log);
+  // A checkpoint by time in the RL phase, then a kill at a random moment after it.
+  const auto rl_started = fs::file_time_type::clock::now();
+  ASSERT_TRUE(wait_for([&] {
+    std::error_code ec;
+    return fs::last_write_time(learner_ckpt, ec) > rl_started + seconds(1);
+  })) << "no checkpoint by time: "
+      << ReadFile(learner_log);
+  std::mt19937 rng(static_cast<unsigned>(::getpid()));
+  std::this_thread::sleep_for(milliseconds(std::uniform_int_distribution<int>(200, 1500)(rng)));
+  const int pid = LastPid(ReadFile(launch_log), "col-learner");
+  ASSERT_GT(pid, 0) << ReadFile(launch_log);
+  ASSERT_EQ(::kill(pid, SIGKILL), 0);
+
+  int rc = -1;
+  while (rc == -1 && Clock::now() < until) rc = launch.Wait(seconds(1));
+  ASSERT_EQ(rc, 0) << ReadFile(launch_log);
+  const std::string launch_text = ReadFile(launch_log);
+  EXPECT_NE(launch_text.find("learner finished its budget"), std::string::npos) << launch_text;
+  EXPECT_EQ(Count(launch_text, "restarting ("), 1) << launch_text;
+  const std::string learner = ReadFile(learner_log);
+  ASSERT_EQ(Count(learner, "resumed from " + learner_ckpt), 1) << learner;
+  const size_t resumed = learner.find("resumed from ");
+  const long long update = NumberAfter(learner, ": update ", resumed);
+  EXPECT_GT(update, 100) << "resumed from the end of pre-training, not from a checkpoint by time";
+  // Every actor took the restarted learner's weights, older versions though they are.
+  for (int a = 0; a < 2; ++a) {
+    const std::string log = ReadFile(out + "/logs/col-actor-" + std::to_string(a) + ".log");
+    EXPECT_NE(log.find("a new col-learner (participant"), std::string::npos) << log;
+  }
 }
 
 }  // namespace
