@@ -13,6 +13,8 @@
 #include <limits>
 #include <string_view>
 
+#include "idl/checkpoint_file.h"
+
 namespace col::envsim {
 namespace {
 
@@ -63,34 +65,78 @@ void AppendFloats(Field* field, std::span<const float> values) {
   for (float v : values) field->Add(v);
 }
 
-// What reading one length-delimited record found.
-enum class RecordRead {
-  kRecord,     // a complete record parsed into the message
-  kEnd,        // a clean end of file before the record
-  kTruncated,  // the file ends inside the record (or its size prefix)
-  kCorrupt,    // a complete record that does not parse
+// Bytes of the FNV-1a 64 that follows every record of a col.demos.v2 file.
+constexpr int64_t kChecksumBytes = 8;
+
+// One length-delimited record: its size prefix, then its message.
+struct RawRecord {
+  std::string bytes;
+  size_t body = 0;  // where the message starts in bytes
+
+  bool ParseInto(google::protobuf::Message* message) const {
+    return message->ParseFromArray(bytes.data() + body, static_cast<int>(bytes.size() - body));
+  }
 };
 
-// Reads one record at the current position of `in`, a file of `file_size` bytes.
-// A fresh CodedInputStream per record (as protobuf's delimited_message_util
-// does) keeps the 2 GiB per-stream limit per record, and its destructor backs
-// `in` up to the end of the record, so in.ByteCount() is the file offset.
-RecordRead ReadRecord(pio::FileInputStream& in, int64_t file_size,
-                      google::protobuf::Message* message) {
+// A record of `message` as a v2 file holds it: size prefix, message, checksum.
+bool AppendRecord(const google::protobuf::Message& message, std::string* out) {
+  std::string body;
+  if (!message.SerializeToString(&body)) return false;
+  const auto size = static_cast<uint32_t>(body.size());
+  std::string record(pio::CodedOutputStream::VarintSize32(size), '\0');
+  pio::CodedOutputStream::WriteVarint32ToArray(size, reinterpret_cast<uint8_t*>(record.data()));
+  record += body;
+  const uint64_t sum = Fnv1a64(record);
+  *out += record;
+  for (int i = 0; i < kChecksumBytes; ++i) out->push_back(static_cast<char>(sum >> (8 * i)));
+  return true;
+}
+
+// What reading one record found.
+enum class RecordRead {
+  kRecord,     // a complete record (and, when asked for, a checksum that matches it)
+  kEnd,        // a clean end of file before the record
+  kTruncated,  // the file ends inside the record (its size prefix, message or checksum)
+  kCorrupt,    // a complete record too large to be a message
+  kMismatch,   // a complete record whose checksum does not match its bytes
+};
+
+// Reads the checksum that follows `record` in a v2 file and compares it.
+RecordRead ReadChecksum(pio::FileInputStream& in, int64_t file_size, const RawRecord& record) {
+  if (in.ByteCount() + kChecksumBytes > file_size) return RecordRead::kTruncated;
+  pio::CodedInputStream coded(&in);
+  uint64_t stored = 0;
+  if (!coded.ReadLittleEndian64(&stored)) return RecordRead::kTruncated;
+  return stored == Fnv1a64(record.bytes) ? RecordRead::kRecord : RecordRead::kMismatch;
+}
+
+// Reads one record at the current position of `in`, a file of `file_size` bytes,
+// and with `checksummed` the checksum after it. The prefix is kept in its
+// canonical encoding (what every writer writes), which the checksum covers. A
+// fresh CodedInputStream per record (as protobuf's delimited_message_util does)
+// keeps the 2 GiB per-stream limit per record, and its destructor backs `in` up
+// to the end of what it read, so in.ByteCount() is the file offset.
+RecordRead ReadRecord(pio::FileInputStream& in, int64_t file_size, bool checksummed,
+                      RawRecord* record) {
   const int64_t start = in.ByteCount();
   if (start >= file_size) return RecordRead::kEnd;
-  pio::CodedInputStream coded(&in);
-  uint32_t size = 0;
-  if (!coded.ReadVarint32(&size)) return RecordRead::kTruncated;
-  if (start + coded.CurrentPosition() + static_cast<int64_t>(size) > file_size) {
-    return RecordRead::kTruncated;
+  {
+    pio::CodedInputStream coded(&in);
+    uint32_t size = 0;
+    if (!coded.ReadVarint32(&size)) return RecordRead::kTruncated;
+    if (start + coded.CurrentPosition() + static_cast<int64_t>(size) > file_size) {
+      return RecordRead::kTruncated;
+    }
+    if (size > static_cast<uint32_t>(std::numeric_limits<int>::max())) return RecordRead::kCorrupt;
+    record->body = pio::CodedOutputStream::VarintSize32(size);
+    record->bytes.resize(record->body + size);
+    uint8_t* bytes = reinterpret_cast<uint8_t*>(record->bytes.data());
+    pio::CodedOutputStream::WriteVarint32ToArray(size, bytes);
+    if (!coded.ReadRaw(bytes + record->body, static_cast<int>(size))) {
+      return RecordRead::kTruncated;
+    }
   }
-  if (size > static_cast<uint32_t>(std::numeric_limits<int>::max())) return RecordRead::kCorrupt;
-  const pio::CodedInputStream::Limit limit = coded.PushLimit(static_cast<int>(size));
-  const bool parsed = message->ParseFromCodedStream(&coded) && coded.ConsumedEntireMessage() &&
-                      coded.BytesUntilLimit() == 0;
-  coded.PopLimit(limit);
-  return parsed ? RecordRead::kRecord : RecordRead::kCorrupt;
+  return checksummed ? ReadChecksum(in, file_size, *record) : RecordRead::kRecord;
 }
 
 }  // namespace
@@ -156,9 +202,12 @@ Status WriteDemoFile(const std::string& path, const DemoFileHeader& header_in,
     pio::FileOutputStream raw(fd);
     {
       pio::CodedOutputStream out(&raw);
-      auto put = [&out](const google::protobuf::Message& m) {
-        out.WriteVarint32(static_cast<uint32_t>(m.ByteSizeLong()));
-        return m.SerializeToCodedStream(&out);
+      std::string record;
+      auto put = [&out, &record](const google::protobuf::Message& m) {
+        record.clear();
+        if (!AppendRecord(m, &record)) return false;
+        out.WriteRaw(record.data(), static_cast<int>(record.size()));
+        return true;
       };
       ok = put(header);
       for (size_t i = 0; ok && i < episodes.size(); ++i) ok = put(episodes[i]);
@@ -203,7 +252,9 @@ Result<DemoFile> ReadDemoFile(const std::string& path, const EnvironmentSpec* ex
 
   pio::FileInputStream in(fd);
   DemoFile file;
-  switch (ReadRecord(in, file_size, &file.header)) {
+  RawRecord record;
+  // The format is in the header, so its checksum (v2) is read once it parsed.
+  switch (ReadRecord(in, file_size, /*checksummed=*/false, &record)) {
     case RecordRead::kRecord:
       break;
     case RecordRead::kEnd:
@@ -211,11 +262,27 @@ Result<DemoFile> ReadDemoFile(const std::string& path, const EnvironmentSpec* ex
       return DataLoss(path + ": file ends inside its header (" + std::to_string(file_size) +
                       " bytes)");
     case RecordRead::kCorrupt:
+    case RecordRead::kMismatch:
       return DataLoss(path + ": header does not parse: not a col demonstration file");
   }
-  if (file.header.format() != kDemoFormat) {
+  if (!record.ParseInto(&file.header)) {
+    return DataLoss(path + ": header does not parse: not a col demonstration file");
+  }
+  const bool checksummed = file.header.format() == kDemoFormat;
+  if (!checksummed && file.header.format() != kDemoFormatV1) {
     return InvalidArgument(path + ": header format is '" + file.header.format() + "', expected '" +
                            kDemoFormat + "'");
+  }
+  if (checksummed) {
+    switch (ReadChecksum(in, file_size, record)) {
+      case RecordRead::kRecord:
+        break;
+      case RecordRead::kMismatch:
+        return DataLoss(path + ": header: checksum does not match (the file is damaged)");
+      default:
+        return DataLoss(path + ": file ends inside its header (" + std::to_string(file_size) +
+                        " bytes)");
+    }
   }
   const Result<EnvironmentSpec> spec = EnvironmentSpec::FromProto(file.header.env());
   if (!spec.ok()) return spec.status().WithContext(path + ": header");
@@ -227,15 +294,22 @@ Result<DemoFile> ReadDemoFile(const std::string& path, const EnvironmentSpec* ex
   const uint32_t expected = file.header.num_episodes();
   file.episodes.reserve(std::min<uint32_t>(expected, 1u << 16));
   for (uint64_t i = 0;; ++i) {
-    DemoEpisode episode;
     const std::string where = path + ": episode " + std::to_string(i);
-    const RecordRead r = ReadRecord(in, file_size, &episode);
+    const RecordRead r = ReadRecord(in, file_size, checksummed, &record);
     if (r == RecordRead::kEnd) break;
     if (r == RecordRead::kTruncated) {
       file.truncated = true;
       break;
     }
-    if (r == RecordRead::kCorrupt) return DataLoss(where + ": record does not parse (corrupt)");
+    // Damage in the middle of a file is an error, not a shorter file: loading the
+    // episodes around it would silently train on part of the data.
+    if (r == RecordRead::kMismatch) {
+      return DataLoss(where + ": checksum does not match (the file is damaged)");
+    }
+    DemoEpisode episode;
+    if (r != RecordRead::kRecord || !record.ParseInto(&episode)) {
+      return DataLoss(where + ": record does not parse (corrupt)");
+    }
     if (i >= expected) {
       return DataLoss(where + ": the header says the file holds " + std::to_string(expected) +
                       " episodes, found more");
@@ -261,6 +335,13 @@ Result<DemoFile> ReadDemoFile(const std::string& path, const EnvironmentSpec* ex
     // All announced episodes loaded but trailing bytes are a partial record.
     file.warning = path + ": " + std::to_string(file.episodes.size()) +
                    " episodes loaded; trailing bytes after them are a partial record";
+  }
+  if (!checksummed) {
+    if (!file.warning.empty()) file.warning += "; ";
+    file.warning += path + ": format " + kDemoFormatV1 +
+                    ": its records carry no checksum, so damage inside them cannot be detected "
+                    "(col writes " +
+                    kDemoFormat + " now)";
   }
   return file;
 }

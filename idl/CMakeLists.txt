@@ -34,7 +34,8 @@ add_library(col_core STATIC core/environment_spec.cc core/batch.cc core/variable
 target_link_libraries(col_core PUBLIC col_base col_proto)
 col_warnings(col_core)
 
-# col_files: checksummed checkpoint envelopes shared by the replay and the learner.
+# col_files: checksummed checkpoint envelopes shared by the replay and the learner,
+# and the FNV-1a 64 that demonstration files (envsim) checksum their records with.
 add_library(col_files STATIC checkpoint_file.cc)
 target_link_libraries(col_files PUBLIC col_base col_proto)
 col_warnings(col_files)

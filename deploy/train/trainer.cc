@@ -95,7 +95,7 @@ Status Run::Setup(const std::string& config_text) {
   std::vector<DemoEpisode> demos;
   if (!c_.demos.empty()) {
     COL_ASSIGN_OR_RETURN(envsim::DemoFile file, envsim::ReadDemoFile(c_.demos, &spec_));
-    if (file.truncated) spdlog::warn("{}", file.warning);
+    if (!file.warning.empty()) spdlog::warn("{}", file.warning);
     demos = std::move(file.episodes);
   }
   if (learner::UsesDemonstrations(c_) && demos.empty()) {

@@ -36,7 +36,7 @@ Status RunInspect(const std::string& path) {
   const size_t n = file.episodes.size();
   std::printf("total: episodes=%zu steps=%lld mean_return=%.3f landed=%d\n", n,
               static_cast<long long>(steps), n ? total_return / n : 0.0, landed);
-  if (file.truncated) std::printf("warning: %s\n", file.warning.c_str());
+  if (!file.warning.empty()) std::printf("warning: %s\n", file.warning.c_str());
   return Status::Ok();
 }
 

@@ -167,10 +167,12 @@ class Demos(list):
 def read_demos(path):
     """Reads and validates a demonstration file exactly as col-replay does. A
     damaged file raises ValueError (col.DataLossError for a corrupt or truncated
-    one) naming the file, the episode and the field; a file cut short after
-    complete episodes returns those with a warning, as the C++ loader does."""
-    episodes, header, truncated, warning = _col.read_demos(str(path))
-    if truncated:
+    one, or a record whose checksum does not match) naming the file, the episode
+    and the field; a file cut short after complete episodes returns those with a
+    RuntimeWarning, as the C++ loader does, and so does an old col.demos.v1 file
+    (its records carry no checksum)."""
+    episodes, header, _truncated, warning = _col.read_demos(str(path))
+    if warning:
         warnings.warn(warning, RuntimeWarning, stacklevel=2)
     return Demos(episodes, header)
 

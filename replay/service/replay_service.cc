@@ -142,7 +142,7 @@ Status ReplayProcess::Setup() {
   }
   if (!c_.demos.empty() && !restored) {
     COL_ASSIGN_OR_RETURN(envsim::DemoFile file, envsim::ReadDemoFile(c_.demos, &spec));
-    if (file.truncated) spdlog::warn("{}", file.warning);
+    if (!file.warning.empty()) spdlog::warn("{}", file.warning);
     COL_RETURN_IF_ERROR(table_->InsertDemoEpisodes(file.episodes).WithContext(c_.demos));
     spdlog::info("loaded {} demonstration episodes ({} transitions) from {}", file.episodes.size(),
                  table_->Sizes().expert, c_.demos);

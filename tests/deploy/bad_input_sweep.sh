@@ -24,7 +24,22 @@ printf 'env = "lunar-lander-continuous\n' > "$work/unclosed-quote.toml"
 printf 'actor_hidden = [100000, 100000]\n' > "$work/huge-network.toml"
 printf 'no_such_key = 3\n' > "$work/unknown-key.toml"
 printf 'env_steps = "many"\n' > "$work/wrong-type.toml"
-head -c 4096 /dev/urandom > "$work/garbage.pb"
+# Junk that starts with a size prefix past the end of the file, so it never parses as a
+# header: random bytes alone parse as one in about 1 file in 150 (a first byte 0 is an
+# empty header, format ''), which is exit 2 rather than 1, and the sweep failed now and then.
+{ printf '\377\377\377\377\017'; head -c 4091 /dev/urandom; } > "$work/garbage.pb"
+# A real demonstration file with 4 bytes in its middle inverted: every record of a
+# col.demos.v2 file carries a checksum, so the loader refuses it (it used to load).
+if ! "$bin/col-env" record --env lunar-lander-continuous --expert heuristic --episodes 2 \
+    --seed 0 --out "$work/damaged.pb" > /dev/null 2>&1; then
+  echo "bad_input_sweep: col-env record failed" >&2
+  exit 1
+fi
+mid=$(($(stat -c %s "$work/damaged.pb") / 2))
+inverted=$(od -An -tu1 -j "$mid" -N 4 "$work/damaged.pb" |
+  awk '{for (i = 1; i <= NF; i++) printf "\\%03o", 255 - $i}')
+# shellcheck disable=SC2059  # the format is the octal escapes of the inverted bytes
+printf "$inverted" | dd of="$work/damaged.pb" bs=1 seek="$mid" conv=notrunc status=none
 touch "$work/a-file"
 
 failures=0 cases=0
@@ -51,6 +66,14 @@ expect() {
   fi
 }
 
+# expect_message TEXT: the last case's stderr says TEXT.
+expect_message() {
+  if ! grep -qF "$1" "$work/stderr"; then
+    failures=$((failures + 1))
+    echo "FAIL: the last case's message does not say '$1'"
+  fi
+}
+
 # col-train
 expect 2 col-train --config "$work/missing.toml" --out "$work/r1"
 expect 2 col-train --config "$work/unclosed-array.toml" --out "$work/r2"
@@ -63,6 +86,8 @@ expect 2 col-train --env-steps -5 --out "$work/r8"
 expect 2 col-train --bogus-flag
 expect 1 col-train --demos "$work/garbage.pb" --out "$work/r9"
 expect 1 col-train --demos "$work/missing.pb" --out "$work/r10"
+expect 1 col-train --demos "$work/damaged.pb" --out "$work/r11"
+expect_message "checksum does not match"
 # col-launch (all before any child starts)
 expect 2 col-launch --config "$work/unclosed-array.toml" --out "$work/l1"
 expect 2 col-launch --out "$work/a-file/run" --demos "$work/missing.pb"
@@ -93,6 +118,8 @@ expect 2 col-env record --env nope --expert heuristic --episodes 1 --out "$work/
 expect 2 col-env rollout --env lunar-lander-continuous --policy nope
 expect 1 col-env inspect "$work/garbage.pb"
 expect 1 col-env inspect "$work/missing.pb"
+expect 1 col-env inspect "$work/damaged.pb"
+expect_message "checksum does not match"
 expect 2 col-env bogus-subcommand
 
 echo "bad_input_sweep: $cases cases, $failures failed"

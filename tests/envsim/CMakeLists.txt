@@ -1,6 +1,6 @@
 file(GLOB COL_ENVSIM_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 if(COL_ENVSIM_TESTS)
-  col_test(envsim_test SOURCES ${COL_ENVSIM_TESTS} LIBS col_envsim)
+  col_test(envsim_test SOURCES ${COL_ENVSIM_TESTS} LIBS col_envsim col_files)
 endif()
 file(GLOB COL_ENVSIM_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cc)
 if(COL_ENVSIM_BENCHES)

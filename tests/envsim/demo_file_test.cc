@@ -1,5 +1,6 @@
 // Demonstration files round-trip, and every kind of bad file is rejected with an
-// error naming the file, episode and field; a truncated file loads what is whole.
+// error naming the file, episode and field; a truncated file loads what is whole,
+// a damaged one (a checksum that does not match) nothing; v1 files still load.
 #include "envsim/demo_file.h"
 
 #include <gmock/gmock.h>
@@ -9,8 +10,13 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <string>
+#include <string_view>
+#include <vector>
+
+#include "idl/checkpoint_file.h"
 
 namespace col::envsim {
 namespace {
@@ -184,23 +190,175 @@ TEST_F(DemoFileTest, OverwritesAnExistingFile) {
   EXPECT_EQ(f->episodes.size(), 1u);
 }
 
-// Writes a file by hand (bypassing WriteDemoFile's validation).
+// The framings a file can be written in by hand.
+enum class Framing {
+  kChecksummed,  // col.demos.v2: every record followed by its FNV-1a 64
+  kV1,           // col.demos.v1: records only
+};
+
+// Writes a file by hand (bypassing WriteDemoFile's validation), in `framing`;
+// header.format() is written as given.
 void WriteRaw(const std::string& path, const DemoFileHeader& header,
-              const std::vector<DemoEpisode>& episodes) {
+              const std::vector<DemoEpisode>& episodes, Framing framing = Framing::kChecksummed) {
   std::string bytes;
-  auto put = [&bytes](const google::protobuf::Message& m) {
-    std::string body = m.SerializeAsString();
+  auto put = [&bytes, framing](const google::protobuf::Message& m) {
+    std::string record;
+    const std::string body = m.SerializeAsString();
     uint32_t n = static_cast<uint32_t>(body.size());
     while (n >= 0x80) {
-      bytes.push_back(static_cast<char>((n & 0x7f) | 0x80));
+      record.push_back(static_cast<char>((n & 0x7f) | 0x80));
       n >>= 7;
     }
-    bytes.push_back(static_cast<char>(n));
-    bytes += body;
+    record.push_back(static_cast<char>(n));
+    record += body;
+    bytes += record;
+    if (framing == Framing::kChecksummed) {
+      const uint64_t sum = Fnv1a64(record);
+      for (int i = 0; i < 8; ++i) bytes.push_back(static_cast<char>(sum >> (8 * i)));
+    }
   };
   put(header);
   for (const DemoEpisode& e : episodes) put(e);
   std::ofstream(path, std::ios::binary) << bytes;
+}
+
+std::string ReadBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+void WriteBytes(const std::string& path, const std::string& bytes) {
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+}
+
+// Where each record (size prefix and message) of a v2 file starts and ends.
+struct Span {
+  size_t begin, end;
+};
+std::vector<Span> RecordSpans(const std::string& bytes) {
+  std::vector<Span> spans;
+  for (size_t at = 0; at < bytes.size();) {
+    uint64_t size = 0;
+    size_t p = at;
+    for (int shift = 0;; shift += 7) {
+      const auto b = static_cast<unsigned char>(bytes.at(p++));
+      size |= static_cast<uint64_t>(b & 0x7f) << shift;
+      if ((b & 0x80) == 0) break;
+    }
+    spans.push_back({at, p + size});
+    at = p + size + 8;
+  }
+  return spans;
+}
+
+TEST_F(DemoFileTest, WritesVersion2WithAChecksumAfterEveryRecord) {
+  const std::vector<DemoEpisode> episodes = Record(3);
+  const std::string path = Path("demos.pb");
+  ASSERT_TRUE(WriteDemoFile(path, Header(), episodes).ok());
+  const std::string bytes = ReadBytes(path);
+  const std::vector<Span> spans = RecordSpans(bytes);
+  ASSERT_EQ(spans.size(), 4u);  // the header and 3 episodes
+  EXPECT_EQ(spans.back().end + 8, bytes.size());
+  for (const Span& s : spans) {
+    const uint64_t sum = Fnv1a64(std::string_view(bytes).substr(s.begin, s.end - s.begin));
+    uint64_t stored = 0;
+    for (int i = 0; i < 8; ++i) {
+      stored |= static_cast<uint64_t>(static_cast<unsigned char>(bytes[s.end + i])) << (8 * i);
+    }
+    EXPECT_EQ(stored, sum) << "record at " << s.begin;
+  }
+  // The same bytes as the hand-written v2 framing.
+  DemoFileHeader header = Header();
+  header.set_format(kDemoFormat);
+  header.set_num_episodes(3);
+  WriteRaw(Path("raw.pb"), header, episodes);
+  EXPECT_EQ(ReadBytes(Path("raw.pb")), bytes);
+}
+
+// Issue 14: 4 zeroed bytes in the middle of a record used to load silently.
+TEST_F(DemoFileTest, ZeroedBytesInsideAnEpisodeAreDataLossNamingFileAndEpisode) {
+  const std::string path = Path("demos.pb");
+  ASSERT_TRUE(WriteDemoFile(path, Header(), Record(5)).ok());
+  const std::string original = ReadBytes(path);
+  const std::vector<Span> spans = RecordSpans(original);
+  ASSERT_EQ(spans.size(), 6u);  // the header and 5 episodes
+
+  // Episode 2 of 5, and the last one: damage is an error wherever it is, never
+  // a shorter file (no episode comes back).
+  for (const int episode : {2, 4}) {
+    const Span s = spans[1 + episode];
+    const size_t mid = (s.begin + s.end) / 2;
+    ASSERT_GT(mid, s.begin + 4);
+    std::string bytes = original;
+    bytes.replace(mid, 4, std::string(4, '\0'));
+    ASSERT_NE(bytes, original);
+    WriteBytes(path, bytes);
+    Result<DemoFile> f = ReadDemoFile(path, &env_.spec());
+    ASSERT_FALSE(f.ok()) << "episode " << episode << ": loaded " << f->episodes.size();
+    EXPECT_EQ(f.status().code(), StatusCode::kDataLoss);
+    EXPECT_THAT(f.status().message(), HasSubstr(path + ": episode " + std::to_string(episode) +
+                                                ": checksum does not match"));
+  }
+
+  // A damaged checksum is damage too.
+  std::string bytes = original;
+  bytes[spans[2].end] = static_cast<char>(bytes[spans[2].end] ^ 0x01);
+  WriteBytes(path, bytes);
+  Result<DemoFile> f = ReadDemoFile(path);
+  ASSERT_FALSE(f.ok());
+  EXPECT_THAT(f.status().message(), HasSubstr(path + ": episode 1: checksum does not match"));
+}
+
+TEST_F(DemoFileTest, AFlippedByteInTheHeaderIsDataLossNamingTheHeader) {
+  const std::string path = Path("demos.pb");
+  ASSERT_TRUE(WriteDemoFile(path, Header(), Record(2)).ok());
+  std::string bytes = ReadBytes(path);
+  // A byte of the note "test": the header still parses, with other contents.
+  const size_t at = bytes.find("test");
+  ASSERT_NE(at, std::string::npos);
+  ASSERT_LT(at, RecordSpans(bytes)[0].end);
+  bytes[at] = 'b';
+  WriteBytes(path, bytes);
+  Result<DemoFile> f = ReadDemoFile(path);
+  ASSERT_FALSE(f.ok());
+  EXPECT_EQ(f.status().code(), StatusCode::kDataLoss);
+  EXPECT_THAT(f.status().message(), HasSubstr(path + ": header: checksum does not match"));
+}
+
+TEST_F(DemoFileTest, Version1FilesWithoutChecksumsStillLoadWithAWarning) {
+  const std::vector<DemoEpisode> episodes = Record(3);
+  DemoFileHeader header = Header();
+  header.set_format(kDemoFormatV1);
+  header.set_num_episodes(3);
+  const std::string path = Path("old.pb");
+  WriteRaw(path, header, episodes, Framing::kV1);
+  Result<DemoFile> f = ReadDemoFile(path, &env_.spec());
+  ASSERT_TRUE(f.ok()) << f.status().ToString();
+  EXPECT_FALSE(f->truncated);
+  EXPECT_EQ(f->header.format(), kDemoFormatV1);
+  ASSERT_EQ(f->episodes.size(), 3u);
+  for (size_t i = 0; i < episodes.size(); ++i) {
+    EXPECT_EQ(f->episodes[i].SerializeAsString(), episodes[i].SerializeAsString()) << i;
+  }
+  EXPECT_THAT(f->warning, HasSubstr(path + ": format col.demos.v1"));
+  EXPECT_THAT(f->warning, HasSubstr("no checksum"));
+
+  // Cut short, a v1 file still loads its complete episodes, with both warnings.
+  WriteRaw(path, header, episodes, Framing::kV1);
+  fs::resize_file(path, fs::file_size(path) - 10);
+  f = ReadDemoFile(path);
+  ASSERT_TRUE(f.ok()) << f.status().ToString();
+  EXPECT_TRUE(f->truncated);
+  EXPECT_EQ(f->episodes.size(), 2u);
+  EXPECT_THAT(f->warning, HasSubstr("2 complete"));
+  EXPECT_THAT(f->warning, HasSubstr("no checksum"));
+
+  // A v2 header without checksums: the header's is missing.
+  header.set_format(kDemoFormat);
+  WriteRaw(path, header, episodes, Framing::kV1);
+  f = ReadDemoFile(path);
+  ASSERT_FALSE(f.ok());
+  EXPECT_THAT(f.status().message(), HasSubstr(path + ": header: checksum does not match"));
 }
 
 TEST_F(DemoFileTest, WrongFormatStringIsRejected) {
@@ -324,13 +482,23 @@ TEST_F(DemoFileTest, TruncatedFileLoadsTheCompleteEpisodes) {
   EXPECT_THAT(f->warning, HasSubstr("3 complete"));
   EXPECT_EQ(f->episodes[2].SerializeAsString(), first[2].SerializeAsString());
 
+  // Cut inside episode 3's checksum: the same.
+  const auto cut_checksum = RecordSpans(ReadBytes(full))[4].end + 3;
+  fs::copy_file(full, path, fs::copy_options::overwrite_existing);
+  fs::resize_file(path, cut_checksum);
+  f = ReadDemoFile(path, &env_.spec());
+  ASSERT_TRUE(f.ok()) << f.status().ToString();
+  EXPECT_TRUE(f->truncated);
+  EXPECT_EQ(f->episodes.size(), 3u);
+  EXPECT_THAT(f->warning, HasSubstr("3 complete"));
+
   // Cut inside episode 0's two-byte size prefix: no episode is complete.
   header.set_format(kDemoFormat);
   header.set_num_episodes(5);
   const size_t header_size = header.ByteSizeLong();
   ASSERT_LT(header_size, 128u);              // a one-byte prefix
   ASSERT_GE(first[0].ByteSizeLong(), 128u);  // a two-byte prefix
-  fs::resize_file(path, 1 + header_size + 1);
+  fs::resize_file(path, 1 + header_size + 8 + 1);
   f = ReadDemoFile(path);
   ASSERT_FALSE(f.ok());
   EXPECT_EQ(f.status().code(), StatusCode::kDataLoss);
@@ -353,11 +521,20 @@ TEST_F(DemoFileTest, CutAtARecordBoundaryIsTruncationToo) {
 TEST_F(DemoFileTest, HeaderCutShortIsDataLoss) {
   const std::string path = Path("demos.pb");
   ASSERT_TRUE(WriteDemoFile(path, Header(), Record(1)).ok());
+  const size_t checksum_at = RecordSpans(ReadBytes(path))[0].end;
   fs::resize_file(path, 6);
   Result<DemoFile> f = ReadDemoFile(path);
   ASSERT_FALSE(f.ok());
   EXPECT_EQ(f.status().code(), StatusCode::kDataLoss);
   EXPECT_THAT(f.status().message(), HasSubstr("header"));
+
+  // Cut inside the header's checksum.
+  ASSERT_TRUE(WriteDemoFile(path, Header(), Record(1)).ok());
+  fs::resize_file(path, checksum_at + 4);
+  f = ReadDemoFile(path);
+  ASSERT_FALSE(f.ok());
+  EXPECT_EQ(f.status().code(), StatusCode::kDataLoss);
+  EXPECT_THAT(f.status().message(), HasSubstr("ends inside its header"));
 }
 
 TEST_F(DemoFileTest, EmptyAndMissingFilesAreErrors) {

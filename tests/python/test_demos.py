@@ -97,16 +97,62 @@ def _float_offset(data, value):
     return at
 
 
+def _fnv1a64(data):
+    h = 0xcbf29ce484222325
+    for b in data:
+        h = ((h ^ b) * 0x100000001b3) & 0xFFFFFFFFFFFFFFFF
+    return h
+
+
+def _records(data):
+    """(begin, end) of every record (size prefix and message) of a col.demos.v2
+    file; its 8-byte checksum follows at end."""
+    spans, at = [], 0
+    while at < len(data):
+        size, shift, p = 0, 0, at
+        while True:
+            b = data[p]
+            p += 1
+            size |= (b & 0x7F) << shift
+            shift += 7
+            if not b & 0x80:
+                break
+        spans.append((at, p + size))
+        at = p + size + 8
+    return spans
+
+
+def _with_checksums(data):
+    """data with every record's checksum recomputed (as a writer that wrote
+    those bytes would have)."""
+    out = bytearray(data)
+    for begin, end in _records(data):
+        out[end:end + 8] = struct.pack("<Q", _fnv1a64(data[begin:end]))
+    return bytes(out)
+
+
 def test_damaged_files_raise_naming_file_episode_and_field(lander_demos, tmp_path):
     demos = col.read_demos(lander_demos)
     data = lander_demos.read_bytes()
+    assert len(_records(data)) == 1 + len(demos)
 
-    # A NaN written over one observation value of episode 1.
+    # A NaN in one observation value of episode 1, its checksum matching: the
+    # validator names the field.
     nan = tmp_path / "nan.pb"
     at = _float_offset(data, float(demos[1]["obs"][0][0]))
-    nan.write_bytes(data[:at] + struct.pack("<f", float("nan")) + data[at + 4:])
+    nan.write_bytes(_with_checksums(data[:at] + struct.pack("<f", float("nan")) + data[at + 4:]))
     with pytest.raises(ValueError, match=r"nan.pb: episode 1: obs\[0\] is nan"):
         col.read_demos(nan)
+
+    # Four bytes zeroed in the middle of episode 1: the checksum does not match,
+    # and nothing loads (damage is not a shorter file).
+    zeroed = tmp_path / "zeroed.pb"
+    begin, end = _records(data)[2]
+    mid = (begin + end) // 2
+    assert data[mid:mid + 4] != bytes(4)
+    zeroed.write_bytes(data[:mid] + bytes(4) + data[mid + 4:])
+    with pytest.raises(col.DataLossError, match="zeroed.pb: episode 1: checksum does not match"):
+        col.read_demos(zeroed)
 
     # Cut inside episode 2: the complete episodes come back, with the loader's warning.
     cut = tmp_path / "cut.pb"
@@ -132,3 +178,17 @@ def test_damaged_files_raise_naming_file_episode_and_field(lander_demos, tmp_pat
         col.read_demos(junk)
     with pytest.raises(FileNotFoundError, match="missing.pb"):
         col.read_demos(tmp_path / "missing.pb")
+
+
+def test_version1_files_without_checksums_still_load_with_a_warning(lander_demos, tmp_path):
+    demos = col.read_demos(lander_demos)
+    data = lander_demos.read_bytes()
+    # The same records in the old framing: no checksums, format col.demos.v1 (as long).
+    v1 = b"".join(data[b:e] for b, e in _records(data))
+    assert v1.count(b"col.demos.v2") == 1
+    old = tmp_path / "old.pb"
+    old.write_bytes(v1.replace(b"col.demos.v2", b"col.demos.v1"))
+    with pytest.warns(RuntimeWarning,
+                      match="old.pb: format col.demos.v1: its records carry no checksum"):
+        back = col.read_demos(old)
+    _same(demos, back)
