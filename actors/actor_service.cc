@@ -88,6 +88,7 @@ class ActorProcess {
   std::unique_ptr<RetainedChunks> retained_;  // training actors paced by credit
   uint64_t credits_handled_ = 0;              // pacer_->credits_taken() at the last ResendIfDue
   uint64_t dropped_logged_ = 0;               // retained_->dropped_chunks() last logged
+  EveryPeriod retention_log_{std::chrono::seconds(60)};
   std::unique_ptr<InterventionAdder> interventions_;
   std::unique_ptr<Actor> actor_;
   std::unique_ptr<EnvironmentLoop> loop_;
@@ -207,7 +208,7 @@ Status ActorProcess::ResendIfDue() {
   const uint64_t restarts = retained_->replay_restarts();
   const auto again =
       retained_->Update(*pacer_->gate().credit(), pacer_->gate().Grant(), Clock::now());
-  if (retained_->dropped_chunks() != dropped_logged_) {
+  if (retained_->dropped_chunks() != dropped_logged_ && retention_log_.ShouldLog("dropped")) {
     spdlog::warn(
         "{} chunks ({} transitions) dropped from the {} MiB kept for a replay restart since "
         "start: the replay's checkpoints are too far apart for this rate; a replay crash "

@@ -39,9 +39,9 @@ Status Supervisor::Spawn(Child& c) {
   // Build argv and envp before fork: the child only calls async-signal-safe functions.
   std::vector<std::string> args;
   args.push_back(c.spec.binary);
-  args.insert(args.end(), c.spec.args.begin(), c.spec.args.end());
-  if (c.restarts > 0)
-    args.insert(args.end(), c.spec.restart_args.begin(), c.spec.restart_args.end());
+  const std::vector<std::string>& own =
+      c.restarts > 0 && !c.spec.restart_args.empty() ? c.spec.restart_args : c.spec.args;
+  args.insert(args.end(), own.begin(), own.end());
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);

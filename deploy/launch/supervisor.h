@@ -24,7 +24,8 @@ struct ChildSpec {
   std::string log_path;           // stdout and stderr go here (appended)
   bool restart_on_crash = false;  // restart when it dies by a signal or non-zero exit
   int max_restarts = 5;
-  // Appended to args when it is restarted (e.g. col-replay's --restore).
+  // The arguments of a restart, when they differ from args (e.g. col-replay's
+  // --restore); empty: args again.
   std::vector<std::string> restart_args = {};
 };
 

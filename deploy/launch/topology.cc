@@ -23,8 +23,17 @@ uint64_t EvalEveryUpdates(const learner::TrainConfig& train) {
 Topology BuildTopology(const learner::TrainConfig& train, const LaunchOptions& o,
                        const LaunchContext& ctx) {
   const std::string& out = train.out;
-  auto with_dds = [&](std::vector<std::string> a, const std::string& identity) {
-    Append(&a, {"--dds-domain", std::to_string(ctx.dds_domain), "--dds-profile", ctx.dds_profile});
+  auto with_dds = [&](std::vector<std::string> a, const std::string& identity,
+                      bool restart = false) {
+    // A restarted child must not open the shared-memory port of the
+    // process it replaces: Fast DDS 2.9 reuses the port number, deletes the dead
+    // one's segment, and the live peers keep writing into the deleted one, so the
+    // new process never hears them (eProsima/Fast-DDS#4728; seen here as a run
+    // stuck after 3 replay kills). It talks over UDP loopback instead.
+    const std::string profile =
+        restart && ctx.dds_profile == "local" && ctx.dds_profile_file.empty() ? "local-udp"
+                                                                              : ctx.dds_profile;
+    Append(&a, {"--dds-domain", std::to_string(ctx.dds_domain), "--dds-profile", profile});
     if (!ctx.dds_profile_file.empty()) Append(&a, {"--dds-profile-file", ctx.dds_profile_file});
     if (!ctx.launcher_guid.empty()) Append(&a, {"--control-from", ctx.launcher_guid});
     if (!ctx.security_root.empty()) Append(&a, {"--security", ctx.security_root + "/" + identity});
@@ -85,8 +94,9 @@ Topology BuildTopology(const learner::TrainConfig& train, const LaunchOptions& o
                    out + "/logs/col-replay.log",
                    true,
                    10};
-  if (!train.resume) replay.restart_args.push_back("--restore");
-  Append(&replay.restart_args, {"--exclusive-check-seconds", "0"});
+  if (!train.resume) replay_args.push_back("--restore");
+  Append(&replay_args, {"--exclusive-check-seconds", "0"});
+  replay.restart_args = with_dds(replay_args, "replay", /*restart=*/true);
   t.children.push_back(std::move(replay));
 
   std::vector<std::string> learner_args = {"--config",
@@ -108,35 +118,56 @@ Topology BuildTopology(const learner::TrainConfig& train, const LaunchOptions& o
                     out + "/logs/col-learner.log",
                     true,
                     10};
-  if (!train.resume) learner.restart_args.push_back("--resume");
-  Append(&learner.restart_args, {"--exclusive-check-seconds", "0"});
+  if (!train.resume) learner_args.push_back("--resume");
+  Append(&learner_args, {"--exclusive-check-seconds", "0"});
+  learner.restart_args = with_log(with_dds(learner_args, "learner", /*restart=*/true));
   t.children.push_back(std::move(learner));
 
   for (int i = 0; i < o.actors; ++i) {
     const std::string name = fmt::format("col-actor-{}", i);
     t.actor_names.push_back(name);
-    t.children.push_back(
-        {name, ctx.bin_dir + "/col-actor",
-         with_log(
-             with_dds({"--env", train.env, "--actor-id", std::to_string(i), "--seed",
-                       std::to_string(train.seed * 1000 + static_cast<uint64_t>(i)), "--num-envs",
-                       std::to_string(train.num_envs), "--noise", train.noise, "--noise-sigma",
-                       Fmt(train.noise_sigma), "--ou-theta", Fmt(train.ou_theta)},
-                      fmt::format("actor-{}", i))),
-         out + "/logs/" + name + ".log", true, 10});
+    const std::vector<std::string> actor_args = {
+        "--env",         train.env,
+        "--actor-id",    std::to_string(i),
+        "--seed",        std::to_string(train.seed * 1000 + static_cast<uint64_t>(i)),
+        "--num-envs",    std::to_string(train.num_envs),
+        "--noise",       train.noise,
+        "--noise-sigma", Fmt(train.noise_sigma),
+        "--ou-theta",    Fmt(train.ou_theta)};
+    const std::string identity = fmt::format("actor-{}", i);
+    ChildSpec actor{name,
+                    ctx.bin_dir + "/col-actor",
+                    with_log(with_dds(actor_args, identity)),
+                    out + "/logs/" + name + ".log",
+                    true,
+                    10};
+    actor.restart_args = with_log(with_dds(actor_args, identity, /*restart=*/true));
+    t.children.push_back(std::move(actor));
   }
   const uint64_t eval_every_updates = EvalEveryUpdates(train);
   for (int j = 0; j < o.evaluators; ++j) {
     const std::string name = fmt::format("col-evaluator-{}", j);
     t.actor_names.push_back(name);
-    t.children.push_back(
-        {name, ctx.bin_dir + "/col-actor",
-         with_log(with_dds({"--env", train.env, "--eval", "--actor-id", std::to_string(1000 + j),
-                            "--eval-episodes", std::to_string(train.eval_episodes), "--eval-seed",
-                            std::to_string(train.eval_seed), "--eval-every-updates",
-                            std::to_string(eval_every_updates)},
-                           fmt::format("evaluator-{}", j))),
-         out + "/logs/" + name + ".log", true, 10});
+    const std::vector<std::string> eval_args = {"--env",
+                                                train.env,
+                                                "--eval",
+                                                "--actor-id",
+                                                std::to_string(1000 + j),
+                                                "--eval-episodes",
+                                                std::to_string(train.eval_episodes),
+                                                "--eval-seed",
+                                                std::to_string(train.eval_seed),
+                                                "--eval-every-updates",
+                                                std::to_string(eval_every_updates)};
+    const std::string identity = fmt::format("evaluator-{}", j);
+    ChildSpec evaluator{name,
+                        ctx.bin_dir + "/col-actor",
+                        with_log(with_dds(eval_args, identity)),
+                        out + "/logs/" + name + ".log",
+                        true,
+                        10};
+    evaluator.restart_args = with_log(with_dds(eval_args, identity, /*restart=*/true));
+    t.children.push_back(std::move(evaluator));
   }
   return t;
 }

@@ -18,6 +18,7 @@
 #include "replay/service/replay_service.h"
 #include "replay/tools/bench.h"
 #include "replay/tools/ingest_bench.h"
+#include "replay/tools/inspect.h"
 
 namespace {
 
@@ -193,7 +194,20 @@ int main(int argc, char** argv) {
   ingest_cmd->add_option("--actor-id", ingest.actor_id, "internal: publisher's actor id")
       ->group("");
 
+  std::string inspect_path;
+  CLI::App* inspect_cmd = app.add_subcommand(
+      "inspect",
+      "Print what a replay checkpoint holds: buffer sizes, counters, rejections by reason and "
+      "agent rows stored twice, as one line of key=value pairs");
+  inspect_cmd->add_option("checkpoint", inspect_path, "Replay checkpoint file")->required();
+
   return col::RunMain("col-replay", app, argc, argv, [&]() -> col::Status {
+    if (inspect_cmd->parsed()) {
+      COL_ASSIGN_OR_RETURN(col::replay::CheckpointSummary summary,
+                           col::replay::SummarizeCheckpoint(inspect_path));
+      std::printf("%s\n", col::replay::FormatSummary(summary).c_str());
+      return col::Status::Ok();
+    }
     COL_RETURN_IF_ERROR(col::SetupLogging("col-replay", log_level));
     if (serve_cmd->parsed()) return RunServeCommand(serve, rate);
     if (bench_cmd->parsed()) return RunBenchCommand(bench);

@@ -71,8 +71,12 @@ TEST_F(LaunchTopologyTest, TwoActorsAndAnEvaluator) {
   EXPECT_EQ(replay.log_path, "/runs/a/logs/col-replay.log");
   // A crashed replay comes back from its checkpoint, without the one-topology check.
   EXPECT_TRUE(replay.restart_on_crash);
-  EXPECT_EQ(replay.restart_args,
-            (std::vector<std::string>{"--restore", "--exclusive-check-seconds", "0"}));
+  EXPECT_TRUE(Has(replay.restart_args, "--restore"));
+  EXPECT_EQ(FlagValue(replay.restart_args, "--exclusive-check-seconds"), "0");
+  EXPECT_EQ(FlagValue(replay.restart_args, "--checkpoint"), "/runs/a/checkpoints/replay.ckpt");
+  // Not the shared-memory port of the process it replaces (Fast DDS reuses it).
+  EXPECT_EQ(FlagValue(replay.args, "--dds-profile"), "local");
+  EXPECT_EQ(FlagValue(replay.restart_args, "--dds-profile"), "local-udp");
   // --log-level goes before the subcommand.
   ASSERT_GE(replay.args.size(), 3u);
   EXPECT_EQ(replay.args[0], "--log-level");
@@ -99,8 +103,10 @@ TEST_F(LaunchTopologyTest, TwoActorsAndAnEvaluator) {
   EXPECT_EQ(FlagValue(learner.args, "--checkpoint-seconds"), "60");
   // A crashed learner resumes from its newest checkpoint.
   EXPECT_TRUE(learner.restart_on_crash);
-  EXPECT_EQ(learner.restart_args,
-            (std::vector<std::string>{"--resume", "--exclusive-check-seconds", "0"}));
+  EXPECT_TRUE(Has(learner.restart_args, "--resume"));
+  EXPECT_EQ(FlagValue(learner.restart_args, "--exclusive-check-seconds"), "0");
+  EXPECT_EQ(FlagValue(learner.restart_args, "--dds-profile"), "local-udp");
+  EXPECT_EQ(FlagValue(learner.restart_args, "--log-level"), "debug");
 
   for (int i = 0; i < 2; ++i) {
     const ChildSpec& a = Child(t, "col-actor-" + std::to_string(i));

@@ -121,7 +121,9 @@ set -a
 source "$src/deploy/topology.env"
 set +a
 export COL_IMAGE=$image
-export COL_LEARNER_FLAGS="$COL_LEARNER_FLAGS --pretrain-steps 30 --env-steps 10000000 --min-replay-size 200 --batch-size 64"
+# The actors step unpaced (the compose replay does not block inserts): ~10^4 steps/s each, so a
+# budget of 10^7 was reached while a loaded machine was still scaling to three actors.
+export COL_LEARNER_FLAGS="$COL_LEARNER_FLAGS --pretrain-steps 30 --env-steps 1000000000 --min-replay-size 200 --batch-size 64"
 export COL_REPLAY_FLAGS="$COL_REPLAY_FLAGS --min-size 200 --samples-per-insert 64"
 export COL_EVALUATOR_FLAGS="${COL_EVALUATOR_FLAGS/--eval-every-updates 1000/--eval-every-updates 200}"
 export COL_EVALUATOR_FLAGS="${COL_EVALUATOR_FLAGS/--eval-episodes $COL_EVAL_EPISODES/--eval-episodes 2}"

@@ -52,3 +52,14 @@ foreach(mode ds lan)
     LABELS "integration;netns"
     ENVIRONMENT "${netns_env}")
 endforeach()
+
+# Network faults on an actor host: 10 % loss both ways, a 30 s partition that
+# heals, and every transition the actors sent in the replay's final checkpoint
+# exactly once (tests/integration/netns_faults_test.sh).
+add_test(NAME netns_faults
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_faults_test.sh --bin-dir ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(netns_faults PROPERTIES
+  TIMEOUT ${netns_timeout}
+  RUN_SERIAL TRUE
+  LABELS "integration;netns"
+  ENVIRONMENT "${netns_env}")

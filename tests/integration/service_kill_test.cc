@@ -154,7 +154,13 @@ TEST_F(ServiceKillTest, AReplayKilledThreeTimesComesBackAndLosesNoTransition) {
   while (rc == -1 && Clock::now() < until) rc = launch.Wait(seconds(1));
   ASSERT_EQ(rc, 0) << ReadFile(launch_log);
   const std::string replay = ReadFile(replay_log);
-  EXPECT_EQ(Count(replay, "restored " + out + "/checkpoints/replay.ckpt"), 3) << replay;
+  // Each restart restored the newest checkpoint (or, killed before the first one was
+  // written, started from the demonstrations again).
+  EXPECT_EQ(Count(replay, "restored " + out + "/checkpoints/replay.ckpt") +
+                Count(replay, "replay.ckpt does not exist, starting empty"),
+            3)
+      << replay;
+  EXPECT_GE(Count(replay, "restored " + out + "/checkpoints/replay.ckpt"), 1) << replay;
   EXPECT_NE(ReadFile(launch_log).find("col-replay (pid"), std::string::npos);
   EXPECT_EQ(Count(ReadFile(launch_log), "restarting ("), 3) << ReadFile(launch_log);
 
