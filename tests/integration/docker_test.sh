@@ -195,6 +195,11 @@ rl_and_eval_rows() {
 wait_for 240 "every actor's training episodes reach the learner acting with weights (2 actors)" \
   every_actor_has_weights 2
 wait_for 240 "metrics.csv has RL (train-phase) rows (updates, env steps) and evaluation rows" rl_and_eval_rows
+# The rates of the RL rows so far, as tests/integration/compose_host_bench.sh prints them for the
+# same topology and flags without containers (docs/performance.md compares the two).
+sleep 20
+fetch || fail "metrics.csv not readable"
+note "measured in containers (2 actors): $(awk -F, -f "$src/tests/integration/rl_rates.awk" "$work/metrics.csv")"
 
 note "scaling to 3 actors"
 "${compose[@]}" up -d --no-recreate --scale actor=3 > "$work/scale.log" 2>&1 ||
