@@ -1,8 +1,9 @@
-// `col-replay inspect CHECKPOINT`: what a replay checkpoint holds, for operators
-// and for tests that count transitions end to end (tests/integration/
+// `col-replay inspect CHECKPOINT`. It says what a replay checkpoint holds, for
+// operators and for tests that count transitions end to end (tests/integration/
 // netns_faults_test.sh): the buffers' sizes, the counters, the rejections by
 // reason, and how many agent rows repeat another row of the same actor and
-// episode (same observation and action: a transition stored twice).
+// episode (same observation and action: a transition stored twice). Free
+// functions on a file: safe from any thread.
 #pragma once
 
 #include <cstdint>
