@@ -23,15 +23,19 @@ const char* WeightsGate::VerdictName(Verdict v) {
 }
 
 WeightsGate::Verdict WeightsGate::Judge(uint64_t version, const WriterId& from,
-                                        const std::vector<WriterId>& matched) {
+                                        const std::vector<WriterId>& matched,
+                                        std::chrono::steady_clock::time_point now) {
   const bool from_learner = learner_ && *learner_ == from;
+  if (from_learner) learner_heard_ = now;
   if (learner_ && !from_learner &&
-      std::find(matched.begin(), matched.end(), *learner_) != matched.end()) {
+      std::find(matched.begin(), matched.end(), *learner_) != matched.end() &&
+      now - learner_heard_ < kLearnerSilence) {
     return Verdict::kNotMatchedLearner;
   }
   if (!from_learner && taken_ && version > *taken_ + kMaxVersionAhead) return Verdict::kFarAhead;
   if (from_learner && taken_ && version <= *taken_) return Verdict::kStale;
   learner_ = from;
+  learner_heard_ = now;
   taken_ = version;
   return Verdict::kTake;
 }
@@ -45,11 +49,12 @@ Result<std::optional<WeightSnapshot>> DdsVariableClient::Poll() {
   COL_ASSIGN_OR_RETURN(auto snapshots, weights_->TakeReceived());
   if (snapshots.empty()) return std::optional<WeightSnapshot>();
   const std::vector<WriterId> matched = weights_->matched_writer_ids();
+  const auto now = std::chrono::steady_clock::now();
   std::optional<WeightSnapshot> newest;
   for (auto& s : snapshots) {
     const uint64_t version = s.message.version();
     const std::optional<WriterId> before = gate_.learner();
-    const WeightsGate::Verdict v = gate_.Judge(version, s.from, matched);
+    const WeightsGate::Verdict v = gate_.Judge(version, s.from, matched, now);
     if (v == WeightsGate::Verdict::kTake && before && !(*before == s.from)) {
       // Another learner (a restarted one, from its checkpoint): its versions count from
       // its own, which may be older.

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <array>
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -25,9 +26,12 @@ namespace col::dds {
 // The rule for which snapshot an actor takes; pure logic, no DDS, one owner
 // (not thread-safe).
 //   - The first snapshot taken binds the gate to its writer, the learner. While
-//     that writer is matched, snapshots from any other writer are refused
-//     (kNotMatchedLearner): a second publisher on col/weights cannot take over.
-//     When it is gone (a restarted learner), the next writer binds.
+//     that writer is matched and has published within kLearnerSilence,
+//     snapshots from any other writer are refused (kNotMatchedLearner): a second
+//     publisher on col/weights cannot take over. When it is gone, or silent that
+//     long while another writer publishes (a killed learner's restarted
+//     successor, seconds before the participant lease unmatches the dead one),
+//     the next writer binds.
 //   - A version more than kMaxVersionAhead above the newest version taken is
 //     refused (kFarAhead) unless it comes from the bound learner (which may jump
 //     after a long partition); a refused snapshot changes nothing, so it cannot
@@ -38,14 +42,22 @@ class WeightsGate {
   // Publications ahead of the newest version taken that are still believed
   // (col-learner counts its publications from 1: 10^4 of them are hours of training).
   static constexpr uint64_t kMaxVersionAhead = 10000;
+  // How long the bound learner may publish nothing before another writer is
+  // taken in its place. col-learner publishes every 50 updates (many times a
+  // second here); the participant lease that unmatches a dead one is 10 s.
+  // Fast DDS 2.9.1's writer liveliness would say it sooner but reports a lost
+  // writer only at the participant lease (Fast DDS#4373; tried).
+  static constexpr std::chrono::milliseconds kLearnerSilence{3000};
 
   enum class Verdict { kTake, kStale, kNotMatchedLearner, kFarAhead };
   static constexpr size_t kNumVerdicts = 4;
   static const char* VerdictName(Verdict v);
 
-  // The verdict on `version` from `from`, given the writers matched now; on
-  // kTake the gate records it (and binds to `from` if unbound).
-  Verdict Judge(uint64_t version, const WriterId& from, const std::vector<WriterId>& matched);
+  // The verdict on `version` from `from`, given the writers matched now and the
+  // time it arrived (`now`, non-decreasing); on kTake the gate records it (and
+  // binds to `from` if unbound or if the bound learner fell silent).
+  Verdict Judge(uint64_t version, const WriterId& from, const std::vector<WriterId>& matched,
+                std::chrono::steady_clock::time_point now);
 
   const std::optional<WriterId>& learner() const { return learner_; }
   std::optional<uint64_t> newest_taken() const { return taken_; }
@@ -53,6 +65,7 @@ class WeightsGate {
  private:
   std::optional<WriterId> learner_;
   std::optional<uint64_t> taken_;
+  std::chrono::steady_clock::time_point learner_heard_{};  // its last snapshot, any verdict
 };
 
 class DdsVariableClient : public VariableClient {

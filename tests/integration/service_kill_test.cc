@@ -209,7 +209,7 @@ TEST_F(ServiceKillTest, AReplayKilledThreeTimesComesBackAndLosesNoTransition) {
 
 TEST_F(ServiceKillTest, AKilledLearnerResumesFromItsCheckpointAndTheActorsTakeItsWeights) {
   const std::string out = dir_ + "/run";
-  const int env_steps = integration::kSanitized ? 12000 : 40000;
+  const int env_steps = integration::kSanitized ? 12000 : 60000;
   std::vector<std::string> args = {"--config",
                                    std::string(COL_CONFIG_DIR) + "/col-lunar-dense.toml",
                                    "--demos",
