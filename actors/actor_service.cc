@@ -18,6 +18,7 @@
 #include "idl/base/clock.h"
 #include "idl/base/log.h"
 #include "idl/base/main_runner.h"
+#include "idl/base/stall_watch.h"
 #include "idl/dds/control.h"
 #include "idl/dds/dds_replay_client.h"
 #include "idl/dds/dds_variable_client.h"
@@ -304,9 +305,35 @@ Result<bool> ActorProcess::MayStep() {
 
 Status ActorProcess::RunTraining() {
   auto last_wait_log = Clock::now() - std::chrono::hours(1);
+  // Weights that stop coming are said once, and their return; so is a gap in
+  // this process's own running (SIGSTOP, starvation), by its own thread.
+  StallWatch weights(std::chrono::seconds(10), Clock::now());
+  RunGapMonitor run_gaps(Name(), std::chrono::seconds(5));
+  uint64_t gaps_seen = 0;
+  RunGapWatch loop_gap(std::chrono::seconds(5), Clock::now());
   while (!Stopping()) {
     COL_RETURN_IF_ERROR(PollControl());
-    COL_RETURN_IF_ERROR(PollWeights().status());
+    COL_ASSIGN_OR_RETURN(const bool new_weights, PollWeights());
+    const auto now = Clock::now();
+    if (const uint64_t gaps = run_gaps.gaps(); loop_gap.Tick(now) || gaps != gaps_seen) {
+      // This process did not run, or this loop was held up (a write blocked on a
+      // dead replay): that was not the learner's silence.
+      gaps_seen = gaps;
+      weights.Reset(now);
+    }
+    if (!actor_->has_weights()) {
+      weights.Reset(now);
+    } else if (new_weights) {
+      if (const auto missing = weights.Arrived(now)) {
+        spdlog::info("weights from col-learner again after {:.1f} s (version {})",
+                     StallSeconds(*missing), actor_->policy_version());
+      }
+    } else if (weights.StalledNow(now)) {
+      spdlog::warn(
+          "no new weights from col-learner for {:.0f} s (acting with version {}): waiting for a "
+          "stopped, cut-off or finished learner, or one without batches; stepping on",
+          StallSeconds(weights.missing_for(now)), actor_->policy_version());
+    }
     if (seat_) COL_RETURN_IF_ERROR(seat_->Poll());
     const bool no_replay = !replay_->connected();
     if (!actor_->has_weights() || no_replay) {

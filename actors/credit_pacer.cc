@@ -22,7 +22,12 @@ void CreditPacer::LogPacing(Pacing p) {
   if (p == Pacing::kNone && !logged_pacing_ && Clock::now() - pacing_since_ < config_.stale_after) {
     return;
   }
+  const auto now = Clock::now();
+  if (logged_pacing_ == Pacing::kLost) {
+    spdlog::info("insert credit from col-replay again after {:.1f} s", ToSeconds(now - logged_at_));
+  }
   logged_pacing_ = p;
+  logged_at_ = now;
   switch (p) {
     case Pacing::kNone:
       spdlog::warn(

@@ -67,6 +67,7 @@ class CreditPacer {
   CreditGate gate_;
   const CreditGateConfig config_;
   std::optional<Pacing> logged_pacing_;
+  Clock::time_point logged_at_{};                  // when logged_pacing_ was logged
   Clock::time_point pacing_since_ = Clock::now();  // grace before "no credit" is logged
   std::optional<Clock::time_point> paused_since_;
   std::optional<std::pair<Clock::time_point, uint64_t>> last_credit_;  // receipt time, sequence

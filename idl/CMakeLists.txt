@@ -2,7 +2,7 @@
 # binary uses. CLI11 (header-only) is private: main_runner.h and toml_config.h forward-declare
 # CLI::App. toml++ is Debian's compiled library (its header is heavy: one .cc includes it).
 add_library(col_base STATIC base/status.cc base/log.cc base/nonce.cc base/signals.cc base/subprocess.cc
-                            base/main_runner.cc base/toml_config.cc)
+                            base/main_runner.cc base/toml_config.cc base/stall_watch.cc)
 target_link_libraries(col_base PUBLIC spdlog::spdlog Threads::Threads
                                PRIVATE CLI11::CLI11 tomlplusplus::tomlplusplus)
 col_warnings(col_base)

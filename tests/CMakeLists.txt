@@ -27,7 +27,7 @@ endfunction()
 
 col_test(base_test
   SOURCES base/status_test.cc base/log_test.cc base/checkpoint_file_test.cc base/subprocess_test.cc
-          base/signals_test.cc
+          base/signals_test.cc base/stall_watch_test.cc
           base/main_runner_test.cc base/toml_config_test.cc proto/roundtrip_test.cc
   LIBS col_base col_proto col_files CLI11::CLI11)
 

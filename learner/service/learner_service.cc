@@ -15,6 +15,7 @@
 #include "idl/base/clock.h"
 #include "idl/base/main_runner.h"
 #include "idl/base/nonce.h"
+#include "idl/base/stall_watch.h"
 #include "idl/dds/control.h"
 #include "idl/dds/dds_replay_client.h"
 #include "idl/dds/endpoints.h"
@@ -57,6 +58,9 @@ class LearnerProcess {
   bool Stopping() const { return stop_.load() || shutdown_; }
   std::string CheckpointPath() const { return t_.out + "/checkpoints/learner.ckpt"; }
   void Progress(bool force);
+  // Logs once when batches stop coming (with what the learner waits for) and when
+  // they are back; a silence that was this process's own gap is not counted.
+  void SayStalls(bool stepped, StallWatch* batches, RunGapWatch* loop_gap, uint64_t* gaps_seen);
 
   const LearnerServiceConfig& c_;
   const TrainConfig& t_;
@@ -74,7 +78,8 @@ class LearnerProcess {
   uint64_t last_log_steps_ = 0, last_ckpt_steps_ = 0;
   Clock::time_point last_ckpt_time_ = Clock::now();
   const uint64_t incarnation_ = NewNonce();  // WeightSnapshot.learner_incarnation
-  uint64_t stats_updates0_ = 0;              // learner step at the previous stats report
+  RunGapMonitor run_gaps_{"col-learner", std::chrono::seconds(5)};
+  uint64_t stats_updates0_ = 0;  // learner step at the previous stats report
   Clock::time_point next_housekeeping_ = Clock::now();
 };
 
@@ -195,6 +200,32 @@ void LearnerProcess::Progress(bool force) {
   progress_->Update(learner_->Progress(static_cast<uint64_t>(t_.env_steps)), force);
 }
 
+void LearnerProcess::SayStalls(bool stepped, StallWatch* batches, RunGapWatch* loop_gap,
+                               uint64_t* gaps_seen) {
+  const auto now = Clock::now();
+  if (const uint64_t gaps = run_gaps_.gaps(); loop_gap->Tick(now) || gaps != *gaps_seen) {
+    // This process did not run (the monitor may say so after this loop noticed) or
+    // this loop was held up: that was not the replay's silence.
+    *gaps_seen = gaps;
+    batches->Reset(now);
+    return;
+  }
+  if (stepped) {
+    if (const auto missing = batches->Arrived(now)) {
+      spdlog::info("batches from col-replay again after {:.1f} s (update {})",
+                   StallSeconds(*missing), learner_->learner_step());
+    }
+  } else if (batches->StalledNow(now)) {
+    spdlog::warn(
+        "no batch from col-replay for {:.0f} s at update {} ({} requests in flight, col-replay "
+        "{}, {} inserts so far): waiting for a stopped or cut-off col-replay, or for inserts "
+        "its rate limiter needs",
+        StallSeconds(batches->missing_for(now)), learner_->learner_step(),
+        replay_->requests_in_flight(), replay_->connected() ? "matched" : "not matched",
+        replay_->inserts_total());
+  }
+}
+
 Status LearnerProcess::Housekeeping(bool rl, bool force) {
   const auto now = Clock::now();
   if (!force && now < next_housekeeping_) return Status::Ok();
@@ -229,10 +260,14 @@ Status LearnerProcess::Run(const std::string& config_text) {
     spdlog::info("RL phase: weights version {} published", learner_->weights_version());
   }
   const bool learns = t_.learner.train_loss != PhaseLoss::kNone;
+  StallWatch batches(std::chrono::seconds(5), Clock::now());
+  RunGapWatch loop_gap(std::chrono::seconds(3), Clock::now());
+  uint64_t gaps_seen = run_gaps_.gaps();
   while (!Stopping() && replay_->inserts_total() < static_cast<uint64_t>(t_.env_steps)) {
     bool stepped = false;
     if (learns) {
       COL_ASSIGN_OR_RETURN(stepped, learner_->Step(Phase::kTrain));
+      SayStalls(stepped, &batches, &loop_gap, &gaps_seen);
     } else {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -20,6 +21,7 @@
 #include "idl/base/main_runner.h"
 #include "idl/base/mutex.h"
 #include "idl/base/nonce.h"
+#include "idl/base/stall_watch.h"
 #include "idl/dds/control.h"
 #include "idl/dds/endpoints.h"
 #include "idl/dds/reader.h"
@@ -43,6 +45,9 @@ constexpr std::string_view kName = "col-replay";
 
 // Owns the DDS endpoints and the table; the two worker threads are std::jthread
 // members declared last, so they are joined before anything they use is destroyed.
+// How long a peer may be silent, or this process not run, before it is said.
+constexpr std::chrono::milliseconds kStallAfter{10000};
+
 class ReplayProcess {
  public:
   ReplayProcess(const ReplayServiceConfig& config, const std::atomic<bool>& stop)
@@ -88,6 +93,7 @@ class ReplayProcess {
   std::atomic<bool> stopping_{false};
   std::atomic<bool> ingest_done_{false};
   std::atomic<int64_t> last_chunk_{0};  // steady_clock ticks of the last chunk taken
+  RunGapMonitor run_gaps_{"col-replay", kStallAfter / 2};
   Mutex error_mu_;
   Status error_ COL_GUARDED_BY(error_mu_);
 
@@ -182,16 +188,44 @@ Status ReplayProcess::Setup() {
 }
 
 void ReplayProcess::IngestLoop() {
+  // Per actor, chunks that stop coming are said once, and their return.
+  std::map<uint32_t, StallWatch> chunks_from;
+  uint64_t gaps_seen = run_gaps_.gaps();
+  // This loop comes round every 50 ms: a longer gap was this process's, seen first here.
+  RunGapWatch loop_gap(kStallAfter / 2, Clock::now());
   // Runs on past a stop request while Run drains the actors' last chunks.
   while (!ingest_done_.load()) {
     auto chunks = transitions_->WaitTake(milliseconds(50));
     if (!chunks.ok()) return Fail(chunks.status());
-    if (!chunks->empty()) last_chunk_ = Clock::now().time_since_epoch().count();
+    const auto now = Clock::now();
+    if (const uint64_t gaps = run_gaps_.gaps(); loop_gap.Tick(now) || gaps != gaps_seen) {
+      // This process did not run, or this loop was held up: the actors were not silent.
+      gaps_seen = gaps;
+      for (auto& [actor, watch] : chunks_from) watch.Reset(now);
+    }
+    if (!chunks->empty()) last_chunk_ = now.time_since_epoch().count();
     for (const TransitionChunk& chunk : *chunks) {
       // Rejections are counted and logged by the table; only shutdown ends the loop.
       const Status s = table_->InsertChunk(chunk);
       if (s.code() == StatusCode::kCancelled) return;
       ledger_.Processed(chunk, Clock::now());
+      auto [it, added] = chunks_from.try_emplace(chunk.actor_id(), kStallAfter, now);
+      if (const auto missing = it->second.Arrived(now)) {
+        spdlog::info("chunks from actor {} again after {:.1f} s", chunk.actor_id(),
+                     StallSeconds(*missing));
+      }
+    }
+    if (!Stopping()) {
+      for (auto& [actor, watch] : chunks_from) {
+        if (!watch.StalledNow(now)) continue;
+        const ReplayTable::Credit credit = table_->InsertCredit();
+        spdlog::warn(
+            "no chunk from actor {} for {:.0f} s (the rate limiter admits {} more transitions "
+            "now): the actor is stopped, cut off or finished, or waits for credit that the "
+            "learner's sampling frees",
+            actor, StallSeconds(watch.missing_for(now)),
+            credit.unlimited ? std::string("any number of") : std::to_string(credit.steps));
+      }
     }
     auto demos = demonstrations_->Take();
     if (!demos.ok()) return Fail(demos.status());
@@ -210,9 +244,34 @@ void ReplayProcess::IngestLoop() {
 
 void ReplayProcess::ServeLoop() {
   SampleBatch reply;
+  // Armed by the first request: before it the learner may not have started.
+  std::optional<StallWatch> requests_from;
+  uint64_t gaps_seen = run_gaps_.gaps();
+  // Answering a request may take its timeout; a gap longer than that was not the learner's.
+  RunGapWatch loop_gap(kStallAfter / 2, Clock::now());
   while (!Stopping()) {
     auto requests = requests_->WaitTake(milliseconds(50));
     if (!requests.ok()) return Fail(requests.status());
+    const auto now = Clock::now();
+    if (requests_from) {
+      if (const uint64_t gaps = run_gaps_.gaps(); loop_gap.Tick(now) || gaps != gaps_seen) {
+        gaps_seen = gaps;
+        requests_from->Reset(now);
+      } else if (!requests->empty()) {
+        if (const auto missing = requests_from->Arrived(now)) {
+          spdlog::info("sample requests from col-learner again after {:.1f} s",
+                       StallSeconds(*missing));
+        }
+      } else if (requests_from->StalledNow(now)) {
+        spdlog::warn(
+            "no sample request from col-learner for {:.0f} s ({} batches served): waiting "
+            "for a stopped, cut-off or finished learner",
+            StallSeconds(requests_from->missing_for(now)), table_->Stats().batches_served());
+      }
+    } else if (!requests->empty()) {
+      requests_from.emplace(kStallAfter, now);
+      (void)loop_gap.Tick(now);
+    }
     for (SampleRequest& request : *requests) {
       if (Stopping()) return;
       request.set_timeout_ms(std::min(request.timeout_ms(), c_.max_request_timeout_ms));

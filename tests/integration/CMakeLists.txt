@@ -51,3 +51,11 @@ target_compile_definitions(service_kill_test PRIVATE
   COL_LAUNCH_BIN="$<TARGET_FILE:col-launch>"
   COL_CONFIG_DIR="${CMAKE_SOURCE_DIR}/deploy/configs")
 add_dependencies(service_kill_test col-launch col-replay col-learner col-actor)
+
+# The replay, the learner and one actor each SIGSTOPped for 30 s in a run: no
+# deadlock, each stall logged by the processes that wait, nothing lost.
+col_test(stall_test SOURCES stall_test.cc ${COL_ASAN_OPTIONS_SRC} LIBS col_replay col_dds col_envsim col_proto)
+target_compile_definitions(stall_test PRIVATE
+  COL_LAUNCH_BIN="$<TARGET_FILE:col-launch>"
+  COL_CONFIG_DIR="${CMAKE_SOURCE_DIR}/deploy/configs")
+add_dependencies(stall_test col-launch col-replay col-learner col-actor)
