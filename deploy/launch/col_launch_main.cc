@@ -47,6 +47,15 @@ using col::launch::LaunchContext;
 using col::launch::LaunchOptions;
 using col::launch::Topology;
 
+// Why the run stops when `e` (the learner or the replay) failed for good, with
+// the failure the child printed, so the user needs no log to see it.
+std::string FailureReason(const col::launch::Supervisor::Exit& e) {
+  const std::string how = e.signal != 0 ? fmt::format("killed by signal {}", e.signal)
+                                        : fmt::format("exit {}", e.exit_code);
+  if (e.last_error.empty()) return fmt::format("{} failed ({}; see its log)", e.name, how);
+  return fmt::format("{} failed ({}): {}", e.name, how, e.last_error);
+}
+
 std::string SelfDir() {
   std::error_code ec;
   auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
@@ -195,13 +204,13 @@ col::Status Supervise(const col::learner::TrainConfig& train, const LaunchOption
       if (e.name == "col-learner") {
         learner_done = true;
         if (e.exit_code != 0 || e.signal != 0) rc = 1;
-        reason = rc == 0 ? "learner finished its budget" : "col-learner failed (see its log)";
+        reason = rc == 0 ? "learner finished its budget" : FailureReason(e);
       } else if (e.name == "col-replay") {
         // Exit 0: the learner's CONTROL_SHUTDOWN at the end of the budget reached
         // the replay first; the learner follows.
         if (e.exit_code != 0 || e.signal != 0) {
           rc = 1;
-          reason = "col-replay failed (see its log)";
+          reason = FailureReason(e);
         }
       } else {
         spdlog::warn("{} exited for good (code {}, signal {})", e.name, e.exit_code, e.signal);
@@ -292,8 +301,12 @@ col::Status Supervise(const col::learner::TrainConfig& train, const LaunchOption
   }
   std::printf(
       "col-launch: %s\n  metrics:     %s/metrics.csv\n  episodes:    %s/episodes.csv\n"
-      "  checkpoints: %s/checkpoints/\n  logs:        %s/logs/\n  figure:      %s/figure.png\n",
-      reason.c_str(), out.c_str(), out.c_str(), out.c_str(), out.c_str(), out.c_str());
+      "  checkpoints: %s/checkpoints/\n  logs:        %s/logs/\n",
+      reason.c_str(), out.c_str(), out.c_str(), out.c_str(), out.c_str());
+  // Only a figure that was drawn (not with --no-plot, or before any metrics row).
+  if (std::filesystem::exists(out + "/figure.png")) {
+    std::printf("  figure:      %s/figure.png\n", out.c_str());
+  }
   std::fflush(stdout);
   if (rc != 0) return col::Internal(reason);
   return col::Status::Ok();

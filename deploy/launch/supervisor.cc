@@ -1,19 +1,44 @@
 #include "deploy/launch/supervisor.h"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <signal.h>
 #include <spdlog/spdlog.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <fstream>
 #include <thread>
+
+#include "idl/base/main_runner.h"
 
 extern char** environ;
 
 namespace col::launch {
+namespace {
+
+// The last line of the log at `path` that is not a log record (spdlog's start
+// with '['): what RunMain printed as the child's failure. "" when there is none.
+std::string LastErrorLine(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return "";
+  // A failure is printed last: the log's tail is enough.
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  in.seekg(std::max<std::streamoff>(0, size - 8192));
+  std::string line, last;
+  while (std::getline(in, line)) {
+    while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
+    if (!line.empty() && line[0] != '[' && line[0] != ' ') last = line;
+  }
+  return last;
+}
+
+}  // namespace
 
 Supervisor::Supervisor(std::vector<std::string> env) : env_(std::move(env)) {}
 
@@ -73,6 +98,7 @@ Status Supervisor::Spawn(Child& c) {
   ::setpgid(pid, pid);
   c.pid = pid;
   c.running = true;
+  c.started = std::chrono::steady_clock::now();
   spdlog::info("started {} (pid {}), log {}", c.spec.name, pid, c.spec.log_path);
   return Status::Ok();
 }
@@ -92,7 +118,17 @@ std::vector<Supervisor::Exit> Supervisor::Poll() {
     if (WIFSIGNALED(status)) e.signal = WTERMSIG(status);
     if (WIFEXITED(status)) e.exit_code = WEXITSTATUS(status);
     const bool crashed = e.signal != 0 || e.exit_code != 0;
-    if (crashed && c.spec.restart_on_crash && c.restarts < c.spec.max_restarts) {
+    const bool fast = e.signal == 0 && e.exit_code != 0 &&
+                      std::chrono::steady_clock::now() - c.started < kFastFailure;
+    const bool hopeless = e.exit_code == kExitUsage || (fast && c.failed_fast);
+    c.failed_fast = fast;
+    if (crashed && c.spec.restart_on_crash && hopeless) {
+      spdlog::error("{} (pid {}) exited with {}{}: not restarting, it would fail the same way",
+                    name, c.pid, e.exit_code,
+                    e.exit_code == kExitUsage
+                        ? std::string(" (its arguments or config were refused)")
+                        : fmt::format(", again within {} ms of its start", kFastFailure.count()));
+    } else if (crashed && c.spec.restart_on_crash && c.restarts < c.spec.max_restarts) {
       ++c.restarts;
       spdlog::warn("{} (pid {}) {} {}: restarting ({} of {})", name, c.pid,
                    e.signal ? "killed by signal" : "exited with", e.signal ? e.signal : e.exit_code,
@@ -101,6 +137,7 @@ std::vector<Supervisor::Exit> Supervisor::Poll() {
       if (s.ok()) continue;
       spdlog::error("restart of {} failed: {}", name, s.ToString());
     }
+    if (crashed) e.last_error = LastErrorLine(c.spec.log_path);
     out.push_back(e);
   }
   return out;

@@ -22,7 +22,10 @@ struct ChildSpec {
   std::string binary;             // absolute path
   std::vector<std::string> args;  // without argv[0]
   std::string log_path;           // stdout and stderr go here (appended)
-  bool restart_on_crash = false;  // restart when it dies by a signal or non-zero exit
+  // Restart when it dies by a signal or a non-zero exit, except exit 2 (its
+  // arguments or config were refused) and a second failure in a row within
+  // kFastFailure of its start: those would fail the same way again.
+  bool restart_on_crash = false;
   int max_restarts = 5;
   // The arguments of a restart, when they differ from args (e.g. col-replay's
   // --restore); empty: args again.
@@ -39,12 +42,18 @@ class Supervisor {
 
   Status Start(const ChildSpec& spec);
 
+  // A non-zero exit this soon after the start is a failure to start.
+  static constexpr std::chrono::milliseconds kFastFailure{3000};
+
   // Reaps exited children, restarting crashed restartable ones. Returns the
   // names that exited for good since the last call, with their status.
   struct Exit {
     std::string name;
     int exit_code = 0;  // valid when signal == 0
     int signal = 0;     // killing signal, or 0
+    // The child's last log line that is not a log record ("col-replay: FILE: no such
+    // demonstration file", as RunMain prints a failure), or "".
+    std::string last_error;
   };
   std::vector<Exit> Poll();
 
@@ -68,6 +77,8 @@ class Supervisor {
     pid_t pid = -1;
     int restarts = 0;
     bool running = false;
+    std::chrono::steady_clock::time_point started;
+    bool failed_fast = false;  // its previous run exited non-zero within kFastFailure
   };
   Status Spawn(Child& child);
 

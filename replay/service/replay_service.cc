@@ -43,11 +43,11 @@ using std::chrono::milliseconds;
 // This process's address on col/control and col/stats.
 constexpr std::string_view kName = "col-replay";
 
-// Owns the DDS endpoints and the table; the two worker threads are std::jthread
-// members declared last, so they are joined before anything they use is destroyed.
 // How long a peer may be silent, or this process not run, before it is said.
 constexpr std::chrono::milliseconds kStallAfter{10000};
 
+// Owns the DDS endpoints and the table; the two worker threads are std::jthread
+// members declared last, so they are joined before anything they use is destroyed.
 class ReplayProcess {
  public:
   ReplayProcess(const ReplayServiceConfig& config, const std::atomic<bool>& stop)
@@ -209,8 +209,8 @@ void ReplayProcess::IngestLoop() {
       const Status s = table_->InsertChunk(chunk);
       if (s.code() == StatusCode::kCancelled) return;
       ledger_.Processed(chunk, Clock::now());
-      auto [it, added] = chunks_from.try_emplace(chunk.actor_id(), kStallAfter, now);
-      if (const auto missing = it->second.Arrived(now)) {
+      StallWatch& watch = chunks_from.try_emplace(chunk.actor_id(), kStallAfter, now).first->second;
+      if (const auto missing = watch.Arrived(now)) {
         spdlog::info("chunks from actor {} again after {:.1f} s", chunk.actor_id(),
                      StallSeconds(*missing));
       }

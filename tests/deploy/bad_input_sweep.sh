@@ -94,6 +94,11 @@ expect 2 col-launch --out "$work/a-file/run" --demos "$work/missing.pb"
 expect 2 col-launch --max-seconds -5 --out "$work/l2"
 expect 2 col-launch --actors 65 --out "$work/l3"  # 0 is valid: actors join from outside
 expect 2 col-launch --config "$work/huge-network.toml" --out "$work/l4"
+# A child that cannot start (its demonstration file is not there): col-launch gives up at the
+# second failure within 3 s, not ten restarts later, and says why on its own stderr.
+expect 1 col-launch --out "$work/l5" --demos "$work/missing.pb" --actors 1 --evaluators 0 \
+  --no-plot --dds-domain 95
+expect_message "col-replay failed (exit 1): col-replay: $work/missing.pb: no such demonstration file"
 # col-learner, col-actor
 expect 2 col-learner --config "$work/unclosed-quote.toml" --out "$work/n1"
 expect 2 col-learner --config "$work/huge-network.toml" --out "$work/n2"

@@ -16,6 +16,7 @@
 
 #include "deploy/launch/discovery_server.h"
 #include "deploy/launch/supervisor.h"
+#include "idl/base/main_runner.h"
 
 namespace col::launch {
 namespace {
@@ -150,6 +151,81 @@ TEST(SupervisorTest, StopEndsTheChildsWholeProcessGroup) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   EXPECT_TRUE(Dead(grandchild)) << "pid " << grandchild << " outlived its group's Stop";
+}
+
+// Polls until `name` exits for good (or 20 s pass).
+std::vector<Supervisor::Exit> PollUntilExit(Supervisor& sup) {
+  for (int i = 0; i < 2000; ++i) {
+    std::vector<Supervisor::Exit> out = sup.Poll();
+    if (!out.empty()) return out;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return {};
+}
+
+ChildSpec FailingChild(const TempDir& dir, int code) {
+  ChildSpec spec;
+  spec.name = "failing";
+  spec.binary = "/bin/sh";
+  // A log record, then the failure as RunMain prints it.
+  spec.args = {"-c",
+               "echo '[2026-12-17 10:00:00.000] [failing] [info] starting'; "
+               "echo 'failing: demos.pb: no such demonstration file' >&2; exit " +
+                   std::to_string(code)};
+  spec.log_path = dir.path() + "/failing.log";
+  spec.restart_on_crash = true;
+  spec.max_restarts = 10;
+  return spec;
+}
+
+// A child that cannot start (a missing file) fails the same way each time: it is
+// restarted once, not ten times, and its printed failure comes back with the exit.
+TEST(SupervisorTest, AChildFailingTwiceAtStartIsNotRestartedAgain) {
+  TempDir dir;
+  Supervisor sup({});
+  ASSERT_TRUE(sup.Start(FailingChild(dir, 1)).ok());
+  const auto exits = PollUntilExit(sup);
+  ASSERT_EQ(exits.size(), 1u);
+  EXPECT_EQ(exits[0].exit_code, 1);
+  EXPECT_EQ(exits[0].last_error, "failing: demos.pb: no such demonstration file");
+  EXPECT_EQ(sup.Restarts("failing"), 1);
+  EXPECT_FALSE(sup.Running("failing"));
+}
+
+TEST(SupervisorTest, ExitTwoIsARefusedConfigAndNeverRestarted) {
+  TempDir dir;
+  Supervisor sup({});
+  ASSERT_TRUE(sup.Start(FailingChild(dir, kExitUsage)).ok());
+  const auto exits = PollUntilExit(sup);
+  ASSERT_EQ(exits.size(), 1u);
+  EXPECT_EQ(exits[0].exit_code, kExitUsage);
+  EXPECT_EQ(sup.Restarts("failing"), 0);
+}
+
+// Kills are not failures to start: a child SIGKILLed right after each start is
+// restarted every time (service_kill_test kills the replay within seconds).
+TEST(SupervisorTest, AChildKilledSoonAfterItsStartIsStillRestarted) {
+  TempDir dir;
+  Supervisor sup({});
+  ChildSpec spec;
+  spec.name = "sleeper";
+  spec.binary = "/bin/sleep";
+  spec.args = {"300"};
+  spec.log_path = dir.path() + "/sleeper.log";
+  spec.restart_on_crash = true;
+  spec.max_restarts = 3;
+  ASSERT_TRUE(sup.Start(spec).ok());
+  for (int kill = 1; kill <= 3; ++kill) {
+    const pid_t pid = sup.Pid("sleeper");
+    ASSERT_EQ(::kill(pid, SIGKILL), 0);
+    for (int i = 0; i < 500 && sup.Pid("sleeper") == pid; ++i) {
+      EXPECT_TRUE(sup.Poll().empty());
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    EXPECT_EQ(sup.Restarts("sleeper"), kill);
+    EXPECT_TRUE(sup.Running("sleeper"));
+  }
+  sup.Stop({"sleeper"}, std::chrono::milliseconds(2000));
 }
 
 }  // namespace
