@@ -1,7 +1,8 @@
 // Helpers the integration tests share to run col binaries as child processes
 // and to check what a run leaves behind: a ChildProcess (killed by pid if the
 // test ends first), the shared-memory files of a DDS domain, the processes
-// still naming a run folder, and a small heuristic demonstration file.
+// still naming a run folder, a small heuristic demonstration file, and the
+// col-launch flags of a short run (ShortRunArgs) with the pid of a child it started.
 // ChildProcess is not thread-safe (one owner); the free functions are stateless.
 #pragma once
 
@@ -57,6 +58,56 @@ inline long long NumberAfter(const std::string& text, const std::string& prefix,
   if (j == i) return -1;
   if (end) *end = j;
   return std::stoll(text.substr(i, j - i));
+}
+
+// The pid in the last "started NAME (pid N)" line of col-launch's log, or -1.
+inline int LastPid(const std::string& launch_log, const std::string& name) {
+  const std::string prefix = "started " + name + " (pid ";
+  const size_t at = launch_log.rfind(prefix);
+  return at == std::string::npos ? -1 : static_cast<int>(NumberAfter(launch_log, prefix, at));
+}
+
+// col-launch's flags for the short CoL run the fault tests share: LunarLander with
+// dense reward (`config_dir`/col-lunar-dense.toml), `demos`, run folder `out`, DDS
+// `domain`, an env-step `budget`; 100 pre-training updates, 500 transitions before
+// the RL phase, batches of 64, 64x64 networks, 2 actors, no evaluator, no
+// evaluations, a progress line every `progress_seconds`, no figure. Tests append
+// flags the list does not hold.
+inline std::vector<std::string> ShortRunArgs(const std::string& config_dir,
+                                             const std::string& demos, const std::string& out,
+                                             int domain, long long budget,
+                                             int progress_seconds = 2) {
+  return {"--config",
+          config_dir + "/col-lunar-dense.toml",
+          "--demos",
+          demos,
+          "--out",
+          out,
+          "--pretrain-steps",
+          "100",
+          "--env-steps",
+          std::to_string(budget),
+          "--eval-every",
+          "1000000000",
+          "--min-replay-size",
+          "500",
+          "--batch-size",
+          "64",
+          "--actor-hidden",
+          "64",
+          "64",
+          "--critic-hidden",
+          "64",
+          "64",
+          "--actors",
+          "2",
+          "--evaluators",
+          "0",
+          "--dds-domain",
+          std::to_string(domain),
+          "--progress-seconds",
+          std::to_string(progress_seconds),
+          "--no-plot"};
 }
 
 // Shared-memory files of one DDS domain, and removing the stale ones: the

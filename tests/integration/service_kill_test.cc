@@ -34,6 +34,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using integration::ChildProcess;
+using integration::LastPid;
 using integration::NumberAfter;
 using integration::ReadFile;
 using std::chrono::milliseconds;
@@ -47,13 +48,6 @@ int Count(const std::string& text, const std::string& needle) {
   int n = 0;
   for (size_t at = text.find(needle); at != std::string::npos; at = text.find(needle, at + 1)) ++n;
   return n;
-}
-
-// The pid in the last "started NAME (pid N)" line of col-launch's log, or -1.
-int LastPid(const std::string& launch_log, const std::string& name) {
-  const std::string prefix = "started " + name + " (pid ";
-  const size_t at = launch_log.rfind(prefix);
-  return at == std::string::npos ? -1 : static_cast<int>(NumberAfter(launch_log, prefix, at));
 }
 
 class ServiceKillTest : public ::testing::Test {
@@ -84,38 +78,9 @@ TEST_F(ServiceKillTest, AReplayKilledThreeTimesComesBackAndLosesNoTransition) {
   // Long enough that the RL phase outlasts the kills by more than a DDS lease (10 s):
   // a writer blocks on a dead replay's reader until the lease removes it.
   const int env_steps = integration::kSanitized ? 15000 : 50000;
-  std::vector<std::string> args = {"--config",
-                                   std::string(COL_CONFIG_DIR) + "/col-lunar-dense.toml",
-                                   "--demos",
-                                   demos_,
-                                   "--out",
-                                   out,
-                                   "--pretrain-steps",
-                                   "100",
-                                   "--env-steps",
-                                   std::to_string(env_steps),
-                                   "--eval-every",
-                                   "1000000",
-                                   "--min-replay-size",
-                                   "500",
-                                   "--batch-size",
-                                   "64",
-                                   "--agent-capacity",
-                                   "1000000",
-                                   "--actors",
-                                   "2",
-                                   "--evaluators",
-                                   "0",
-                                   "--replay-checkpoint-seconds",
-                                   "1.5",
-                                   "--dds-domain",
-                                   std::to_string(domain_),
-                                   "--progress-seconds",
-                                   "2",
-                                   "--no-plot"};
-  for (const char* flag : {"--actor-hidden", "--critic-hidden"}) {
-    args.insert(args.end(), {flag, "64", "64"});
-  }
+  std::vector<std::string> args =
+      integration::ShortRunArgs(COL_CONFIG_DIR, demos_, out, domain_, env_steps);
+  args.insert(args.end(), {"--agent-capacity", "1000000", "--replay-checkpoint-seconds", "1.5"});
   const std::string launch_log = dir_ + "/launch.log";
   ChildProcess launch(COL_LAUNCH_BIN, args, launch_log);
   ASSERT_GT(launch.pid(), 0);
@@ -210,36 +175,9 @@ TEST_F(ServiceKillTest, AReplayKilledThreeTimesComesBackAndLosesNoTransition) {
 TEST_F(ServiceKillTest, AKilledLearnerResumesFromItsCheckpointAndTheActorsTakeItsWeights) {
   const std::string out = dir_ + "/run";
   const int env_steps = integration::kSanitized ? 12000 : 60000;
-  std::vector<std::string> args = {"--config",
-                                   std::string(COL_CONFIG_DIR) + "/col-lunar-dense.toml",
-                                   "--demos",
-                                   demos_,
-                                   "--out",
-                                   out,
-                                   "--pretrain-steps",
-                                   "100",
-                                   "--env-steps",
-                                   std::to_string(env_steps),
-                                   "--eval-every",
-                                   "1000000",
-                                   "--min-replay-size",
-                                   "500",
-                                   "--batch-size",
-                                   "64",
-                                   "--actors",
-                                   "2",
-                                   "--evaluators",
-                                   "0",
-                                   "--learner-checkpoint-seconds",
-                                   "1",
-                                   "--dds-domain",
-                                   std::to_string(domain_),
-                                   "--progress-seconds",
-                                   "2",
-                                   "--no-plot"};
-  for (const char* flag : {"--actor-hidden", "--critic-hidden"}) {
-    args.insert(args.end(), {flag, "64", "64"});
-  }
+  std::vector<std::string> args =
+      integration::ShortRunArgs(COL_CONFIG_DIR, demos_, out, domain_, env_steps);
+  args.insert(args.end(), {"--learner-checkpoint-seconds", "1"});
   const std::string launch_log = dir_ + "/launch.log";
   ChildProcess launch(COL_LAUNCH_BIN, args, launch_log);
   ASSERT_GT(launch.pid(), 0);

@@ -26,6 +26,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using integration::ChildProcess;
+using integration::LastPid;
 using integration::NumberAfter;
 using integration::ReadFile;
 using std::chrono::milliseconds;
@@ -37,13 +38,6 @@ constexpr seconds kDeadline{integration::kSanitized ? 600 : 300};
 // How far the run must get after SIGCONT to count as going on.
 constexpr long long kStepsAfter = integration::kSanitized ? 1500 : 6000;
 constexpr long long kUpdatesAfter = integration::kSanitized ? 300 : 1500;
-
-// The pid in the last "started NAME (pid N)" line of col-launch's log, or -1.
-int LastPid(const std::string& launch_log, const std::string& name) {
-  const std::string prefix = "started " + name + " (pid ";
-  const size_t at = launch_log.rfind(prefix);
-  return at == std::string::npos ? -1 : static_cast<int>(NumberAfter(launch_log, prefix, at));
-}
 
 // Env steps and updates on col-launch's newest progress line ({-1, -1} before the first).
 struct Progress {
@@ -86,36 +80,9 @@ class StallTest : public ::testing::Test {
   // well past where it was, interrupts col-launch and checks that nothing the
   // actors sent was lost or stored twice.
   void RunWithAStop(const std::string& target) {
-    std::vector<std::string> args = {"--config",
-                                     std::string(COL_CONFIG_DIR) + "/col-lunar-dense.toml",
-                                     "--demos",
-                                     demos_,
-                                     "--out",
-                                     out(),
-                                     "--pretrain-steps",
-                                     "100",
-                                     "--env-steps",
-                                     "100000000",
-                                     "--eval-every",
-                                     "100000000",
-                                     "--min-replay-size",
-                                     "500",
-                                     "--batch-size",
-                                     "64",
-                                     "--agent-capacity",
-                                     "2000000",
-                                     "--actors",
-                                     "2",
-                                     "--evaluators",
-                                     "0",
-                                     "--dds-domain",
-                                     std::to_string(domain_),
-                                     "--progress-seconds",
-                                     "1",
-                                     "--no-plot"};
-    for (const char* flag : {"--actor-hidden", "--critic-hidden"}) {
-      args.insert(args.end(), {flag, "64", "64"});
-    }
+    std::vector<std::string> args =
+        integration::ShortRunArgs(COL_CONFIG_DIR, demos_, out(), domain_, 100000000, 1);
+    args.insert(args.end(), {"--agent-capacity", "2000000"});
     const std::string launch_log = dir_ + "/launch.log";
     ChildProcess launch(COL_LAUNCH_BIN, args, launch_log);
     ASSERT_GT(launch.pid(), 0);
