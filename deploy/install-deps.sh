@@ -30,7 +30,7 @@ TOOL_PACKAGES=(
   python3-dev pybind11-dev python3-pybind11      # the col Python module (python/, docs/python.md)
   python3-numpy python3-pytest                   # its arrays and its tests (tests/python, from ctest)
   iproute2 procps                                # network namespaces for multi-host tests; pgrep/ps
-  iptables                                       # tests/integration/netns_faults_test.sh: packet loss inside a test namespace
+  iptables                                       # netns_faults_test.sh: loss (statistic) and delay (NFQUEUE) inside a test namespace
   docker-compose                                 # deploy/docker-compose.yml: validated by tests/deploy, run by the docker test
   docker.io                                      # the engine of the docker test (deploy/docker/engine.sh; no systemd needed)
   debootstrap                                    # deploy/docker/base-image.sh: the debian:12 base image without a registry

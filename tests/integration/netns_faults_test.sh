@@ -2,11 +2,11 @@
 # Network faults on an actor host of the deploy/netns topology (issue 14): host 0
 # runs col-replay + col-learner, hosts 1 and 2 one col-actor each (multicast
 # discovery, --mode lan). On host 2, inside its own namespace:
-#   1. 10 % of its packets dropped both ways for 20 s (iptables' statistic match;
-#      the delay half of the issue's "10 % loss and 50 ms delay" needs tc netem,
-#      and this kernel has no sch_netem: `tc qdisc add ... netem` answers
-#      "Specified qdisc kind is unknown"): its chunks keep arriving, the learner
-#      keeps updating;
+#   1. for 20 s, 10 % of its packets dropped both ways (iptables' statistic match)
+#      and every packet that passes held 50 ms each way (an NFQUEUE that nfq_delay
+#      serves: this kernel has no sch_netem, `tc qdisc add ... netem` answers
+#      "Specified qdisc kind is unknown"): its chunks keep arriving, its weights
+#      arrive at least 50 ms after they were published, the learner keeps updating;
 #   2. then cut off the bridge for 30 s (three DDS leases): the learner goes on
 #      with host 1's data; plugged back in, host 2's chunks arrive again and it
 #      acts with weights at least as new as those published when it came back;
@@ -36,7 +36,7 @@ note() { echo "netns_faults_test $(date +%T) $*" >&2; }
 
 [[ $(id -u) -eq 0 ]] || fail "needs root for network namespaces (CI runs as root)"
 [[ -n $bin_dir ]] || fail "--bin-dir is required"
-for b in col-replay col-learner col-actor col-env netns_monitor; do
+for b in col-replay col-learner col-actor col-env netns_monitor nfq_delay; do
   [[ -x $bin_dir/$b ]] || fail "$bin_dir/$b not built"
 done
 command -v iptables >/dev/null || fail "iptables missing (deploy/install-deps.sh)"
@@ -49,8 +49,10 @@ run=$(head -c 64 /dev/urandom | tr -dc 'a-z0-9' | head -c 6)
 work=$(mktemp -d "/tmp/col-netns-faults-$run.XXXX")
 state=/tmp/col-netns-$run
 ok=0
+delayer=
 cleanup() {
   set +e
+  [[ -n $delayer ]] && kill -TERM "$delayer" 2>/dev/null && wait "$delayer" 2>/dev/null
   if ((ok == 0)) && [[ -d $state ]]; then
     keep=${COL_BINARY_DIR:-$work}/Testing/netns-faults
     rm -rf "$keep"
@@ -115,22 +117,39 @@ for a in 1 2; do
   wait_for 60 "weights reach col-actor-$a (host $a)" weights_at "$a"
 done
 
-# 1: 10 % loss on host 2, both ways, for 20 s.
+# 1: 10 % loss and 50 ms delay on host 2, both ways, for 20 s.
 h2=colhost2-$run
 chunks2=$(last "chunks actor=2 " chunks)
 step=$(last "stats learner " step)
+ip netns exec "$h2" "$bin_dir/nfq_delay" --queue 0 --delay-ms 50 \
+  > "$work/nfq_delay.out" 2> "$work/nfq_delay.err" &
+delayer=$!
+sleep 0.5
+kill -0 "$delayer" 2>/dev/null || fail "nfq_delay did not start: $(cat "$work/nfq_delay.err")"
 for chain in INPUT OUTPUT; do
-  ip netns exec "$h2" iptables -A "$chain" -m statistic --mode random --probability 0.1 -j DROP
+  io=-i; [[ $chain == OUTPUT ]] && io=-o
+  ip netns exec "$h2" iptables -A "$chain" ! "$io" lo -m statistic --mode random --probability 0.1 -j DROP
+  ip netns exec "$h2" iptables -A "$chain" ! "$io" lo -j NFQUEUE --queue-num 0 --queue-bypass
 done
 t_loss=$(now)
 sleep 20
-wait_for 10 "col-actor-2's chunks keep arriving through 10 % loss" \
+wait_for 10 "col-actor-2's chunks keep arriving through 10 % loss and 50 ms delay" \
   chunks_from 2 "$t_loss" $((chunks2 + 1))
 wait_for 10 "col-learner keeps updating" learner_step_ge $((step + 1))
+late() { ge "$(last "stats actor id=$1 " weights_latency_ms "$t_loss")" "$2"; }
+wait_for 10 "col-actor-2's weights arrive >= 50 ms after they were published" late 2 50
 dropped=$(ip netns exec "$h2" iptables -L OUTPUT -v -x -n | awk '/statistic/ { print $1; exit }')
 ((${dropped:-0} > 0)) || fail "the loss rule dropped nothing (rule not hit?)"
-note "host 2 lost $dropped of its outgoing packets; chunks from it $chunks2 -> $(last "chunks actor=2 " chunks)"
 ip netns exec "$h2" iptables -F
+kill -TERM "$delayer"
+wait "$delayer" || fail "nfq_delay failed: $(cat "$work/nfq_delay.err")"
+delayer=
+held=$(sed -n 's/.*delayed \([0-9]*\) packets.*/\1/p' "$work/nfq_delay.out")
+((${held:-0} > 100)) || fail "nfq_delay held ${held:-no} packets: $(cat "$work/nfq_delay.out")"
+note "host 2 lost $dropped of its outgoing packets, $held were held 50 ms; weights latency of" \
+  "actor 2 $(last "stats actor id=2 " weights_latency_ms "$t_loss") ms, of actor 1" \
+  "$(last "stats actor id=1 " weights_latency_ms "$t_loss") ms; chunks from host 2 $chunks2 ->" \
+  "$(last "chunks actor=2 " chunks)"
 
 # 2: cut off for 30 s, then plugged back in.
 step=$(last "stats learner " step)

@@ -8,6 +8,10 @@ if(TARGET col_dds)
   col_warnings(netns_monitor)
 endif()
 
+# nfq_delay holds an NFQUEUE's packets for a fixed delay (this kernel has no sch_netem).
+add_executable(nfq_delay ${CMAKE_CURRENT_SOURCE_DIR}/nfq_delay.cc ${COL_ASAN_OPTIONS_SRC})
+col_warnings(nfq_delay)
+
 # Under ASan+UBSan (COL_SANITIZE) the processes are slower: COL_SANITIZED=1 gives
 # the script's own deadline more time, and ctest's timeout stays above it.
 set(netns_timeout 240)
@@ -53,7 +57,7 @@ foreach(mode ds lan)
     ENVIRONMENT "${netns_env}")
 endforeach()
 
-# Network faults on an actor host: 10 % loss both ways, a 30 s partition that
+# Network faults on an actor host: 10 % loss and 50 ms delay both ways, a 30 s partition that
 # heals, and every transition the actors sent in the replay's final checkpoint
 # exactly once (tests/integration/netns_faults_test.sh).
 add_test(NAME netns_faults
