@@ -326,13 +326,13 @@ Status ActorProcess::RunTraining() {
     } else if (new_weights) {
       if (const auto missing = weights.Arrived(now)) {
         spdlog::info("weights from col-learner again after {:.1f} s (version {})",
-                     StallSeconds(*missing), actor_->policy_version());
+                     ToSeconds(*missing), actor_->policy_version());
       }
     } else if (weights.StalledNow(now)) {
       spdlog::warn(
           "no new weights from col-learner for {:.0f} s (acting with version {}): waiting for a "
           "stopped, cut-off or finished learner, or one without batches; stepping on",
-          StallSeconds(weights.missing_for(now)), actor_->policy_version());
+          ToSeconds(weights.missing_for(now)), actor_->policy_version());
     }
     if (seat_) COL_RETURN_IF_ERROR(seat_->Poll());
     const bool no_replay = !replay_->connected();

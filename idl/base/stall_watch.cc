@@ -4,6 +4,8 @@
 
 #include <utility>
 
+#include "idl/base/clock.h"
+
 namespace col {
 
 StallWatch::StallWatch(std::chrono::milliseconds after, Clock::time_point start)
@@ -49,7 +51,7 @@ RunGapMonitor::RunGapMonitor(std::string process, std::chrono::milliseconds gap)
         spdlog::warn(
             "{} did not run for {:.1f} s (stopped, a suspended host or CPU starvation); its "
             "peers may have given it up for that long",
-            process_, StallSeconds(*g));
+            process_, ToSeconds(*g));
       }
     }
   });

@@ -40,7 +40,6 @@ class StallWatch {
 
   Clock::duration missing_for(Clock::time_point now) const { return now - last_; }
   bool stalled() const { return reported_; }
-  std::chrono::milliseconds after() const { return after_; }
 
  private:
   std::chrono::milliseconds after_;
@@ -82,10 +81,5 @@ class RunGapMonitor {
   std::atomic<bool> stop_{false};
   std::thread thread_;
 };
-
-// Seconds as a double, for log lines.
-inline double StallSeconds(std::chrono::steady_clock::duration d) {
-  return std::chrono::duration<double>(d).count();
-}
 
 }  // namespace col

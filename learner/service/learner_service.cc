@@ -212,15 +212,15 @@ void LearnerProcess::SayStalls(bool stepped, StallWatch* batches, RunGapWatch* l
   }
   if (stepped) {
     if (const auto missing = batches->Arrived(now)) {
-      spdlog::info("batches from col-replay again after {:.1f} s (update {})",
-                   StallSeconds(*missing), learner_->learner_step());
+      spdlog::info("batches from col-replay again after {:.1f} s (update {})", ToSeconds(*missing),
+                   learner_->learner_step());
     }
   } else if (batches->StalledNow(now)) {
     spdlog::warn(
         "no batch from col-replay for {:.0f} s at update {} ({} requests in flight, col-replay "
         "{}, {} inserts so far): waiting for a stopped or cut-off col-replay, or for inserts "
         "its rate limiter needs",
-        StallSeconds(batches->missing_for(now)), learner_->learner_step(),
+        ToSeconds(batches->missing_for(now)), learner_->learner_step(),
         replay_->requests_in_flight(), replay_->connected() ? "matched" : "not matched",
         replay_->inserts_total());
   }

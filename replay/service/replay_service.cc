@@ -212,7 +212,7 @@ void ReplayProcess::IngestLoop() {
       StallWatch& watch = chunks_from.try_emplace(chunk.actor_id(), kStallAfter, now).first->second;
       if (const auto missing = watch.Arrived(now)) {
         spdlog::info("chunks from actor {} again after {:.1f} s", chunk.actor_id(),
-                     StallSeconds(*missing));
+                     ToSeconds(*missing));
       }
     }
     if (!Stopping()) {
@@ -223,7 +223,7 @@ void ReplayProcess::IngestLoop() {
             "no chunk from actor {} for {:.0f} s (the rate limiter admits {} more transitions "
             "now): the actor is stopped, cut off or finished, or waits for credit that the "
             "learner's sampling frees",
-            actor, StallSeconds(watch.missing_for(now)),
+            actor, ToSeconds(watch.missing_for(now)),
             credit.unlimited ? std::string("any number of") : std::to_string(credit.steps));
       }
     }
@@ -260,13 +260,13 @@ void ReplayProcess::ServeLoop() {
       } else if (!requests->empty()) {
         if (const auto missing = requests_from->Arrived(now)) {
           spdlog::info("sample requests from col-learner again after {:.1f} s",
-                       StallSeconds(*missing));
+                       ToSeconds(*missing));
         }
       } else if (requests_from->StalledNow(now)) {
         spdlog::warn(
             "no sample request from col-learner for {:.0f} s ({} batches served): waiting "
             "for a stopped, cut-off or finished learner",
-            StallSeconds(requests_from->missing_for(now)), table_->Stats().batches_served());
+            ToSeconds(requests_from->missing_for(now)), table_->Stats().batches_served());
       }
     } else if (!requests->empty()) {
       requests_from.emplace(kStallAfter, now);
