@@ -225,10 +225,14 @@ inline constexpr Topic<Control> kControl{{
 // actor's share (pacing by credit). KeepLast 1: only the newest credit matters,
 // and a newer message replaces one a slow actor has not read. Volatile: the
 // replay republishes at least every 250 ms, so a late joiner is current at once.
+// Best effort: a reliable KeepLast-1 reader delivers nothing while a newer sample
+// waits behind a lost one, and at up to 200 messages/s a lossy link with a
+// 100 ms round trip always has one lost (netns_faults: no credit for 35 s at 10 %
+// loss, 50 ms each way); a lost credit is replaced by the next.
 inline constexpr Topic<InsertCredit> kInsertCredit{{
     .name = "col/insert_credit",
     .message_type = "col.InsertCredit",
-    .qos = {.reliability = Reliability::kReliable,
+    .qos = {.reliability = Reliability::kBestEffort,
             .durability = Durability::kVolatile,
             .history = HistoryKind::kKeepLast,
             .depth = 1,

@@ -6,7 +6,8 @@
 #      and every packet that passes held 50 ms each way (an NFQUEUE that nfq_delay
 #      serves: this kernel has no sch_netem, `tc qdisc add ... netem` answers
 #      "Specified qdisc kind is unknown"): its chunks keep arriving, its weights
-#      arrive at least 50 ms after they were published, the learner keeps updating;
+#      arrive at least 50 ms after they were published, its insert credit never
+#      lapses, the learner keeps updating;
 #   2. then cut off the bridge for 30 s (three DDS leases): the learner goes on
 #      with host 1's data; plugged back in, host 2's chunks arrive again and it
 #      acts with weights at least as new as those published when it came back;
@@ -150,6 +151,11 @@ note "host 2 lost $dropped of its outgoing packets, $held were held 50 ms; weigh
   "actor 2 $(last "stats actor id=2 " weights_latency_ms "$t_loss") ms, of actor 1" \
   "$(last "stats actor id=1 " weights_latency_ms "$t_loss") ms; chunks from host 2 $chunks2 ->" \
   "$(last "chunks actor=2 " chunks)"
+
+# The credit kept coming through the loss (a reliable KeepLast-1 credit topic did
+# not: actor 2 paused for want of it until the loss ended).
+lost_credit=$(grep -c "no insert credit from col-replay" "$state/logs/col-actor-2.log" || true)
+((lost_credit == 0)) || fail "col-actor-2 lost the insert credit during the loss: $(grep -m1 "no insert credit" "$state/logs/col-actor-2.log")"
 
 # 2: cut off for 30 s, then plugged back in.
 step=$(last "stats learner " step)
