@@ -45,7 +45,9 @@ services:
 
   replay:
     <<: *col-role
-    command: col-replay ${COL_REPLAY_FLAGS:?run with --env-file deploy/topology.env} --demos /data/demos/demos.pb --checkpoint /data/checkpoints/replay.ckpt --checkpoint-seconds 60
+    # --block-inserts, as col-launch runs it: the actors pace by insert credit, so the
+    # learner's update-to-data ratio (--samples-per-insert) holds.
+    command: col-replay ${COL_REPLAY_FLAGS:?run with --env-file deploy/topology.env} --block-inserts --demos /data/demos/demos.pb --checkpoint /data/checkpoints/replay.ckpt --checkpoint-seconds 60
     volumes:
       - demos:/data/demos:ro
       - checkpoints:/data/checkpoints

@@ -25,10 +25,11 @@ source "$src/deploy/topology.env"
 "$bin_dir/col-env" record --env "$COL_ENV" --expert heuristic --episodes 5 --seed 0 \
   --out "$work/demos.pb" > /dev/null
 "$netns/up.sh" --run-id "$run" --hosts 3 --multicast on > /dev/null
-# The docker test's flags (tests/integration/docker_test.sh): 2 actors (hosts 1, 2), the
-# evaluator every 200 updates on 2 episodes.
+# The docker test's flags (tests/integration/docker_test.sh) and the compose replay's
+# --block-inserts (deploy/docker-compose.yml): 2 actors (hosts 1, 2) paced by insert credit,
+# the evaluator every 200 updates on 2 episodes.
 COL_LEARNER_EXTRA="--pretrain-steps 30 --env-steps 1000000000 --min-replay-size 200 --batch-size 64" \
-COL_REPLAY_EXTRA="--min-size 200 --samples-per-insert 64" \
+COL_REPLAY_EXTRA="--min-size 200 --samples-per-insert 64 --block-inserts" \
 COL_EVALUATOR_FLAGS="$(sed -e 's/--eval-every-updates 1000/--eval-every-updates 200/' \
   -e "s/--eval-episodes $COL_EVAL_EPISODES/--eval-episodes 2/" <<< "$COL_EVALUATOR_FLAGS")" \
   "$netns/run.sh" --run-id "$run" --mode local --one-host --bin-dir "$bin_dir" \

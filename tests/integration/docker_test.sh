@@ -121,8 +121,8 @@ set -a
 source "$src/deploy/topology.env"
 set +a
 export COL_IMAGE=$image
-# The actors step unpaced (the compose replay does not block inserts): ~10^4 steps/s each, so a
-# budget of 10^7 was reached while a loaded machine was still scaling to three actors.
+# A budget the run never reaches while the test watches (unpaced actors, before the compose
+# replay blocked inserts, reached 10^7 while a loaded machine was still scaling to three).
 export COL_LEARNER_FLAGS="$COL_LEARNER_FLAGS --pretrain-steps 30 --env-steps 1000000000 --min-replay-size 200 --batch-size 64"
 export COL_REPLAY_FLAGS="$COL_REPLAY_FLAGS --min-size 200 --samples-per-insert 64"
 export COL_EVALUATOR_FLAGS="${COL_EVALUATOR_FLAGS/--eval-every-updates 1000/--eval-every-updates 200}"
