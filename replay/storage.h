@@ -94,11 +94,14 @@ class TransitionStorage {
     std::byte bytes[kLine];
   };
 
+  // From the start of the lines' storage, not from a Line's member array: a record
+  // spans several lines, and indexing past `bytes[kLine]` is out of bounds (clang's
+  // UBSan, the fuzz build, reports it).
   std::byte* Record(int64_t slot) {
-    return lines_.data()->bytes + static_cast<size_t>(slot) * stride_;
+    return reinterpret_cast<std::byte*>(lines_.data()) + static_cast<size_t>(slot) * stride_;
   }
   const std::byte* Record(int64_t slot) const {
-    return lines_.data()->bytes + static_cast<size_t>(slot) * stride_;
+    return reinterpret_cast<const std::byte*>(lines_.data()) + static_cast<size_t>(slot) * stride_;
   }
   HotRow Hot(int64_t slot) const {
     HotRow h;
