@@ -28,8 +28,10 @@ target_link_libraries(col_pilot_record PUBLIC col_envsim col_envsim_render col_b
 target_compile_definitions(col_pilot_record PRIVATE COL_VERSION="${PROJECT_VERSION}")
 col_warnings(col_pilot_record)
 
-add_library(col_pilot_intervene STATIC pilot/intervene.cc pilot/scripted_input.cc)
-target_link_libraries(col_pilot_intervene PUBLIC col_envsim col_dds col_base col_proto PRIVATE CLI11::CLI11)
+add_library(col_pilot_intervene STATIC pilot/intervene.cc pilot/scripted_input.cc
+  pilot/live_replica.cc pilot/window_input.cc)
+target_link_libraries(col_pilot_intervene PUBLIC col_pilot_record col_envsim col_envsim_render col_dds
+  col_base col_proto PRIVATE CLI11::CLI11)
 col_warnings(col_pilot_intervene)
 
 add_executable(col-pilot pilot/col_pilot_main.cc ${COL_ASAN_OPTIONS_SRC})

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "envsim/lunar_lander.h"
+#include "envsim/quadrotor.h"
 #include "idl/base/status.h"
 
 namespace col::pilot {
@@ -20,6 +22,16 @@ float DeadZone(double v) {
 }
 
 }  // namespace
+
+Result<ControlScheme> ControlSchemeFor(const std::string& env_name) {
+  if (env_name == envsim::kLunarLanderName || env_name == envsim::kLunarLanderSparseName) {
+    return ControlScheme::kLander;
+  }
+  if (env_name == envsim::kQuadrotorLandingName) return ControlScheme::kQuadrotor;
+  return InvalidArgument(env_name + ": col-pilot has controls only for " +
+                         envsim::kLunarLanderName + ", " + envsim::kLunarLanderSparseName +
+                         " and " + envsim::kQuadrotorLandingName);
+}
 
 void KeyboardAction(ControlScheme scheme, const HeldKeys& k, std::span<float> action) {
   if (scheme == ControlScheme::kLander) {

@@ -13,21 +13,32 @@
 //               Left/Right  fly left / right         (a0 = +1 / -1)
 //   both:       Space start, pause, resume, next episode; R restart the episode
 //               (same seed); Backspace discard it; F12 screenshot; Esc or Q quit.
+//   intervene:  Space takes control of the watched actor and gives it back (the
+//               flying keys as above while held); F12 screenshot; Esc or Q leaves,
+//               giving control back first. P, R and Backspace do nothing: a run's
+//               episode is not the pilot's to pause, restart or discard.
 // Game controller (SDL's standard layout; sticks as a mode-2 pilot holds them)
 //   lander:     left stick up: main engine (0 to full), left stick sideways: side engines
 //   quadrotor:  left stick: climb/descend (up/down) and yaw (sideways);
 //               right stick: forward/back (up/down) and left/right (sideways)
 //   both:       A start/pause/next, Start pause, Y restart, B discard, Back quit.
+//   intervene:  A takes control and gives it back; Back leaves (control given back first).
 #pragma once
 
 #include <span>
 #include <string>
 #include <vector>
 
+#include "idl/base/status.h"
+
 namespace col::pilot {
 
 // Which environment family the controls fly.
 enum class ControlScheme { kLander, kQuadrotor };
+
+// The scheme for an environment (registry name); InvalidArgument names the
+// environments col-pilot has controls for.
+Result<ControlScheme> ControlSchemeFor(const std::string& env_name);
 
 // Keys held down at this frame.
 struct HeldKeys {

@@ -1,7 +1,7 @@
 // PilotInput: where a pilot's actions and decisions come from, once per frame:
-// the scripted stand-in now (scripted_input.h); a window's keyboard or game
-// controller plugs in behind the same interface. Not thread-safe: one owner
-// (the pilot's frame loop).
+// the scripted stand-in (scripted_input.h) or a person at a window's keyboard
+// or game controller (window_input.h). Not thread-safe: one owner (the pilot's
+// frame loop).
 #pragma once
 
 #include <cstdint>
@@ -20,6 +20,8 @@ struct PilotView {
   uint32_t hold_steps = 0;           // steps this pilot drove in its current hold
   uint64_t steps_since_release = 0;  // steps seen since this pilot last gave control back
   bool released = false;             // this pilot has held control and given it back
+  bool asking = false;               // a take-over was sent and not answered yet
+  std::string refusal;               // the actor's last refusal of a take-over ("": none)
 };
 
 // What the pilot wants at this frame besides its action.
@@ -40,6 +42,13 @@ class PilotInput {
   virtual PilotIntent Frame(const PilotView& view, std::span<float> action) = 0;
   // The device, for the expert buffer's source and logs: "scripted:heuristic", "keyboard".
   virtual std::string device() const = 0;
+  // Every message of the watched actor that carries a step, in the order
+  // streamed, before the Frame that shows it (a window's replica of the
+  // environment steps with each). Default: ignored.
+  virtual void Observe(const ActorLive& live) { (void)live; }
+  // false: a refused take-over ends the run (FailedPrecondition). true: a
+  // person is told (PilotView::refusal) and may ask again.
+  virtual bool interactive() const { return false; }
 };
 
 }  // namespace col::pilot

@@ -177,13 +177,19 @@ Status Pilot::TakeLive(milliseconds wait) {
       if (r.pilot() != name_) continue;
       if (!r.accepted()) {
         spdlog::warn("{} refused: {}", target_, r.message());
-        if (r.kind() == PILOT_TAKE_CONTROL) refused_ = FailedPrecondition(r.message());
+        if (r.kind() == PILOT_TAKE_CONTROL) {
+          refused_ = FailedPrecondition(r.message());
+          view_.refusal = r.message();
+          view_.asking = false;
+        }
         continue;
       }
       spdlog::info("{}", r.message());
       if (r.kind() == PILOT_WATCH) watching_ = true;
       if (r.kind() == PILOT_TAKE_CONTROL) {
         holding_ = true;
+        view_.asking = false;
+        view_.refusal.clear();
         view_.hold_steps = 0;
       }
       if (r.kind() == PILOT_RELEASE && holding_) {
@@ -214,6 +220,7 @@ Status Pilot::TakeLive(milliseconds wait) {
       ++view_.steps_since_release;
       if (s.controller() == CONTROLLER_POLICY) ++policy_steps_after_;
     }
+    if (input_) input_->Observe(m);
     newest_ = std::move(m);
     ++newest_serial_;
   }
@@ -239,15 +246,22 @@ Status Pilot::Fly() {
   }
   if (stop_.load()) return Cancelled("stopped before the actor streamed");
   // The env comes with the live state (col/stats does not carry it).
-  COL_ASSIGN_OR_RETURN(input_,
-                       FlagValueError(ScriptedInput::Create(newest_->env().name(), c_.scripted)));
+  if (c_.input == "scripted") {
+    COL_ASSIGN_OR_RETURN(input_,
+                         FlagValueError(ScriptedInput::Create(newest_->env().name(), c_.scripted)));
+  } else {
+    COL_ASSIGN_OR_RETURN(
+        input_, WindowInput::Create(newest_->env(), target_,
+                                    {.device = c_.input, .screenshot_dir = c_.screenshot_dir}));
+  }
+  input_->Observe(*newest_);
   const double pace = newest_->steps_per_second() > 0 ? newest_->steps_per_second() : 50.0;
   const auto period =
       std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / pace));
   spdlog::info("watching {} ({}), {:.0f} steps/s", target_, newest_->env().name(), pace);
   std::vector<float> action(newest_->env().action_dim());
   uint64_t acted_on = 0;  // newest_serial_ of the state the last action answered
-  bool asked = false;
+  bool asked = false;     // a non-interactive input asks once
   auto next_frame = Clock::now();
   while (!stop_.load()) {
     const auto now = Clock::now();
@@ -263,16 +277,18 @@ Status Pilot::Fly() {
       continue;
     }
     next_frame = std::max(next_frame + period, now);
-    if (!refused_.ok()) return refused_;
+    if (!refused_.ok() && !input_->interactive()) return refused_;
+    refused_ = Status::Ok();
     view_.live = &*newest_;
     view_.holding = holding_;
     view_.released = released_;
     const PilotIntent intent = input_->Frame(view_, action);
     if (intent.quit) break;
-    if (intent.take_control && !holding_ && !asked) {
+    if (intent.take_control && !holding_ && !view_.asking && !(asked && !input_->interactive())) {
       COL_RETURN_IF_ERROR(Send(PILOT_TAKE_CONTROL, action, intent.max_steps));
       acted_on = newest_serial_;
       asked = true;
+      view_.asking = true;
       continue;
     }
     if (holding_ && intent.give_back) {
@@ -301,7 +317,9 @@ void Pilot::Leave() {
 
 Status Pilot::Run() {
   if (c_.input != "scripted") {
-    return InvalidArgument(fmt::format("--input {}: only 'scripted' exists so far", c_.input));
+    // Said before waiting for the actor, not after.
+    COL_RETURN_IF_ERROR(PilotWindow::CheckDisplay(
+        "col-pilot intervene", "fly it without a window with `--input scripted`"));
   }
   COL_RETURN_IF_ERROR(Open());
   COL_RETURN_IF_ERROR(FindActor());
@@ -327,8 +345,12 @@ CLI::App* AddInterveneCommand(CLI::App& app, InterveneConfig* c) {
   CLI::App* sub = app.add_subcommand(
       "intervene", "Join a running col-launch run, watch an actor, take control and give it back");
   sub->add_option("--actor", c->actor_id, "Actor to watch and fly (its --actor-id)")->required();
-  sub->add_option("--input", c->input, "Where actions come from")
-      ->check(CLI::IsMember({"scripted"}))
+  sub->add_option("--input", c->input,
+                  "Where actions come from: scripted (the expert), keyboard or gamepad (a window)")
+      ->check(CLI::IsMember({"scripted", "keyboard", "gamepad"}))
+      ->capture_default_str();
+  sub->add_option("--screenshot-dir", c->screenshot_dir,
+                  "--input keyboard|gamepad: where F12 writes col-pilot-<n>.png")
       ->capture_default_str();
   sub->add_option("--expert", c->scripted.expert, "--input scripted: the expert flying")
       ->capture_default_str();

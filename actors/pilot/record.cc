@@ -25,16 +25,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-Result<ControlScheme> SchemeFor(const std::string& env_name) {
-  if (env_name == envsim::kLunarLanderName || env_name == envsim::kLunarLanderSparseName) {
-    return ControlScheme::kLander;
-  }
-  if (env_name == envsim::kQuadrotorLandingName) return ControlScheme::kQuadrotor;
-  return InvalidArgument("--env " + env_name + ": col-pilot has controls for " +
-                         envsim::kLunarLanderName + ", " + envsim::kLunarLanderSparseName +
-                         " and " + envsim::kQuadrotorLandingName);
-}
-
 // One recording session: the episode in flight, the kept ones and the file.
 class Session {
  public:
@@ -312,7 +302,7 @@ CLI::App* AddRecordCommand(CLI::App& app, RecordConfig* config) {
 Status RunRecord(const RecordConfig& config, const std::atomic<bool>& stop, const FrameHook& hook) {
   COL_ASSIGN_OR_RETURN(std::unique_ptr<envsim::Environment> env,
                        FlagValueError(envsim::MakeEnvironment(config.env)));
-  COL_ASSIGN_OR_RETURN(const ControlScheme scheme, SchemeFor(env->spec().name));
+  COL_ASSIGN_OR_RETURN(const ControlScheme scheme, ControlSchemeFor(env->spec().name));
   COL_ASSIGN_OR_RETURN(std::unique_ptr<envsim::Renderer> renderer,
                        FlagValueError(envsim::MakeRenderer(env->spec().name)));
   const std::filesystem::path parent = std::filesystem::path(config.out).parent_path();

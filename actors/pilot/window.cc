@@ -33,10 +33,11 @@ struct PilotWindow::Sdl {
 
 namespace {
 
-Status NoDisplay(const std::string& why) {
+Status NoDisplay(const std::string& why, const std::string& command,
+                 const std::string& without_window) {
   return InvalidArgument("no display to open the pilot's window on (" + why +
-                         "): run it under a virtual X server, e.g. `xvfb-run -a col-pilot record "
-                         "...`, or draw episodes without a window with `col-env render`");
+                         "): run it under a virtual X server, e.g. `xvfb-run -a " + command +
+                         " ...`, or " + without_window);
 }
 
 double StickAxis(SDL_GameController* c, SDL_GameControllerAxis axis, bool up_is_negative) {
@@ -49,28 +50,35 @@ double StickAxis(SDL_GameController* c, SDL_GameControllerAxis axis, bool up_is_
 PilotWindow::PilotWindow(std::unique_ptr<Sdl> sdl) : sdl_(std::move(sdl)) {}
 PilotWindow::~PilotWindow() = default;
 
-Result<std::unique_ptr<PilotWindow>> PilotWindow::Open(const std::string& title, int width,
-                                                       int height) {
+Status PilotWindow::CheckDisplay(const std::string& command, const std::string& without_window) {
   const char* driver = std::getenv("SDL_VIDEODRIVER");
   const char* display = std::getenv("DISPLAY");
   const char* wayland = std::getenv("WAYLAND_DISPLAY");
   if ((driver == nullptr || *driver == '\0') && (display == nullptr || *display == '\0') &&
       (wayland == nullptr || *wayland == '\0')) {
-    return NoDisplay("DISPLAY is not set");
+    return NoDisplay("DISPLAY is not set", command, without_window);
   }
+  return Status::Ok();
+}
+
+Result<std::unique_ptr<PilotWindow>> PilotWindow::Open(const std::string& title, int width,
+                                                       int height, const std::string& command,
+                                                       const std::string& without_window) {
+  COL_RETURN_IF_ERROR(CheckDisplay(command, without_window));
   // A controller keeps flying when the window loses the keyboard focus.
   SDL_SetHint(SDL_HINT_JOYSTICK_ALLOW_BACKGROUND_EVENTS, "1");
   if (SDL_Init(SDL_INIT_VIDEO | SDL_INIT_GAMECONTROLLER) != 0) {
     const std::string error = SDL_GetError();
     SDL_Quit();
-    return NoDisplay("SDL: " + error);
+    return NoDisplay("SDL: " + error, command, without_window);
   }
   auto sdl = std::make_unique<Sdl>();  // from here its destructor calls SDL_Quit
   sdl->width = width;
   sdl->height = height;
   sdl->window = SDL_CreateWindow(title.c_str(), SDL_WINDOWPOS_CENTERED, SDL_WINDOWPOS_CENTERED,
                                  width, height, SDL_WINDOW_SHOWN);
-  if (sdl->window == nullptr) return NoDisplay(std::string("SDL: ") + SDL_GetError());
+  if (sdl->window == nullptr)
+    return NoDisplay(std::string("SDL: ") + SDL_GetError(), command, without_window);
   sdl->renderer = SDL_CreateRenderer(sdl->window, -1, 0);  // no vsync: the loop paces itself
   if (sdl->renderer == nullptr)
     sdl->renderer = SDL_CreateRenderer(sdl->window, -1, SDL_RENDERER_SOFTWARE);
@@ -207,6 +215,10 @@ PilotControls PilotWindow::Poll() {
     c.sticks.right_y = StickAxis(s.controller, SDL_CONTROLLER_AXIS_RIGHTY, true);
   }
   return c;
+}
+
+void PilotWindow::SetTitle(const std::string& title) {
+  SDL_SetWindowTitle(sdl_->window, title.c_str());
 }
 
 std::string PilotWindow::controller_name() const {

@@ -18,8 +18,14 @@ class PilotWindow {
  public:
   // Opens a `width` x `height` window. InvalidArgument naming the fix when there
   // is no display (no DISPLAY or WAYLAND_DISPLAY, or SDL cannot open one):
-  // run under xvfb-run, or draw episodes with col-env render.
-  static Result<std::unique_ptr<PilotWindow>> Open(const std::string& title, int width, int height);
+  // run `command` under xvfb-run, or `without_window` (what to do instead).
+  static Result<std::unique_ptr<PilotWindow>> Open(
+      const std::string& title, int width, int height,
+      const std::string& command = "col-pilot record",
+      const std::string& without_window = "draw episodes without a window with `col-env render`");
+  // The cheap half of Open's check, before any window is wanted: InvalidArgument
+  // as Open's when no display is named (no DISPLAY, WAYLAND_DISPLAY or SDL_VIDEODRIVER).
+  static Status CheckDisplay(const std::string& command, const std::string& without_window);
   ~PilotWindow();
   PilotWindow(const PilotWindow&) = delete;
   PilotWindow& operator=(const PilotWindow&) = delete;
@@ -31,6 +37,9 @@ class PilotWindow {
   // Drains the pending events: commands pressed since the last call, the keys
   // held and the first controller's sticks now. Closing the window is kQuit.
   PilotControls Poll();
+
+  // Sets the window's title (who drives, for instance).
+  void SetTitle(const std::string& title);
 
   // The first connected game controller's name ("" when none).
   std::string controller_name() const;

@@ -1,0 +1,285 @@
+// A person flying a live actor from col-pilot's window, end to end and
+// headless: col-launch runs a short CoL run (col-replay, col-learner, 2 actors)
+// on a DDS domain of its own on loopback; `col-pilot intervene --input keyboard`
+// opens its window on the test's own Xvfb and watches actor 0; real X key events
+// (xdotool) stand in for the person: Space takes control, Up held for a while
+// fires the main engine, F12 saves a screenshot, Space gives control back, Esc
+// leaves. The test observes the wire and checks that the window drew the actor's
+// real episode (its replica in lockstep with the stream, never diverged), that
+// the replay's expert buffer grew by exactly the steps the pilot reported, with
+// the actions the keys map to, that actor 0 went back to its policy, that the run
+// finished, and that the screenshot shows the lander (it is left as
+// intervene_window.png in the test's working directory for a person to look at).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "envsim/render/image_file.h"
+#include "idl/dds/participant.h"
+#include "idl/dds/reader.h"
+#include "idl/dds/topics.h"
+#include "idl/proto/pilot.pb.h"
+#include "idl/proto/replay.pb.h"
+#include "idl/proto/stats.pb.h"
+#include "tests/actors/pilot/xvfb.h"
+#include "tests/integration/launch_util.h"
+
+namespace col {
+namespace {
+
+using integration::ChildProcess;
+using integration::NumberAfter;
+using integration::ProcessesMentioning;
+using integration::ReadFile;
+using integration::RemoveUnusedPortsOfDomain;
+using integration::ShmFilesOfDomain;
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
+
+constexpr std::chrono::seconds kRunDeadline{integration::kSanitized ? 480 : 300};
+
+class InterveneWindowTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    // 90..94: no other test uses these domains (tests/dds and the fault tests
+    // draw from 100..232 and 10..89; bad_input_sweep.sh uses 95).
+    domain_ = 90 + static_cast<int>(::getpid() % 5);
+    dir_ = (std::filesystem::temp_directory_path() /
+            ("col-intervene-window." + std::to_string(::getpid())))
+               .string();
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+    demos_ = dir_ + "/demos.pb";
+    const Status demos = integration::WriteHeuristicDemos(demos_, 3);
+    ASSERT_TRUE(demos.ok()) << demos.ToString();
+    for (const auto& f : ShmFilesOfDomain(domain_)) shm_before_.insert(f);
+    dds::ParticipantConfig pc;
+    pc.domain_id = domain_;
+    pc.name = "intervene-window-test-observer";
+    auto p = dds::Participant::Create(pc);
+    ASSERT_TRUE(p.ok()) << p.status().ToString();
+    observer_ = std::move(*p);
+    ::unsetenv("DISPLAY");  // the pilot gets the test's Xvfb display, never the desktop's
+  }
+  void TearDown() override {
+    observer_.reset();
+    RemoveUnusedPortsOfDomain(domain_, shm_before_);
+    if (!HasFailure()) std::filesystem::remove_all(dir_);  // the logs of a failed run stay
+  }
+  std::string PilotLog() const { return ReadFile(dir_ + "/pilot.log"); }
+  // Runs xdotool on the test's display.
+  int Xdo(const std::string& args) const {
+    return std::system(
+        ("DISPLAY=" + display_ + " timeout 20 xdotool " + args + " >/dev/null 2>&1").c_str());
+  }
+
+  int domain_ = 0;
+  std::string dir_, demos_, display_;
+  std::unique_ptr<dds::Participant> observer_;
+  std::set<std::string> shm_before_;
+};
+
+TEST_F(InterveneWindowTest, APersonTakesControlWithTheKeysAndGivesItBack) {
+  pilot::Xvfb xvfb;
+  ASSERT_FALSE(xvfb.display().empty()) << "Xvfb did not start";
+  display_ = xvfb.display();
+  auto demos = dds::Reader<Demonstration>::Create(*observer_, dds::kDemonstrations);
+  auto live = dds::Reader<ActorLive>::Create(*observer_, dds::kActorLive);
+  auto stats = dds::Reader<Stats>::Create(*observer_, dds::kStats);
+  ASSERT_TRUE(demos.ok() && live.ok() && stats.ok());
+
+  const std::string out = dir_ + "/run";
+  const std::vector<std::string> env = {"COL_DDS_DOMAIN=" + std::to_string(domain_)};
+  ChildProcess launch(COL_LAUNCH_BIN,
+                      integration::ShortRunArgs(COL_CONFIG_DIR, demos_, out, domain_, 20000),
+                      dir_ + "/launch.log", env);
+  ASSERT_GT(launch.pid(), 0);
+  std::vector<std::string> pilot_env = pilot::PilotEnv(display_);
+  pilot_env.push_back(env.front());
+  ChildProcess pilot(
+      COL_PILOT_BIN,
+      {"intervene", "--actor", "0", "--input", "keyboard", "--name", "pilot-kb", "--dds-domain",
+       std::to_string(domain_), "--wait-seconds", "150", "--screenshot-dir", dir_},
+      dir_ + "/pilot.log", pilot_env);
+  ASSERT_GT(pilot.pid(), 0);
+
+  std::vector<LiveStep> actor0_live;
+  uint64_t from0 = 0, up_actions = 0, idle_actions = 0;
+  ReplayStats first_replay, last_replay;
+  bool have_replay = false;
+  // Takes what the wire carried since the last call.
+  auto observe = [&] {
+    auto ds = demos->Take();
+    ASSERT_TRUE(ds.ok());
+    for (const Demonstration& dm : *ds) {
+      EXPECT_EQ(dm.actor_id(), 0u);
+      EXPECT_EQ(dm.source(), "human:pilot-kb");
+      from0 += dm.episode().num_steps();
+      for (uint32_t t = 0; t < dm.episode().num_steps(); ++t) {
+        const float a0 = dm.episode().action(2 * t), a1 = dm.episode().action(2 * t + 1);
+        EXPECT_EQ(a1, 0.0f) << "no side engine key was pressed";
+        up_actions += a0 == 1.0f;
+        idle_actions += a0 == -1.0f;
+      }
+    }
+    auto ls = live->Take();
+    ASSERT_TRUE(ls.ok());
+    for (const ActorLive& m : *ls) {
+      if (m.actor_id() == 0 && m.has_step()) actor0_live.push_back(m.step());
+    }
+    auto ss = stats->Take();
+    ASSERT_TRUE(ss.ok());
+    for (const Stats& s : *ss) {
+      if (!s.has_replay()) continue;
+      if (!have_replay) first_replay = s.replay();
+      have_replay = true;
+      last_replay = s.replay();
+    }
+  };
+  // Observes the wire until the pilot's log says `text`.
+  auto wait_for = [&](const std::string& text, std::chrono::seconds budget) {
+    const auto until = Clock::now() + budget;
+    while (Clock::now() < until && pilot.running() && launch.running()) {
+      observe();
+      if (PilotLog().find(text) != std::string::npos) return true;
+      std::this_thread::sleep_for(20ms);
+    }
+    return PilotLog().find(text) != std::string::npos;
+  };
+  auto pause = [&](std::chrono::milliseconds d) {
+    const auto until = Clock::now() + d;
+    while (Clock::now() < until) {
+      observe();
+      std::this_thread::sleep_for(10ms);
+    }
+  };
+
+  // The window opens once actor 0 streams; the pointer goes into it (without a
+  // window manager the keyboard focus follows the pointer).
+  ASSERT_TRUE(wait_for("in the window", 200s)) << PilotLog();
+  ASSERT_EQ(Xdo("search --sync --name 'col-pilot intervene' mousemove --window %1 300 200"), 0)
+      << PilotLog();
+  // Its replica starts with the actor's next episode.
+  ASSERT_TRUE(wait_for("the window shows col-actor/0's episode", 90s)) << PilotLog();
+  pause(300ms);
+
+  ASSERT_EQ(Xdo("key space"), 0);
+  ASSERT_TRUE(wait_for("you hold col-actor/0 until you give it back", 20s)) << PilotLog();
+  pause(400ms);  // idle: the main engine off
+  ASSERT_EQ(Xdo("keydown Up"), 0);
+  pause(1500ms);  // the main engine on
+  ASSERT_EQ(Xdo("key F12"), 0);
+  ASSERT_TRUE(wait_for("screenshot ", 10s)) << PilotLog();
+  ASSERT_EQ(Xdo("keyup Up"), 0);
+  pause(300ms);
+  ASSERT_EQ(Xdo("key space"), 0);
+  ASSERT_TRUE(wait_for("col-actor/0: control back to the policy after", 20s)) << PilotLog();
+  pause(1500ms);  // the policy flies again, still watched
+  ASSERT_EQ(Xdo("key Escape"), 0);
+  ASSERT_EQ(pilot.Wait(30s), 0) << PilotLog();
+
+  const auto until = Clock::now() + kRunDeadline;
+  while (launch.running() && Clock::now() < until) pause(100ms);
+  ASSERT_EQ(launch.Wait(60s), 0) << ReadFile(dir_ + "/launch.log");
+  observe();
+  const std::string log = PilotLog();
+
+  // The window drew the actor's own episodes: its replica never left lockstep.
+  EXPECT_EQ(log.find("differs from the streamed observation"), std::string::npos) << log;
+  EXPECT_EQ(log.find("missing from the stream"), std::string::npos) << log;
+
+  // The pilot's count, the actor's, the stream's and the replay's agree.
+  const long long reported = NumberAfter(log, "col-actor/0: drove ");
+  ASSERT_GT(reported, 50) << log;
+  EXPECT_NE(log.find("control back to the policy after " + std::to_string(reported) +
+                     " pilot steps: given back by the pilot"),
+            std::string::npos)
+      << log;
+  EXPECT_NE(log.find("steps as keyboard"), std::string::npos) << log;
+  const std::string actor_log = ReadFile(out + "/logs/col-actor-0.log");
+  EXPECT_NE(actor_log.find("control back to the policy after " + std::to_string(reported) +
+                           " pilot steps"),
+            std::string::npos)
+      << actor_log;
+  int pilot_steps = 0, runs = 0, policy_after = 0;
+  Controller prev = CONTROLLER_UNSPECIFIED;
+  for (const LiveStep& s : actor0_live) {
+    if (s.controller() == CONTROLLER_PILOT) {
+      EXPECT_EQ(s.pilot(), "pilot-kb");
+      ++pilot_steps;
+      if (prev != CONTROLLER_PILOT) ++runs;
+    } else if (pilot_steps > 0) {
+      ++policy_after;
+    }
+    prev = s.controller();
+  }
+  EXPECT_EQ(runs, 1) << "one takeover of actor 0";
+  EXPECT_EQ(pilot_steps, reported);
+  EXPECT_GE(policy_after, 20) << "actor 0 went back to its policy while still watched";
+  EXPECT_EQ(from0, static_cast<uint64_t>(reported));
+  ASSERT_TRUE(have_replay);
+  EXPECT_LE(first_replay.expert_inserts_runtime(), from0);
+  EXPECT_EQ(last_replay.expert_inserts_runtime(), static_cast<uint64_t>(reported));
+  EXPECT_EQ(last_replay.expert_size(),
+            first_replay.expert_size() - first_replay.expert_inserts_runtime() + from0);
+  // The keys' actions: Up held for 1.5 s (75 steps at 50 steps/s), released before and after.
+  EXPECT_GE(up_actions, 40u);
+  EXPECT_GE(idle_actions, 10u);
+  EXPECT_EQ(up_actions + idle_actions, from0);
+
+  // The screenshot is the window's pixels: the lander's 600 x 400 viewport, the hull in it.
+  auto shot = envsim::ReadPng(dir_ + "/col-pilot-1.png");
+  ASSERT_TRUE(shot.ok()) << shot.status().ToString() << "\n" << log;
+  EXPECT_EQ(shot->width, 600);
+  EXPECT_EQ(shot->height, 400);
+  int purple = 0;
+  for (int y = 0; y < shot->height; ++y) {
+    for (int x = 0; x < shot->width; ++x) {
+      const uint8_t* p = shot->at(x, y);
+      purple += std::abs(p[0] - 128) < 4 && std::abs(p[1] - 102) < 4 && std::abs(p[2] - 230) < 4;
+    }
+  }
+  EXPECT_GT(purple, 300) << "the lander's hull";
+  std::filesystem::copy_file(dir_ + "/col-pilot-1.png", "intervene_window.png",
+                             std::filesystem::copy_options::overwrite_existing);
+
+  // The run finished and left nothing behind.
+  EXPECT_NE(ReadFile(dir_ + "/launch.log").find("learner finished its budget"), std::string::npos);
+  EXPECT_TRUE(ProcessesMentioning(out).empty());
+  demos = Status(Cancelled("done"));
+  live = Status(Cancelled("done"));
+  stats = Status(Cancelled("done"));
+  observer_.reset();
+  RemoveUnusedPortsOfDomain(domain_, shm_before_);
+  std::vector<std::string> left;
+  for (const auto& f : ShmFilesOfDomain(domain_)) {
+    if (!shm_before_.count(f)) left.push_back(f);
+  }
+  EXPECT_EQ(left, std::vector<std::string>{});
+}
+
+TEST_F(InterveneWindowTest, WithoutADisplayItSaysSoAndNamesTheFix) {
+  const std::string cmd = "env -u DISPLAY -u WAYLAND_DISPLAY -u SDL_VIDEODRIVER " +
+                          std::string(COL_PILOT_BIN) + " intervene --actor 0 --input keyboard " +
+                          "--dds-domain " + std::to_string(domain_) + " > " + dir_ +
+                          "/pilot.log 2>&1";
+  const auto start = Clock::now();
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  EXPECT_LT(Clock::now() - start, 10s) << "said at once, not after waiting for the actor";
+  const std::string log = PilotLog();
+  EXPECT_NE(log.find("no display"), std::string::npos) << log;
+  EXPECT_NE(log.find("xvfb-run -a col-pilot intervene"), std::string::npos) << log;
+  EXPECT_NE(log.find("--input scripted"), std::string::npos) << log;
+}
+
+}  // namespace
+}  // namespace col
