@@ -73,4 +73,18 @@ std::string HelpLine(ControlScheme scheme, bool gamepad) {
                "quit";
 }
 
+std::string InterveneHelpLine(ControlScheme scheme, bool gamepad) {
+  if (gamepad) {
+    return scheme == ControlScheme::kLander
+               ? "A take control / give back | left stick: engines | Back leave"
+               : "A take control / give back | left stick: climb, yaw | right stick: fly | Back "
+                 "leave";
+  }
+  return scheme == ControlScheme::kLander
+             ? "Space take control / give back | Up main  Left/Right side | F12 screenshot  Esc "
+               "leave"
+             : "Space take control / give back | W/S climb  A/D yaw  arrows fly | F12 screenshot "
+               " Esc leave";
+}
+
 }  // namespace col::pilot

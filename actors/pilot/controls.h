@@ -75,5 +75,7 @@ void GamepadAction(ControlScheme scheme, const Sticks& sticks, std::span<float> 
 
 // "Space start/pause, R restart, ..." for the window's help line.
 std::string HelpLine(ControlScheme scheme, bool gamepad);
+// The same for col-pilot intervene: "Space take/give back  Up main ...".
+std::string InterveneHelpLine(ControlScheme scheme, bool gamepad);
 
 }  // namespace col::pilot

@@ -85,6 +85,7 @@ class Pilot {
   std::optional<dds::Reader<Stats>> stats_;
   std::optional<dds::Reader<ActorLive>> live_;
   std::optional<dds::Writer<PilotCommand>> commands_;
+  std::unique_ptr<PilotWindow> window_;  // --input keyboard|gamepad, until input_ takes it
   std::unique_ptr<PilotInput> input_;
   uint64_t sequence_ = 0;
   Clock::time_point last_sent_ = Clock::now() - std::chrono::hours(1);
@@ -252,7 +253,8 @@ Status Pilot::Fly() {
   } else {
     COL_ASSIGN_OR_RETURN(
         input_, WindowInput::Create(newest_->env(), target_,
-                                    {.device = c_.input, .screenshot_dir = c_.screenshot_dir}));
+                                    {.device = c_.input, .screenshot_dir = c_.screenshot_dir},
+                                    std::move(window_)));
   }
   input_->Observe(*newest_);
   const double pace = newest_->steps_per_second() > 0 ? newest_->steps_per_second() : 50.0;
@@ -317,9 +319,9 @@ void Pilot::Leave() {
 
 Status Pilot::Run() {
   if (c_.input != "scripted") {
-    // Said before waiting for the actor, not after.
-    COL_RETURN_IF_ERROR(PilotWindow::CheckDisplay(
-        "col-pilot intervene", "fly it without a window with `--input scripted`"));
+    // Before the actor is looked for: no display is said at once, and opening
+    // the window (SDL's start-up can take a while) cannot make the watch lapse.
+    COL_ASSIGN_OR_RETURN(window_, WindowInput::OpenWindow(target_));
   }
   COL_RETURN_IF_ERROR(Open());
   COL_RETURN_IF_ERROR(FindActor());

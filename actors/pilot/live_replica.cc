@@ -33,7 +33,8 @@ LiveReplica::Event LiveReplica::Observe(const LiveStep& s) {
   const bool first_seen = !seen_any_;
   seen_any_ = true;
   const bool same_episode = s.episode_id() == episode_id_;
-  const bool next_step = synced_ && same_episode && !ended_ && s.step() == step_ + 1;
+  const bool continues = synced_ && same_episode && s.step() == step_ + 1;
+  const bool next_step = continues && !ended_;
   episode_id_ = s.episode_id();
   step_ = s.step();
   Event event = Event::kStepped;
@@ -45,6 +46,12 @@ LiveReplica::Event LiveReplica::Observe(const LiveStep& s) {
     max_error_ = 0;
     event = Event::kEpisodeStarted;
     if (!Check(obs_, s.obs())) event = Event::kDiverged;
+  } else if (continues && ended_) {
+    // The replica's episode ended and the actor's goes on: they differ.
+    synced_ = false;
+    if (diverged_) return Event::kWaiting;
+    diverged_ = true;
+    return Event::kDiverged;
   } else if (!next_step) {
     const bool was_synced = synced_;
     synced_ = false;

@@ -6,8 +6,8 @@
 // every streamed next observation is checked against the replica's. It can only
 // start at an episode's first step: a pilot that joins mid-episode draws from
 // the next episode on. A missed step loses sync until the next episode; a
-// replica whose observation differs from the streamed one is marked diverged
-// (and still drawn) until the next episode. Not thread-safe: one owner.
+// replica whose observation (or end) differs from the streamed one is marked
+// diverged (and still drawn) until the next episode. Not thread-safe: one owner.
 #pragma once
 
 #include <cstdint>

@@ -50,7 +50,9 @@ double StickAxis(SDL_GameController* c, SDL_GameControllerAxis axis, bool up_is_
 PilotWindow::PilotWindow(std::unique_ptr<Sdl> sdl) : sdl_(std::move(sdl)) {}
 PilotWindow::~PilotWindow() = default;
 
-Status PilotWindow::CheckDisplay(const std::string& command, const std::string& without_window) {
+Result<std::unique_ptr<PilotWindow>> PilotWindow::Open(const std::string& title, int width,
+                                                       int height, const std::string& command,
+                                                       const std::string& without_window) {
   const char* driver = std::getenv("SDL_VIDEODRIVER");
   const char* display = std::getenv("DISPLAY");
   const char* wayland = std::getenv("WAYLAND_DISPLAY");
@@ -58,13 +60,6 @@ Status PilotWindow::CheckDisplay(const std::string& command, const std::string& 
       (wayland == nullptr || *wayland == '\0')) {
     return NoDisplay("DISPLAY is not set", command, without_window);
   }
-  return Status::Ok();
-}
-
-Result<std::unique_ptr<PilotWindow>> PilotWindow::Open(const std::string& title, int width,
-                                                       int height, const std::string& command,
-                                                       const std::string& without_window) {
-  COL_RETURN_IF_ERROR(CheckDisplay(command, without_window));
   // A controller keeps flying when the window loses the keyboard focus.
   SDL_SetHint(SDL_HINT_JOYSTICK_ALLOW_BACKGROUND_EVENTS, "1");
   if (SDL_Init(SDL_INIT_VIDEO | SDL_INIT_GAMECONTROLLER) != 0) {
@@ -219,6 +214,13 @@ PilotControls PilotWindow::Poll() {
 
 void PilotWindow::SetTitle(const std::string& title) {
   SDL_SetWindowTitle(sdl_->window, title.c_str());
+}
+
+void PilotWindow::Resize(int width, int height) {
+  if (width == sdl_->width && height == sdl_->height) return;
+  SDL_SetWindowSize(sdl_->window, width, height);
+  sdl_->width = width;
+  sdl_->height = height;
 }
 
 std::string PilotWindow::controller_name() const {

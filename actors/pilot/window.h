@@ -23,9 +23,6 @@ class PilotWindow {
       const std::string& title, int width, int height,
       const std::string& command = "col-pilot record",
       const std::string& without_window = "draw episodes without a window with `col-env render`");
-  // The cheap half of Open's check, before any window is wanted: InvalidArgument
-  // as Open's when no display is named (no DISPLAY, WAYLAND_DISPLAY or SDL_VIDEODRIVER).
-  static Status CheckDisplay(const std::string& command, const std::string& without_window);
   ~PilotWindow();
   PilotWindow(const PilotWindow&) = delete;
   PilotWindow& operator=(const PilotWindow&) = delete;
@@ -40,6 +37,8 @@ class PilotWindow {
 
   // Sets the window's title (who drives, for instance).
   void SetTitle(const std::string& title);
+  // Resizes the window (col-pilot intervene opens it before it knows the environment).
+  void Resize(int width, int height);
 
   // The first connected game controller's name ("" when none).
   std::string controller_name() const;

@@ -7,12 +7,28 @@
 #include <filesystem>
 
 #include "envsim/render/image_file.h"
+#include "envsim/render/lunar_lander_renderer.h"
 
 namespace col::pilot {
 
+Result<std::unique_ptr<PilotWindow>> WindowInput::OpenWindow(const std::string& actor) {
+  COL_ASSIGN_OR_RETURN(
+      auto window, PilotWindow::Open("col-pilot intervene: " + actor, envsim::kLanderViewportWidth,
+                                     envsim::kLanderViewportHeight, "col-pilot intervene",
+                                     "fly it without a window with `--input "
+                                     "scripted`"));
+  const envsim::Image dark{envsim::kLanderViewportWidth, envsim::kLanderViewportHeight,
+                           std::vector<uint8_t>(static_cast<size_t>(envsim::kLanderViewportWidth) *
+                                                    envsim::kLanderViewportHeight * 3,
+                                                40)};
+  COL_RETURN_IF_ERROR(window->Show(dark));
+  return window;
+}
+
 Result<std::unique_ptr<WindowInput>> WindowInput::Create(const EnvSpec& env,
                                                          const std::string& actor,
-                                                         const WindowInputConfig& config) {
+                                                         const WindowInputConfig& config,
+                                                         std::unique_ptr<PilotWindow> window) {
   COL_ASSIGN_OR_RETURN(EnvironmentSpec spec, EnvironmentSpec::FromProto(env));
   COL_ASSIGN_OR_RETURN(const ControlScheme scheme, ControlSchemeFor(spec.name));
   COL_ASSIGN_OR_RETURN(auto replica, LiveReplica::Create(spec.name));
@@ -24,10 +40,7 @@ Result<std::unique_ptr<WindowInput>> WindowInput::Create(const EnvSpec& env,
         replica->env().spec().action_dim));
   }
   COL_ASSIGN_OR_RETURN(auto renderer, envsim::MakeRenderer(spec.name));
-  COL_ASSIGN_OR_RETURN(
-      auto window,
-      PilotWindow::Open("col-pilot intervene: " + actor, renderer->width(), renderer->height(),
-                        "col-pilot intervene", "fly it without a window with `--input scripted`"));
+  window->Resize(renderer->width(), renderer->height());
   return std::unique_ptr<WindowInput>(new WindowInput(config, actor, std::move(spec), scheme,
                                                       std::move(replica), std::move(renderer),
                                                       std::move(window)));
@@ -46,8 +59,7 @@ WindowInput::WindowInput(const WindowInputConfig& config, const std::string& act
       renderer_(std::move(renderer)),
       window_(std::move(window)) {
   const bool pad = config_.device == "gamepad";
-  spdlog::info("{} in the window: {} takes control and gives it back, {} leaves; {}", actor_,
-               pad ? "A" : "Space", pad ? "Back" : "Esc", HelpLine(scheme_, pad));
+  spdlog::info("{} in the window: {}", actor_, InterveneHelpLine(scheme_, pad));
   if (pad && window_->controller_name().empty()) {
     spdlog::info("no game controller connected yet: plug one in (the keyboard's keys still work)");
   }

@@ -30,11 +30,16 @@ struct WindowInputConfig {
 
 class WindowInput : public PilotInput {
  public:
-  // Opens the window for `actor` ("col-actor/0") acting in `env`.
-  // InvalidArgument for an environment col-pilot has no controls or picture
-  // for, or no display (naming the fix, as PilotWindow::Open).
+  // Opens the window col-pilot intervene flies `actor` ("col-actor/0") from,
+  // before the environment is known (at the size of the lander's picture):
+  // InvalidArgument naming the fix when there is no display.
+  static Result<std::unique_ptr<PilotWindow>> OpenWindow(const std::string& actor);
+  // Flies `actor` acting in `env` from `window` (OpenWindow's), resized to the
+  // environment's picture. InvalidArgument for an environment col-pilot has no
+  // controls or picture for.
   static Result<std::unique_ptr<WindowInput>> Create(const EnvSpec& env, const std::string& actor,
-                                                     const WindowInputConfig& config);
+                                                     const WindowInputConfig& config,
+                                                     std::unique_ptr<PilotWindow> window);
 
   void Observe(const ActorLive& live) override;
   PilotIntent Frame(const PilotView& view, std::span<float> action) override;

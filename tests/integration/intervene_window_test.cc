@@ -2,9 +2,9 @@
 // headless: col-launch runs a short CoL run (col-replay, col-learner, 2 actors)
 // on a DDS domain of its own on loopback; `col-pilot intervene --input keyboard`
 // opens its window on the test's own Xvfb and watches actor 0; real X key events
-// (xdotool) stand in for the person: Space takes control, Up held for a while
-// fires the main engine, F12 saves a screenshot, Space gives control back, Esc
-// leaves. The test observes the wire and checks that the window drew the actor's
+// (xdotool) stand in for the person: Space takes control, F12 saves a
+// screenshot, Up held for a while fires the main engine, Space gives control
+// back, Esc leaves. The test observes the wire and checks that the window drew the actor's
 // real episode (its replica in lockstep with the stream, never diverged), that
 // the replay's expert buffer grew by exactly the steps the pilot reported, with
 // the actions the keys map to, that actor 0 went back to its policy, that the run
@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <set>
@@ -52,7 +53,8 @@ class InterveneWindowTest : public ::testing::Test {
     // draw from 100..232 and 10..89; bad_input_sweep.sh uses 95).
     domain_ = 90 + static_cast<int>(::getpid() % 5);
     dir_ = (std::filesystem::temp_directory_path() /
-            ("col-intervene-window." + std::to_string(::getpid())))
+            ("col-intervene-window." + std::to_string(::getpid()) + "." +
+             ::testing::UnitTest::GetInstance()->current_test_info()->name()))
                .string();
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
@@ -98,7 +100,7 @@ TEST_F(InterveneWindowTest, APersonTakesControlWithTheKeysAndGivesItBack) {
   const std::string out = dir_ + "/run";
   const std::vector<std::string> env = {"COL_DDS_DOMAIN=" + std::to_string(domain_)};
   ChildProcess launch(COL_LAUNCH_BIN,
-                      integration::ShortRunArgs(COL_CONFIG_DIR, demos_, out, domain_, 20000),
+                      integration::ShortRunArgs(COL_CONFIG_DIR, demos_, out, domain_, 40000),
                       dir_ + "/launch.log", env);
   ASSERT_GT(launch.pid(), 0);
   std::vector<std::string> pilot_env = pilot::PilotEnv(display_);
@@ -172,11 +174,22 @@ TEST_F(InterveneWindowTest, APersonTakesControlWithTheKeysAndGivesItBack) {
 
   ASSERT_EQ(Xdo("key space"), 0);
   ASSERT_TRUE(wait_for("you hold col-actor/0 until you give it back", 20s)) << PilotLog();
-  pause(400ms);  // idle: the main engine off
-  ASSERT_EQ(Xdo("keydown Up"), 0);
-  pause(1500ms);  // the main engine on
+  pause(300ms);  // idle: the main engine off
+  // A screenshot while the pilot drives and the lander is in the viewport (gym's
+  // lander starts at its top edge; full power takes it out of the picture).
+  const auto in_view_until = Clock::now() + 5s;
+  while (Clock::now() < in_view_until) {
+    observe();
+    if (!actor0_live.empty()) {
+      const LiveStep& s = actor0_live.back();
+      if (s.controller() == CONTROLLER_PILOT && s.next_obs(1) > 0.1f && s.next_obs(1) < 1.1f) break;
+    }
+    std::this_thread::sleep_for(10ms);
+  }
   ASSERT_EQ(Xdo("key F12"), 0);
   ASSERT_TRUE(wait_for("screenshot ", 10s)) << PilotLog();
+  ASSERT_EQ(Xdo("keydown Up"), 0);
+  pause(1500ms);  // the main engine on
   ASSERT_EQ(Xdo("keyup Up"), 0);
   pause(300ms);
   ASSERT_EQ(Xdo("key space"), 0);
@@ -220,6 +233,12 @@ TEST_F(InterveneWindowTest, APersonTakesControlWithTheKeysAndGivesItBack) {
     }
     prev = s.controller();
   }
+  std::printf(
+      "pilot drove %lld steps (%llu with Up held, %llu idle), then watched %d policy steps; "
+      "replay: %llu pilot steps in the expert buffer\n",
+      reported, static_cast<unsigned long long>(up_actions),
+      static_cast<unsigned long long>(idle_actions), policy_after,
+      static_cast<unsigned long long>(last_replay.expert_inserts_runtime()));
   EXPECT_EQ(runs, 1) << "one takeover of actor 0";
   EXPECT_EQ(pilot_steps, reported);
   EXPECT_GE(policy_after, 20) << "actor 0 went back to its policy while still watched";

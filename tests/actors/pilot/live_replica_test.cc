@@ -107,5 +107,21 @@ TEST(LiveReplicaTest, ADifferentObservationIsReportedOnceAndStillDrawn) {
   EXPECT_FALSE((*replica)->diverged());
 }
 
+TEST(LiveReplicaTest, AReplicaThatEndsBeforeTheActorHasDiverged) {
+  auto replica = LiveReplica::Create("lunar-lander-continuous");
+  ASSERT_TRUE(replica.ok());
+  auto steps = Episode(0, 9);
+  // The actor's episode goes on where the replica's ends.
+  steps.back().set_terminal(false);
+  steps.back().set_truncated(false);
+  LiveStep more = steps.back();
+  more.set_step(more.step() + 1);
+  for (size_t t = 0; t + 1 < steps.size(); ++t)
+    ASSERT_NE((*replica)->Observe(steps[t]), Event::kDiverged);
+  EXPECT_EQ((*replica)->Observe(steps.back()), Event::kDiverged);
+  EXPECT_EQ((*replica)->Observe(more), Event::kWaiting);
+  EXPECT_FALSE((*replica)->drawable());
+}
+
 }  // namespace
 }  // namespace col::pilot
