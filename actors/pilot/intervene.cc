@@ -59,9 +59,10 @@ std::string ListActors(const std::map<uint32_t, ActorStats>& actors) {
 
 class Pilot {
  public:
-  Pilot(const InterveneConfig& c, const std::atomic<bool>& stop)
+  Pilot(const InterveneConfig& c, const std::atomic<bool>& stop, const InterveneHook& hook)
       : c_(c),
         stop_(stop),
+        hook_(hook),
         name_(c.name.empty() ? DefaultName() : c.name),
         target_(fmt::format("col-actor/{}", c.actor_id)) {}
   Status Run();
@@ -79,6 +80,7 @@ class Pilot {
 
   const InterveneConfig& c_;
   const std::atomic<bool>& stop_;
+  const InterveneHook& hook_;
   const std::string name_;
   const std::string target_;
   std::unique_ptr<dds::Participant> participant_;
@@ -284,6 +286,7 @@ Status Pilot::Fly() {
     view_.live = &*newest_;
     view_.holding = holding_;
     view_.released = released_;
+    if (hook_) hook_(view_);
     const PilotIntent intent = input_->Frame(view_, action);
     if (intent.quit) break;
     if (intent.take_control && !holding_ && !view_.asking && !(asked && !input_->interactive())) {
@@ -377,8 +380,9 @@ CLI::App* AddInterveneCommand(CLI::App& app, InterveneConfig* c) {
   return sub;
 }
 
-Status RunIntervene(const InterveneConfig& config, const std::atomic<bool>& stop) {
-  Pilot p(config, stop);
+Status RunIntervene(const InterveneConfig& config, const std::atomic<bool>& stop,
+                    const InterveneHook& hook) {
+  Pilot p(config, stop, hook);
   return p.Run();
 }
 

@@ -12,6 +12,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include "actors/pilot/scripted_input.h"
@@ -45,6 +46,11 @@ CLI::App* AddInterveneCommand(CLI::App& app, InterveneConfig* config);
 // there are); FailedPrecondition when another pilot holds it; Unavailable when
 // no actor shows up in wait_seconds; Cancelled when `stop` ends it (control is
 // given back first).
-Status RunIntervene(const InterveneConfig& config, const std::atomic<bool>& stop);
+// `hook`, when set, is called once per frame before the input reads its
+// devices, with what the input is shown: tests drive SDL's virtual joystick
+// from it (a stand-in person at `--input gamepad`).
+using InterveneHook = std::function<void(const PilotView& view)>;
+Status RunIntervene(const InterveneConfig& config, const std::atomic<bool>& stop,
+                    const InterveneHook& hook = {});
 
 }  // namespace col::pilot

@@ -33,9 +33,10 @@ target_compile_definitions(intervene_test PRIVATE
   COL_PILOT_BIN="$<TARGET_FILE:col-pilot>"
   COL_CONFIG_DIR="${CMAKE_SOURCE_DIR}/deploy/configs")
 add_dependencies(intervene_test col-launch col-replay col-learner col-actor col-pilot)
-# col-pilot intervene --input keyboard: its window under Xvfb, flown with xdotool key events.
+# col-pilot intervene --input keyboard|gamepad: its window under Xvfb, flown with xdotool key
+# events (the binary) and SDL's virtual joystick (in process).
 col_test(intervene_window_test SOURCES intervene_window_test.cc ${COL_ASAN_OPTIONS_SRC}
-  LIBS col_dds col_envsim col_envsim_render col_proto)
+  LIBS col_pilot_intervene col_dds col_envsim col_envsim_render col_proto SDL2::SDL2)
 target_compile_definitions(intervene_window_test PRIVATE
   COL_LAUNCH_BIN="$<TARGET_FILE:col-launch>"
   COL_PILOT_BIN="$<TARGET_FILE:col-pilot>"

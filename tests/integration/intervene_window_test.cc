@@ -10,18 +10,28 @@
 // the actions the keys map to, that actor 0 went back to its policy, that the run
 // finished, and that the screenshot shows the lander (it is left as
 // intervene_window.png in the test's working directory for a person to look at).
+// The gamepad variant runs the pilot in this process (SDL's virtual joystick is
+// the process's own): the lander's heuristic moves its sticks from the frame
+// hook, A takes control and gives it back, Back leaves.
+#include <SDL.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <mutex>
 #include <set>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "actors/pilot/intervene.h"
+#include "envsim/expert.h"
 #include "envsim/render/image_file.h"
 #include "idl/dds/participant.h"
 #include "idl/dds/reader.h"
@@ -31,6 +41,13 @@
 #include "idl/proto/stats.pb.h"
 #include "tests/actors/pilot/xvfb.h"
 #include "tests/integration/launch_util.h"
+
+#ifdef COL_SANITIZED
+// LeakSanitizer off for this binary (read by the sanitizer runtime at exit): the
+// in-process window leaves SDL2's 240 bytes in an unloaded module that no
+// suppression can name (tests/actors/pilot/xvfb.h, PilotEnv). ASan stays on.
+extern "C" int __lsan_is_turned_off() { return 1; }
+#endif
 
 namespace col {
 namespace {
@@ -298,6 +315,162 @@ TEST_F(InterveneWindowTest, WithoutADisplayItSaysSoAndNamesTheFix) {
   EXPECT_NE(log.find("no display"), std::string::npos) << log;
   EXPECT_NE(log.find("xvfb-run -a col-pilot intervene"), std::string::npos) << log;
   EXPECT_NE(log.find("--input scripted"), std::string::npos) << log;
+}
+
+// The stand-in person's hands on SDL's virtual controller: presses A until it
+// holds control, flies the heuristic on the state shown for kHold steps,
+// presses A to give control back, watches kWatchAfter policy steps, presses Back.
+class VirtualGamepadPerson {
+ public:
+  static constexpr uint32_t kHold = 100;
+  static constexpr uint64_t kWatchAfter = 30;
+
+  VirtualGamepadPerson()
+      : expert_(envsim::MakeExpert("lunar-lander-continuous", "heuristic").value()) {}
+
+  void Frame(const pilot::PilotView& view) {
+    if (stick_ == nullptr) {  // SDL is up once the window is: plug the controller in
+      const int index = SDL_JoystickAttachVirtual(
+          SDL_JOYSTICK_TYPE_GAMECONTROLLER, SDL_CONTROLLER_AXIS_MAX, SDL_CONTROLLER_BUTTON_MAX, 0);
+      ASSERT_GE(index, 0) << SDL_GetError();
+      stick_ = SDL_JoystickOpen(index);
+      ASSERT_NE(stick_, nullptr) << SDL_GetError();
+    }
+    ++frames_;
+    const LiveStep& s = view.live->step();
+    if (s.episode_id() != episode_) {
+      episode_ = s.episode_id();
+      expert_->Reset(s.seed());
+    }
+    float action[2];
+    expert_->Act({s.next_obs().data(), 8}, action);
+    action[0] = std::clamp(action[0], -1.0f, 1.0f);
+    action[1] = std::clamp(action[1], -1.0f, 1.0f);
+    // SDL's y axes point down: pushing the stick up is negative.
+    SDL_JoystickSetVirtualAxis(stick_, SDL_CONTROLLER_AXIS_LEFTY,
+                               static_cast<Sint16>(std::lround(-action[0] * 32767)));
+    SDL_JoystickSetVirtualAxis(stick_, SDL_CONTROLLER_AXIS_LEFTX,
+                               static_cast<Sint16>(std::lround(action[1] * 32767)));
+    // A button pressed on one frame and released on a later one.
+    int a = 0, back = 0;
+    if (!view.holding && !view.released && !view.asking && frames_ % 10 == 0) a = 1;
+    if (view.holding && view.hold_steps >= kHold && !gave_back_) a = 1, gave_back_ = true;
+    if (view.released && view.steps_since_release >= kWatchAfter) back = frames_ % 2;
+    SDL_JoystickSetVirtualButton(stick_, SDL_CONTROLLER_BUTTON_A, a);
+    SDL_JoystickSetVirtualButton(stick_, SDL_CONTROLLER_BUTTON_BACK, back);
+  }
+
+ private:
+  std::unique_ptr<envsim::Expert> expert_;
+  SDL_Joystick* stick_ = nullptr;  // closed by SDL_Quit with the window
+  uint64_t frames_ = 0;
+  uint64_t episode_ = UINT64_MAX;
+  bool gave_back_ = false;
+};
+
+TEST_F(InterveneWindowTest, APersonFliesWithAGameControllerAndGivesItBack) {
+  pilot::Xvfb xvfb;
+  ASSERT_FALSE(xvfb.display().empty()) << "Xvfb did not start";
+  const std::string out = dir_ + "/run";
+  ChildProcess launch(COL_LAUNCH_BIN,
+                      integration::ShortRunArgs(COL_CONFIG_DIR, demos_, out, domain_, 40000),
+                      dir_ + "/launch.log", {"COL_DDS_DOMAIN=" + std::to_string(domain_)});
+  ASSERT_GT(launch.pid(), 0);
+
+  // The wire, on a thread of its own while the pilot's frame loop has this one.
+  std::mutex mu;
+  std::vector<LiveStep> actor0_live;  // GUARDED_BY(mu)
+  uint64_t from0 = 0;                 // GUARDED_BY(mu)
+  ReplayStats last_replay;            // GUARDED_BY(mu)
+  std::atomic<bool> done{false};
+  std::thread wire([&] {
+    auto demos = dds::Reader<Demonstration>::Create(*observer_, dds::kDemonstrations);
+    auto live = dds::Reader<ActorLive>::Create(*observer_, dds::kActorLive);
+    auto stats = dds::Reader<Stats>::Create(*observer_, dds::kStats);
+    if (!demos.ok() || !live.ok() || !stats.ok()) return;
+    while (!done.load()) {
+      auto ds = demos->Take();
+      auto ls = live->WaitTake(20ms);
+      auto ss = stats->Take();
+      std::lock_guard<std::mutex> lock(mu);
+      if (ds.ok()) {
+        for (const Demonstration& dm : *ds)
+          from0 += dm.actor_id() == 0 ? dm.episode().num_steps() : 0;
+      }
+      if (ls.ok()) {
+        for (const ActorLive& m : *ls) {
+          if (m.actor_id() == 0 && m.has_step()) actor0_live.push_back(m.step());
+        }
+      }
+      if (ss.ok()) {
+        for (const Stats& s : *ss) {
+          if (s.has_replay()) last_replay = s.replay();
+        }
+      }
+    }
+  });
+
+  ASSERT_EQ(::setenv("DISPLAY", xvfb.display().c_str(), 1), 0);
+  pilot::InterveneConfig config;
+  config.actor_id = 0;
+  config.input = "gamepad";
+  config.name = "pilot-pad";
+  config.wait_seconds = 150;
+  config.screenshot_dir = dir_;
+  config.dds.domain_id = domain_;
+  VirtualGamepadPerson person;
+  std::atomic<bool> stop{false};
+  const Status flown =
+      pilot::RunIntervene(config, stop, [&](const pilot::PilotView& view) { person.Frame(view); });
+  ::unsetenv("DISPLAY");
+  EXPECT_TRUE(flown.ok()) << flown.ToString();
+
+  const auto until = Clock::now() + kRunDeadline;
+  while (launch.running() && Clock::now() < until) std::this_thread::sleep_for(100ms);
+  const int launched = launch.Wait(60s);
+  done = true;
+  wire.join();
+  ASSERT_EQ(launched, 0) << ReadFile(dir_ + "/launch.log");
+
+  std::lock_guard<std::mutex> lock(mu);
+  auto expert = envsim::MakeExpert("lunar-lander-continuous", "heuristic");
+  ASSERT_TRUE(expert.ok());
+  uint64_t pilot_steps = 0, matching = 0, policy_after = 0, episode = UINT64_MAX;
+  for (const LiveStep& s : actor0_live) {
+    if (s.episode_id() != episode) episode = s.episode_id(), (*expert)->Reset(s.seed());
+    if (s.controller() == CONTROLLER_PILOT) {
+      EXPECT_EQ(s.pilot(), "pilot-pad");
+      ++pilot_steps;
+      float want[2];
+      (*expert)->Act({s.obs().data(), 8}, want);
+      matching += std::fabs(s.action(0) - std::clamp(want[0], -1.0f, 1.0f)) < 1e-4 &&
+                  std::fabs(s.action(1) - std::clamp(want[1], -1.0f, 1.0f)) < 1e-4;
+    } else if (pilot_steps > 0) {
+      ++policy_after;
+    }
+  }
+  std::printf(
+      "pilot drove %llu steps with the virtual controller, %llu of them the heuristic's action "
+      "through the sticks; then %llu policy steps; replay: %llu pilot steps in the expert buffer\n",
+      static_cast<unsigned long long>(pilot_steps), static_cast<unsigned long long>(matching),
+      static_cast<unsigned long long>(policy_after),
+      static_cast<unsigned long long>(last_replay.expert_inserts_runtime()));
+  // A gives control back at kHold steps; the steps the actor took before the
+  // release arrived are the pilot's too (a frame or two).
+  EXPECT_GE(pilot_steps, VirtualGamepadPerson::kHold);
+  EXPECT_LE(pilot_steps, VirtualGamepadPerson::kHold + 10);
+  // The sticks carried the heuristic's actions (a late action repeats the previous one).
+  EXPECT_GE(matching, pilot_steps * 9 / 10);
+  EXPECT_GE(policy_after, VirtualGamepadPerson::kWatchAfter);
+  EXPECT_EQ(from0, pilot_steps);
+  EXPECT_EQ(last_replay.expert_inserts_runtime(), pilot_steps);
+  const std::string actor_log = ReadFile(out + "/logs/col-actor-0.log");
+  EXPECT_NE(actor_log.find("control back to the policy after " + std::to_string(pilot_steps) +
+                           " pilot steps"),
+            std::string::npos)
+      << actor_log;
+  EXPECT_NE(ReadFile(dir_ + "/launch.log").find("learner finished its budget"), std::string::npos);
+  EXPECT_TRUE(ProcessesMentioning(out).empty());
 }
 
 }  // namespace
