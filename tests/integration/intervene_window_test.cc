@@ -1,5 +1,5 @@
 // A person flying a live actor from col-pilot's window, end to end and
-// headless: col-launch runs a short CoL run (col-replay, col-learner, 2 actors)
+// headless: col-launch runs a short CoL run (col-replay, col-learner, 1 actor)
 // on a DDS domain of its own on loopback; `col-pilot intervene --input keyboard`
 // opens its window on the test's own Xvfb and watches actor 0; real X key events
 // (xdotool) stand in for the person: Space takes control, F12 saves a
@@ -93,6 +93,16 @@ class InterveneWindowTest : public ::testing::Test {
     if (!HasFailure()) std::filesystem::remove_all(dir_);  // the logs of a failed run stay
   }
   std::string PilotLog() const { return ReadFile(dir_ + "/pilot.log"); }
+  // The run: one actor, so the run cannot end while the pilot watches (a watched
+  // actor steps at 50 steps/s; the pilot may wait up to a whole episode, 20 s,
+  // before it can draw one), and goes back to full speed when the pilot leaves.
+  std::vector<std::string> RunArgs(const std::string& out) const {
+    auto args = integration::ShortRunArgs(COL_CONFIG_DIR, demos_, out, domain_, 20000);
+    const auto actors = std::find(args.begin(), args.end(), "--actors");
+    EXPECT_NE(actors, args.end());
+    if (actors != args.end()) *(actors + 1) = "1";
+    return args;
+  }
   // Runs xdotool on the test's display.
   int Xdo(const std::string& args) const {
     return std::system(
@@ -116,9 +126,7 @@ TEST_F(InterveneWindowTest, APersonTakesControlWithTheKeysAndGivesItBack) {
 
   const std::string out = dir_ + "/run";
   const std::vector<std::string> env = {"COL_DDS_DOMAIN=" + std::to_string(domain_)};
-  ChildProcess launch(COL_LAUNCH_BIN,
-                      integration::ShortRunArgs(COL_CONFIG_DIR, demos_, out, domain_, 40000),
-                      dir_ + "/launch.log", env);
+  ChildProcess launch(COL_LAUNCH_BIN, RunArgs(out), dir_ + "/launch.log", env);
   ASSERT_GT(launch.pid(), 0);
   std::vector<std::string> pilot_env = pilot::PilotEnv(display_);
   pilot_env.push_back(env.front());
@@ -372,9 +380,8 @@ TEST_F(InterveneWindowTest, APersonFliesWithAGameControllerAndGivesItBack) {
   pilot::Xvfb xvfb;
   ASSERT_FALSE(xvfb.display().empty()) << "Xvfb did not start";
   const std::string out = dir_ + "/run";
-  ChildProcess launch(COL_LAUNCH_BIN,
-                      integration::ShortRunArgs(COL_CONFIG_DIR, demos_, out, domain_, 40000),
-                      dir_ + "/launch.log", {"COL_DDS_DOMAIN=" + std::to_string(domain_)});
+  ChildProcess launch(COL_LAUNCH_BIN, RunArgs(out), dir_ + "/launch.log",
+                      {"COL_DDS_DOMAIN=" + std::to_string(domain_)});
   ASSERT_GT(launch.pid(), 0);
 
   // The wire, on a thread of its own while the pilot's frame loop has this one.

@@ -55,5 +55,22 @@ TEST(Controls, QuadrotorSticksAreModeTwoWithADeadZone) {
   EXPECT_NEAR(a[1], 0.5, 1e-6) << "continuous past the dead zone";
 }
 
+TEST(Controls, SchemesByEnvironmentName) {
+  EXPECT_EQ(ControlSchemeFor("lunar-lander-continuous").value(), ControlScheme::kLander);
+  EXPECT_EQ(ControlSchemeFor("lunar-lander-continuous-sparse").value(), ControlScheme::kLander);
+  EXPECT_EQ(ControlSchemeFor("quadrotor-landing").value(), ControlScheme::kQuadrotor);
+  const auto none = ControlSchemeFor("pendulum");
+  ASSERT_FALSE(none.ok());
+  EXPECT_EQ(none.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(none.status().message().find("quadrotor-landing"), std::string::npos);
+}
+
+TEST(Controls, InterveneHelpNamesTheTakeAndGiveBackKeys) {
+  EXPECT_NE(InterveneHelpLine(ControlScheme::kLander, false).find("Space take control / give back"),
+            std::string::npos);
+  EXPECT_NE(InterveneHelpLine(ControlScheme::kQuadrotor, true).find("A take control / give back"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace col::pilot
