@@ -91,6 +91,8 @@ class Pilot {
   std::unique_ptr<PilotInput> input_;
   uint64_t sequence_ = 0;
   Clock::time_point last_sent_ = Clock::now() - std::chrono::hours(1);
+  Clock::time_point last_live_ = Clock::now();  // the actor's last message
+  Clock::time_point asked_at_;                  // the take-over sent (view_.asking)
 
   std::optional<ActorLive> newest_;  // with a step
   uint64_t newest_serial_ = 0;       // live steps taken so far (identifies newest_)
@@ -187,7 +189,7 @@ Status Pilot::TakeLive(milliseconds wait) {
         }
         continue;
       }
-      spdlog::info("{}", r.message());
+      if (r.kind() != PILOT_WATCH || !watching_) spdlog::info("{}", r.message());
       if (r.kind() == PILOT_WATCH) watching_ = true;
       if (r.kind() == PILOT_TAKE_CONTROL) {
         holding_ = true;
@@ -203,6 +205,16 @@ Status Pilot::TakeLive(milliseconds wait) {
     }
     if (std::find(m.watchers().begin(), m.watchers().end(), name_) != m.watchers().end()) {
       watching_ = true;
+    }
+    last_live_ = Clock::now();
+    if (holding_ && m.holder() != name_) {
+      // The actor took control back without news this pilot saw (it stopped
+      // watching this pilot after a stall, say): the stream's holder is the truth.
+      spdlog::warn("{} is no longer held by this pilot (it says: {})", target_,
+                   m.holder().empty() ? "driven by its policy" : "held by " + m.holder());
+      holding_ = false;
+      released_ = true;
+      view_.steps_since_release = 0;
     }
     if (!m.has_step()) continue;
     const LiveStep& s = m.step();
@@ -282,6 +294,10 @@ Status Pilot::Fly() {
     }
     next_frame = std::max(next_frame + period, now);
     if (!refused_.ok() && !input_->interactive()) return refused_;
+    if (view_.asking && now - asked_at_ > std::chrono::seconds(2)) {
+      spdlog::warn("{} did not answer the take-over within 2 s; ask again", target_);
+      view_.asking = false;
+    }
     refused_ = Status::Ok();
     view_.live = &*newest_;
     view_.holding = holding_;
@@ -294,6 +310,7 @@ Status Pilot::Fly() {
       acted_on = newest_serial_;
       asked = true;
       view_.asking = true;
+      asked_at_ = Clock::now();
       continue;
     }
     if (holding_ && intent.give_back) {
@@ -307,7 +324,11 @@ Status Pilot::Fly() {
       continue;
     }
     if (Clock::now() - last_sent_ >= milliseconds(c_.heartbeat_ms)) {
-      COL_RETURN_IF_ERROR(Send(watching_ ? PILOT_HEARTBEAT : PILOT_WATCH));
+      // A watched actor streams every step: silent for a second, it may have
+      // stopped watching this pilot (a stall past its timeout); asking again is
+      // harmless (the watch is idempotent) and brings the stream back.
+      const bool streaming = Clock::now() - last_live_ < std::chrono::seconds(1);
+      COL_RETURN_IF_ERROR(Send(watching_ && streaming ? PILOT_HEARTBEAT : PILOT_WATCH));
     }
   }
   return stop_.load() ? Cancelled("stopped by a signal") : Status::Ok();

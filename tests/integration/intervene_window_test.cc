@@ -442,12 +442,16 @@ TEST_F(InterveneWindowTest, APersonFliesWithAGameControllerAndGivesItBack) {
   std::lock_guard<std::mutex> lock(mu);
   auto expert = envsim::MakeExpert("lunar-lander-continuous", "heuristic");
   ASSERT_TRUE(expert.ok());
-  uint64_t pilot_steps = 0, matching = 0, policy_after = 0, episode = UINT64_MAX;
+  uint64_t pilot_steps = 0, matching = 0, late = 0, policy_after = 0, episode = UINT64_MAX;
+  uint64_t last_sequence = 0;
   for (const LiveStep& s : actor0_live) {
     if (s.episode_id() != episode) episode = s.episode_id(), (*expert)->Reset(s.seed());
     if (s.controller() == CONTROLLER_PILOT) {
       EXPECT_EQ(s.pilot(), "pilot-pad");
       ++pilot_steps;
+      // The actor stepped on with the previous action (the pilot's frame came late).
+      late += s.action_sequence() == last_sequence;
+      last_sequence = s.action_sequence();
       float want[2];
       (*expert)->Act({s.obs().data(), 8}, want);
       matching += std::fabs(s.action(0) - std::clamp(want[0], -1.0f, 1.0f)) < 1e-4 &&
@@ -458,16 +462,20 @@ TEST_F(InterveneWindowTest, APersonFliesWithAGameControllerAndGivesItBack) {
   }
   std::printf(
       "pilot drove %llu steps with the virtual controller, %llu of them the heuristic's action "
-      "through the sticks; then %llu policy steps; replay: %llu pilot steps in the expert buffer\n",
+      "through the sticks (%llu late actions); then %llu policy steps; replay: %llu pilot steps in "
+      "the expert buffer\n",
       static_cast<unsigned long long>(pilot_steps), static_cast<unsigned long long>(matching),
-      static_cast<unsigned long long>(policy_after),
+      static_cast<unsigned long long>(late), static_cast<unsigned long long>(policy_after),
       static_cast<unsigned long long>(last_replay.expert_inserts_runtime()));
   // A gives control back at kHold steps; the steps the actor took before the
   // release arrived are the pilot's too (a frame or two).
   EXPECT_GE(pilot_steps, VirtualGamepadPerson::kHold);
   EXPECT_LE(pilot_steps, VirtualGamepadPerson::kHold + 10);
-  // The sticks carried the heuristic's actions (a late action repeats the previous one).
-  EXPECT_GE(matching, pilot_steps * 9 / 10);
+  // The sticks carried the heuristic's actions for the state shown. A late action
+  // (the actor stepped on with the previous one: a frame late on a loaded
+  // machine) puts that step and the next answer one state behind.
+  EXPECT_LE(late, pilot_steps / 4) << "the pilot's frames were late most of the time";
+  EXPECT_GE(matching + 2 * late + 1, pilot_steps);
   EXPECT_GE(policy_after, VirtualGamepadPerson::kWatchAfter);
   EXPECT_EQ(from0, pilot_steps);
   EXPECT_EQ(last_replay.expert_inserts_runtime(), pilot_steps);
@@ -478,6 +486,65 @@ TEST_F(InterveneWindowTest, APersonFliesWithAGameControllerAndGivesItBack) {
       << actor_log;
   EXPECT_NE(ReadFile(dir_ + "/launch.log").find("learner finished its budget"), std::string::npos);
   EXPECT_TRUE(ProcessesMentioning(out).empty());
+}
+
+// A pilot's frame loop stalls past the actor's pilot timeout (a window being
+// dragged, a loaded machine): the actor stops streaming to it; the pilot notices
+// the silence, asks to watch again, and the stream comes back.
+TEST_F(InterveneWindowTest, AStalledPilotGetsItsWatchBack) {
+  pilot::Xvfb xvfb;
+  ASSERT_FALSE(xvfb.display().empty()) << "Xvfb did not start";
+  const std::string out = dir_ + "/run";
+  ChildProcess launch(COL_LAUNCH_BIN, RunArgs(out), dir_ + "/launch.log",
+                      {"COL_DDS_DOMAIN=" + std::to_string(domain_)});
+  ASSERT_GT(launch.pid(), 0);
+  ASSERT_EQ(::setenv("DISPLAY", xvfb.display().c_str(), 1), 0);
+  pilot::InterveneConfig config;
+  config.actor_id = 0;
+  config.input = "gamepad";
+  config.name = "pilot-stall";
+  config.wait_seconds = 150;
+  config.dds.domain_id = domain_;
+  SDL_Joystick* stick = nullptr;  // closed by SDL_Quit with the window
+  uint64_t at_stall = 0, after_stall = 0;
+  Clock::time_point stalled_at;
+  std::atomic<bool> stop{false};
+  const Status flown = pilot::RunIntervene(config, stop, [&](const pilot::PilotView& view) {
+    if (stick == nullptr) {
+      stick = SDL_JoystickOpen(SDL_JoystickAttachVirtual(
+          SDL_JOYSTICK_TYPE_GAMECONTROLLER, SDL_CONTROLLER_AXIS_MAX, SDL_CONTROLLER_BUTTON_MAX, 0));
+      ASSERT_NE(stick, nullptr) << SDL_GetError();
+    }
+    if (at_stall == 0 && view.watched_steps >= 20) {
+      at_stall = view.watched_steps;
+      std::this_thread::sleep_for(900ms);  // the actor's timeout is 500 ms
+      stalled_at = Clock::now();
+    }
+    if (at_stall > 0) after_stall = view.watched_steps - at_stall;
+    // Back (pressed every other frame) once the stream has been back a second, or
+    // after 20 s without it.
+    const bool leave = at_stall > 0 && (after_stall >= 50 || Clock::now() - stalled_at > 20s);
+    SDL_JoystickSetVirtualButton(stick, SDL_CONTROLLER_BUTTON_BACK,
+                                 leave ? view.watched_steps % 2 : 0);
+    if (leave && Clock::now() - stalled_at > 25s) stop = true;  // Back not seen: end it anyway
+  });
+  ::unsetenv("DISPLAY");
+  EXPECT_TRUE(flown.ok()) << flown.ToString();
+  EXPECT_GE(after_stall, 50u) << "the stream did not come back after the stall";
+
+  const auto until = Clock::now() + kRunDeadline;
+  while (launch.running() && Clock::now() < until) std::this_thread::sleep_for(100ms);
+  ASSERT_EQ(launch.Wait(60s), 0) << ReadFile(dir_ + "/launch.log");
+  // The actor did stop streaming to the stalled pilot, and started again.
+  const std::string actor_log = ReadFile(out + "/logs/col-actor-0.log");
+  size_t watched = 0;
+  for (size_t at = actor_log.find("watched by a pilot"); at != std::string::npos;
+       at = actor_log.find("watched by a pilot", at + 1)) {
+    ++watched;
+  }
+  EXPECT_NE(actor_log.find("no pilot watching: back to full speed"), std::string::npos)
+      << actor_log;
+  EXPECT_GE(watched, 2u) << actor_log;
 }
 
 }  // namespace
