@@ -101,6 +101,7 @@ void WindowInput::Observe(const ActorLive& live) {
       }
       break;
     case LiveReplica::Event::kEpisodeStarted:
+      if (note_.rfind("nothing to fly by", 0) == 0) note_.clear();
       if (!announced_) {
         announced_ = true;
         spdlog::info("the window shows {}'s episode {} from its start", actor_, s.episode_id());
@@ -164,6 +165,7 @@ PilotIntent WindowInput::Frame(const PilotView& view, std::span<float> action) {
           intent.give_back = true;
         } else if (!replica_->drawable()) {
           note_ = "nothing to fly by until its next episode";
+          spdlog::info("{}: nothing to fly by until its next episode starts in the window", actor_);
         } else {
           intent.take_control = true;
           note_.clear();
