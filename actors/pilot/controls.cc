@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "envsim/lunar_lander.h"
+#include "envsim/quadrotor.h"
 #include "idl/base/status.h"
 
 namespace col::pilot {
@@ -20,6 +22,16 @@ float DeadZone(double v) {
 }
 
 }  // namespace
+
+Result<ControlScheme> ControlSchemeFor(const std::string& env_name) {
+  if (env_name == envsim::kLunarLanderName || env_name == envsim::kLunarLanderSparseName) {
+    return ControlScheme::kLander;
+  }
+  if (env_name == envsim::kQuadrotorLandingName) return ControlScheme::kQuadrotor;
+  return InvalidArgument(env_name + ": col-pilot has controls only for " +
+                         envsim::kLunarLanderName + ", " + envsim::kLunarLanderSparseName +
+                         " and " + envsim::kQuadrotorLandingName);
+}
 
 void KeyboardAction(ControlScheme scheme, const HeldKeys& k, std::span<float> action) {
   if (scheme == ControlScheme::kLander) {
@@ -59,6 +71,20 @@ std::string HelpLine(ControlScheme scheme, bool gamepad) {
              ? "Up main  Left/Right side | Space start/pause  R restart  Bksp discard  Esc quit"
              : "W/S climb  A/D yaw  arrows fly | Space start/pause  R restart  Bksp discard  Esc "
                "quit";
+}
+
+std::string InterveneHelpLine(ControlScheme scheme, bool gamepad) {
+  if (gamepad) {
+    return scheme == ControlScheme::kLander
+               ? "A take control / give back | left stick: engines | Back leave"
+               : "A take control / give back | left stick: climb, yaw | right stick: fly | Back "
+                 "leave";
+  }
+  return scheme == ControlScheme::kLander
+             ? "Space take control / give back | Up main  Left/Right side | F12 screenshot  Esc "
+               "leave"
+             : "Space take control / give back | W/S climb  A/D yaw  arrows fly | F12 screenshot "
+               " Esc leave";
 }
 
 }  // namespace col::pilot

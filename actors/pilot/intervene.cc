@@ -59,9 +59,10 @@ std::string ListActors(const std::map<uint32_t, ActorStats>& actors) {
 
 class Pilot {
  public:
-  Pilot(const InterveneConfig& c, const std::atomic<bool>& stop)
+  Pilot(const InterveneConfig& c, const std::atomic<bool>& stop, const InterveneHook& hook)
       : c_(c),
         stop_(stop),
+        hook_(hook),
         name_(c.name.empty() ? DefaultName() : c.name),
         target_(fmt::format("col-actor/{}", c.actor_id)) {}
   Status Run();
@@ -79,15 +80,19 @@ class Pilot {
 
   const InterveneConfig& c_;
   const std::atomic<bool>& stop_;
+  const InterveneHook& hook_;
   const std::string name_;
   const std::string target_;
   std::unique_ptr<dds::Participant> participant_;
   std::optional<dds::Reader<Stats>> stats_;
   std::optional<dds::Reader<ActorLive>> live_;
   std::optional<dds::Writer<PilotCommand>> commands_;
+  std::unique_ptr<PilotWindow> window_;  // --input keyboard|gamepad, until input_ takes it
   std::unique_ptr<PilotInput> input_;
   uint64_t sequence_ = 0;
   Clock::time_point last_sent_ = Clock::now() - std::chrono::hours(1);
+  Clock::time_point last_live_ = Clock::now();  // the actor's last message
+  Clock::time_point asked_at_;                  // the take-over sent (view_.asking)
 
   std::optional<ActorLive> newest_;  // with a step
   uint64_t newest_serial_ = 0;       // live steps taken so far (identifies newest_)
@@ -177,13 +182,19 @@ Status Pilot::TakeLive(milliseconds wait) {
       if (r.pilot() != name_) continue;
       if (!r.accepted()) {
         spdlog::warn("{} refused: {}", target_, r.message());
-        if (r.kind() == PILOT_TAKE_CONTROL) refused_ = FailedPrecondition(r.message());
+        if (r.kind() == PILOT_TAKE_CONTROL) {
+          refused_ = FailedPrecondition(r.message());
+          view_.refusal = r.message();
+          view_.asking = false;
+        }
         continue;
       }
-      spdlog::info("{}", r.message());
+      if (r.kind() != PILOT_WATCH || !watching_) spdlog::info("{}", r.message());
       if (r.kind() == PILOT_WATCH) watching_ = true;
       if (r.kind() == PILOT_TAKE_CONTROL) {
         holding_ = true;
+        view_.asking = false;
+        view_.refusal.clear();
         view_.hold_steps = 0;
       }
       if (r.kind() == PILOT_RELEASE && holding_) {
@@ -194,6 +205,16 @@ Status Pilot::TakeLive(milliseconds wait) {
     }
     if (std::find(m.watchers().begin(), m.watchers().end(), name_) != m.watchers().end()) {
       watching_ = true;
+    }
+    last_live_ = Clock::now();
+    if (holding_ && m.holder() != name_) {
+      // The actor took control back without news this pilot saw (it stopped
+      // watching this pilot after a stall, say): the stream's holder is the truth.
+      spdlog::warn("{} is no longer held by this pilot (it says: {})", target_,
+                   m.holder().empty() ? "driven by its policy" : "held by " + m.holder());
+      holding_ = false;
+      released_ = true;
+      view_.steps_since_release = 0;
     }
     if (!m.has_step()) continue;
     const LiveStep& s = m.step();
@@ -214,6 +235,7 @@ Status Pilot::TakeLive(milliseconds wait) {
       ++view_.steps_since_release;
       if (s.controller() == CONTROLLER_POLICY) ++policy_steps_after_;
     }
+    if (input_) input_->Observe(m);
     newest_ = std::move(m);
     ++newest_serial_;
   }
@@ -239,15 +261,23 @@ Status Pilot::Fly() {
   }
   if (stop_.load()) return Cancelled("stopped before the actor streamed");
   // The env comes with the live state (col/stats does not carry it).
-  COL_ASSIGN_OR_RETURN(input_,
-                       FlagValueError(ScriptedInput::Create(newest_->env().name(), c_.scripted)));
+  if (c_.input == "scripted") {
+    COL_ASSIGN_OR_RETURN(input_,
+                         FlagValueError(ScriptedInput::Create(newest_->env().name(), c_.scripted)));
+  } else {
+    COL_ASSIGN_OR_RETURN(
+        input_, WindowInput::Create(newest_->env(), target_,
+                                    {.device = c_.input, .screenshot_dir = c_.screenshot_dir},
+                                    std::move(window_)));
+  }
+  input_->Observe(*newest_);
   const double pace = newest_->steps_per_second() > 0 ? newest_->steps_per_second() : 50.0;
   const auto period =
       std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / pace));
   spdlog::info("watching {} ({}), {:.0f} steps/s", target_, newest_->env().name(), pace);
   std::vector<float> action(newest_->env().action_dim());
   uint64_t acted_on = 0;  // newest_serial_ of the state the last action answered
-  bool asked = false;
+  bool asked = false;     // a non-interactive input asks once
   auto next_frame = Clock::now();
   while (!stop_.load()) {
     const auto now = Clock::now();
@@ -263,16 +293,24 @@ Status Pilot::Fly() {
       continue;
     }
     next_frame = std::max(next_frame + period, now);
-    if (!refused_.ok()) return refused_;
+    if (!refused_.ok() && !input_->interactive()) return refused_;
+    if (view_.asking && now - asked_at_ > std::chrono::seconds(2)) {
+      spdlog::warn("{} did not answer the take-over within 2 s; ask again", target_);
+      view_.asking = false;
+    }
+    refused_ = Status::Ok();
     view_.live = &*newest_;
     view_.holding = holding_;
     view_.released = released_;
+    if (hook_) hook_(view_);
     const PilotIntent intent = input_->Frame(view_, action);
     if (intent.quit) break;
-    if (intent.take_control && !holding_ && !asked) {
+    if (intent.take_control && !holding_ && !view_.asking && !(asked && !input_->interactive())) {
       COL_RETURN_IF_ERROR(Send(PILOT_TAKE_CONTROL, action, intent.max_steps));
       acted_on = newest_serial_;
       asked = true;
+      view_.asking = true;
+      asked_at_ = Clock::now();
       continue;
     }
     if (holding_ && intent.give_back) {
@@ -286,7 +324,11 @@ Status Pilot::Fly() {
       continue;
     }
     if (Clock::now() - last_sent_ >= milliseconds(c_.heartbeat_ms)) {
-      COL_RETURN_IF_ERROR(Send(watching_ ? PILOT_HEARTBEAT : PILOT_WATCH));
+      // A watched actor streams every step: silent for a second, it may have
+      // stopped watching this pilot (a stall past its timeout); asking again is
+      // harmless (the watch is idempotent) and brings the stream back.
+      const bool streaming = Clock::now() - last_live_ < std::chrono::seconds(1);
+      COL_RETURN_IF_ERROR(Send(watching_ && streaming ? PILOT_HEARTBEAT : PILOT_WATCH));
     }
   }
   return stop_.load() ? Cancelled("stopped by a signal") : Status::Ok();
@@ -301,7 +343,9 @@ void Pilot::Leave() {
 
 Status Pilot::Run() {
   if (c_.input != "scripted") {
-    return InvalidArgument(fmt::format("--input {}: only 'scripted' exists so far", c_.input));
+    // Before the actor is looked for: no display is said at once, and opening
+    // the window (SDL's start-up can take a while) cannot make the watch lapse.
+    COL_ASSIGN_OR_RETURN(window_, WindowInput::OpenWindow(target_));
   }
   COL_RETURN_IF_ERROR(Open());
   COL_RETURN_IF_ERROR(FindActor());
@@ -327,8 +371,12 @@ CLI::App* AddInterveneCommand(CLI::App& app, InterveneConfig* c) {
   CLI::App* sub = app.add_subcommand(
       "intervene", "Join a running col-launch run, watch an actor, take control and give it back");
   sub->add_option("--actor", c->actor_id, "Actor to watch and fly (its --actor-id)")->required();
-  sub->add_option("--input", c->input, "Where actions come from")
-      ->check(CLI::IsMember({"scripted"}))
+  sub->add_option("--input", c->input,
+                  "Where actions come from: scripted (the expert), keyboard or gamepad (a window)")
+      ->check(CLI::IsMember({"scripted", "keyboard", "gamepad"}))
+      ->capture_default_str();
+  sub->add_option("--screenshot-dir", c->screenshot_dir,
+                  "--input keyboard|gamepad: where F12 writes col-pilot-<n>.png")
       ->capture_default_str();
   sub->add_option("--expert", c->scripted.expert, "--input scripted: the expert flying")
       ->capture_default_str();
@@ -353,8 +401,9 @@ CLI::App* AddInterveneCommand(CLI::App& app, InterveneConfig* c) {
   return sub;
 }
 
-Status RunIntervene(const InterveneConfig& config, const std::atomic<bool>& stop) {
-  Pilot p(config, stop);
+Status RunIntervene(const InterveneConfig& config, const std::atomic<bool>& stop,
+                    const InterveneHook& hook) {
+  Pilot p(config, stop, hook);
   return p.Run();
 }
 
