@@ -246,9 +246,9 @@ Status CoLLearner::LoadCheckpoint(const LearnerCheckpoint& ckpt) {
       nn::LoadAdam(ckpt.critic_adam(), kCritic, next->critic.spec(), &next->critic_adam)
           .WithContext(ctx("critic_adam")));
   next->learner_step = ckpt.learner_step();
-  const auto counter = ckpt.counters().find(kPretrainCounter);
-  next->pretrain_steps =
-      counter == ckpt.counters().end() ? 0 : static_cast<uint64_t>(counter->second);
+  Result<uint64_t> pretrain = nn::ReadCounter(ckpt, kPretrainCounter);
+  if (!pretrain.ok()) return pretrain.status().WithContext(ctx("counters"));
+  next->pretrain_steps = *pretrain;
   const auto rng = ckpt.rng_state().find(kInitRng);
   if (rng != ckpt.rng_state().end()) {
     std::istringstream in(rng->second);

@@ -243,12 +243,12 @@ Status DapgLearner::LoadCheckpoint(const LearnerCheckpoint& ckpt) {
                                    &next->baseline.mutable_adam())
                           .WithContext(ctx("critic_adam")));
   next->learner_step = ckpt.learner_step();
-  const auto counter = [&](const char* name) -> uint64_t {
-    const auto it = ckpt.counters().find(name);
-    return it == ckpt.counters().end() ? 0 : static_cast<uint64_t>(it->second);
-  };
-  next->pretrain_steps = counter(kPretrainCounter);
-  next->iterations = counter(kIterationCounter);
+  Result<uint64_t> pretrain = nn::ReadCounter(ckpt, kPretrainCounter);
+  if (!pretrain.ok()) return pretrain.status().WithContext(ctx("counters"));
+  Result<uint64_t> iterations = nn::ReadCounter(ckpt, kIterationCounter);
+  if (!iterations.ok()) return iterations.status().WithContext(ctx("counters"));
+  next->pretrain_steps = *pretrain;
+  next->iterations = *iterations;
   const auto rng = ckpt.rng_state().find(kRng);
   if (rng == ckpt.rng_state().end()) return DataLoss(ctx("rng_state 'dapg' is missing"));
   std::istringstream in(rng->second);

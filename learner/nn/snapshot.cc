@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <string>
 
 namespace col::learner::nn {
@@ -109,6 +110,17 @@ Status LoadAdam(const AdamState& in, std::string_view net, const MlpSpec& spec, 
   COL_RETURN_IF_ERROR(ReadTensors(in.v(), net, &v).WithContext("adam v"));
   adam->Restore(in.t(), std::move(m), std::move(v));
   return Status::Ok();
+}
+
+Result<uint64_t> ReadCounter(const LearnerCheckpoint& checkpoint, std::string_view name) {
+  const auto it = checkpoint.counters().find(std::string(name));
+  if (it == checkpoint.counters().end()) return uint64_t{0};
+  const double v = it->second;
+  constexpr double kMax = 9007199254740992.0;  // 2^53: every whole number below is exact
+  if (!(v >= 0 && v <= kMax) || v != std::floor(v)) {
+    return DataLoss(fmt::format("counter '{}' is {}, not a count", name, v));
+  }
+  return static_cast<uint64_t>(v);
 }
 
 }  // namespace col::learner::nn

@@ -39,4 +39,9 @@ void SaveAdam(const Adam& adam, std::string_view net, AdamState* out);
 // the missing or misshapen tensor, and `adam` is unchanged then.
 Status LoadAdam(const AdamState& in, std::string_view net, const MlpSpec& spec, Adam* adam);
 
+// The count a learner checkpoint keeps under `name` in its counters (doubles on
+// the wire): 0 when absent; DataLoss naming it when the value is not a whole
+// number within [0, 2^53] (a damaged or forged file: casting it would be UB).
+Result<uint64_t> ReadCounter(const LearnerCheckpoint& checkpoint, std::string_view name);
+
 }  // namespace col::learner::nn

@@ -277,6 +277,32 @@ TEST(CoLLearnerTest, CheckpointResumesBitForBit) {
   EXPECT_EQ(end_a.SerializeAsString(), end_b.SerializeAsString());
 }
 
+// learner_checkpoint_fuzz's first long run (session 9): a checkpoint whose pretraining
+// counter was 4.5e280 reached a double-to-uint64 cast (UB). A counter that is not a whole
+// number in [0, 2^53] is now refused, naming it, and the learner is unchanged.
+TEST(CoLLearnerTest, ACheckpointCounterThatIsNotACountIsRefused) {
+  auto learner = MakeLearner(SmallConfig());
+  UpdateStats stats;
+  ASSERT_TRUE(learner->Update(MakeBatch(32, kObs, kAct, 32, 3), Phase::kPretrain, &stats).ok());
+  LearnerCheckpoint good;
+  learner->SaveCheckpoint(&good);
+  ASSERT_EQ(good.counters().count("pretrain_steps_done"), 1u);
+  for (const double bad : {4.53802e+280, -1.0, 2.5, std::nan(""), 1e300 * 1e300}) {
+    LearnerCheckpoint ckpt = good;
+    (*ckpt.mutable_counters())["pretrain_steps_done"] = bad;
+    const Status s = learner->LoadCheckpoint(ckpt);
+    ASSERT_FALSE(s.ok()) << bad;
+    EXPECT_NE(s.ToString().find("counter 'pretrain_steps_done'"), std::string::npos)
+        << s.ToString();
+    EXPECT_EQ(learner->learner_step(), 1u);
+    EXPECT_EQ(learner->pretrain_steps_done(), 1u);
+  }
+  LearnerCheckpoint large = good;
+  (*large.mutable_counters())["pretrain_steps_done"] = 9007199254740992.0;  // 2^53: a count
+  ASSERT_TRUE(learner->LoadCheckpoint(large).ok());
+  EXPECT_EQ(learner->pretrain_steps_done(), 9007199254740992u);
+}
+
 TEST(CoLLearnerTest, CheckpointOfAnotherArchitectureIsRefused) {
   auto small = MakeLearner(SmallConfig());
   LearnerCheckpoint ckpt;

@@ -159,6 +159,19 @@ TEST(DapgLearnerTest, CheckpointResumesBitForBit) {
   b->SaveCheckpoint(&cb);
   EXPECT_EQ(ca.critic().SerializeAsString(), cb.critic().SerializeAsString());
 
+  // A counter that is not a count (learner_checkpoint_fuzz: 4.5e280 reached a UB cast).
+  const uint64_t iterations_before = b->iterations();
+  for (const char* name : {"pretrain_steps_done", "dapg_iterations"}) {
+    LearnerCheckpoint bad = ck;
+    ASSERT_EQ(bad.counters().count(name), 1u) << name;
+    (*bad.mutable_counters())[name] = 4.53802e+280;
+    const Status st = b->LoadCheckpoint(bad);
+    ASSERT_FALSE(st.ok()) << name;
+    EXPECT_NE(st.ToString().find(std::string("counter '") + name + "'"), std::string::npos)
+        << st.ToString();
+    EXPECT_EQ(b->iterations(), iterations_before);
+  }
+
   LearnerCheckpoint no_std = ck;
   no_std.mutable_actor()->clear_action_log_std();
   const std::vector<double> kept = b->FlatPolicy();
