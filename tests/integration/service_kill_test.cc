@@ -98,7 +98,12 @@ TEST_F(ServiceKillTest, AReplayKilledThreeTimesComesBackAndLosesNoTransition) {
     return ReadFile(learner_log).find("RL phase: weights version") != std::string::npos;
   })) << ReadFile(launch_log);
 
-  // Three kills at random moments of the RL phase, each once the previous replay is serving.
+  // Three kills at random moments of the RL phase, each once the previous replay is serving,
+  // the first once a replay checkpoint exists: three pauses shorter than the checkpoint period
+  // (about one run in 15) left none, and no restart could restore one.
+  ASSERT_TRUE(wait_for([&] {
+    return ReadFile(replay_log).find("replay.ckpt written") != std::string::npos;
+  })) << ReadFile(replay_log);
   std::mt19937 rng(static_cast<unsigned>(::getpid()));
   std::uniform_int_distribution<int> pause_ms(500, 3000);
   for (int kill = 1; kill <= 3; ++kill) {
