@@ -54,6 +54,10 @@ constexpr int kPretrainSteps = 400;
 // Pilot A's hold: long enough (6 s at 50 steps/s) for pilot B to start and be refused.
 constexpr int kHoldSteps = 300;
 constexpr seconds kRunDeadline{kSanitized ? 480 : 300};
+// The run must outlast the pilots' scenario (A's hold, B refused, D's hold and kill, actor 1
+// back): on a quiet machine a Release run of 20,000 steps ended in 13 s, before D had held
+// actor 1 for its 20 steps. Under ASan the learner paces the actors ~10x slower.
+constexpr const char* kEnvSteps = kSanitized ? "20000" : "60000";
 
 class InterveneTest : public ::testing::Test {
  protected:
@@ -123,7 +127,7 @@ TEST_F(InterveneTest, APilotTakesOverActor0ForKStepsAndGivesItBack) {
                                    "--pretrain-steps",
                                    std::to_string(kPretrainSteps),
                                    "--env-steps",
-                                   "20000",
+                                   kEnvSteps,
                                    "--eval-every",
                                    "4000",
                                    "--eval-episodes",
@@ -136,6 +140,8 @@ TEST_F(InterveneTest, APilotTakesOverActor0ForKStepsAndGivesItBack) {
                                    "2",
                                    "--evaluators",
                                    "1",
+                                   "--stats-seconds",
+                                   "0.2",
                                    "--dds-domain",
                                    std::to_string(domain_),
                                    "--progress-seconds",
@@ -158,6 +164,7 @@ TEST_F(InterveneTest, APilotTakesOverActor0ForKStepsAndGivesItBack) {
   std::vector<LiveStep> actor0_live;
   ReplayStats first_replay, last_replay;
   bool have_replay = false, d_killed = false, actor1_back = false;
+  Clock::time_point d_killed_at;
   uint32_t actor1_pilot_steps_seen = 0;
   const auto until = Clock::now() + kRunDeadline;
   while (launch.running() && Clock::now() < until) {
@@ -210,8 +217,10 @@ TEST_F(InterveneTest, APilotTakesOverActor0ForKStepsAndGivesItBack) {
     if (d && !d_killed && actor1_pilot_steps_seen >= 20) {
       ASSERT_EQ(::kill(d->pid(), SIGKILL), 0);
       d_killed = true;
+      d_killed_at = Clock::now();
     }
   }
+  const auto run_ended = Clock::now();
   ASSERT_EQ(launch.Wait(seconds(60)), 0) << ReadFile(dir_ + "/launch.log");
   ASSERT_EQ(a->Wait(seconds(30)), 0) << ReadFile(Log("pilot-a"));
   const std::string log_a = ReadFile(Log("pilot-a"));
@@ -258,7 +267,12 @@ TEST_F(InterveneTest, APilotTakesOverActor0ForKStepsAndGivesItBack) {
 
   // Pilot D fell silent (killed): actor 1 went back to its policy after the timeout.
   EXPECT_TRUE(d_killed) << "pilot D never held actor 1";
-  EXPECT_TRUE(actor1_back);
+  // Its stats say so too, when the run lasted the pilot timeout (500 ms) and a few stats
+  // periods (0.2 s) past the kill: unwatched, actor 1 steps at full speed and can reach the
+  // budget sooner (then the actor's own log line below is the evidence).
+  if (run_ended - d_killed_at > milliseconds(1500)) {
+    EXPECT_TRUE(actor1_back);
+  }
   EXPECT_NE(log_actor1.find("no command or heartbeat from the pilot for"), std::string::npos)
       << log_actor1;
 
