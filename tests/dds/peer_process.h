@@ -14,10 +14,11 @@
 #include <cstdlib>
 #include <memory>
 #include <optional>
-#include <random>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include "tests/dds/domain_lease.h"
 
 extern char** environ;
 
@@ -145,12 +146,9 @@ class PeerProcess {
   std::string buffer_;
 };
 
-// A DDS domain id for one test, random in 100..232 so parallel runs (and other
-// users of the default domain 0) do not see each other.
-inline int RandomDomainId() {
-  std::random_device rd;
-  return 100 + static_cast<int>(rd() % 133);
-}
+// A DDS domain id for one test that no other test process holds (LeaseDomainId),
+// so parallel tests (and users of the default domain 0) do not see each other.
+inline int RandomDomainId() { return LeaseDomainId(); }
 
 // Removes Fast DDS shared-memory files that no live process holds (segments and
 // ports of the processes a test started and ended). Files in use by others stay.

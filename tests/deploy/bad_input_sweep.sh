@@ -16,6 +16,9 @@ while [[ $# -gt 0 ]]; do
 done
 [[ -n $bin ]] || { echo "bad_input_sweep: --bin-dir is required" >&2; exit 2; }
 bin=$(cd "$bin" && pwd)
+# shellcheck source=tests/deploy/domain_lease.sh
+source "$(dirname "$0")/domain_lease.sh"
+lease_domain || exit 1
 
 work=$(mktemp -d /tmp/col-bad-input.XXXXXX)
 trap 'rm -rf "$work"' EXIT
@@ -97,7 +100,7 @@ expect 2 col-launch --config "$work/huge-network.toml" --out "$work/l4"
 # A child that cannot start (its demonstration file is not there): col-launch gives up at the
 # second failure within 3 s, not ten restarts later, and says why on its own stderr.
 expect 1 col-launch --out "$work/l5" --demos "$work/missing.pb" --actors 1 --evaluators 0 \
-  --no-plot --dds-domain 95
+  --no-plot --dds-domain "$COL_TEST_DOMAIN"
 expect_message "col-replay failed (exit 1): col-replay: $work/missing.pb: no such demonstration file"
 # col-learner, col-actor
 expect 2 col-learner --config "$work/unclosed-quote.toml" --out "$work/n1"

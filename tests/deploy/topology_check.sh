@@ -217,7 +217,10 @@ PY
 
 # 4b. Fast DDS itself loads each profile (as shipped: loopback only).
 if [[ -x $bin_dir/netns_monitor ]]; then
-  domain=$((100 + $$ % 100))
+  # shellcheck source=tests/deploy/domain_lease.sh
+  source "$src/tests/deploy/domain_lease.sh"
+  lease_domain || fail "no free DDS domain to load the profiles on"
+  domain=${COL_TEST_DOMAIN:-10}
   for profile in lan discovery-server; do
     if out=$(timeout 30 "$bin_dir/netns_monitor" --check --no-transitions --dds-domain "$domain" \
         --dds-profile "$profile" --dds-profile-file "deploy/fastdds/$profile.xml" 2>&1); then

@@ -29,6 +29,7 @@
 #include "idl/proto/control.pb.h"
 #include "idl/proto/stats.pb.h"
 #include "idl/proto/weights.pb.h"
+#include "tests/dds/domain_lease.h"
 #include "tests/integration/launch_util.h"
 
 namespace col {
@@ -46,7 +47,7 @@ constexpr uint64_t kForgedAhead = 1000000;
 class DefenceTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    domain_ = 100 + static_cast<int>((::getpid() * 11 + 5) % 120);
+    domain_ = dds::testing::LeaseDomainId();
     dir_ = (std::filesystem::temp_directory_path() / ("col-defence." + std::to_string(::getpid())))
                .string();
     std::filesystem::remove_all(dir_);

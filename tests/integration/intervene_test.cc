@@ -33,6 +33,7 @@
 #include "idl/proto/replay.pb.h"
 #include "idl/proto/stats.pb.h"
 #include "idl/proto/transitions.pb.h"
+#include "tests/dds/domain_lease.h"
 #include "tests/integration/launch_util.h"
 
 namespace col {
@@ -62,7 +63,7 @@ constexpr const char* kEnvSteps = kSanitized ? "20000" : "60000";
 class InterveneTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    domain_ = 100 + static_cast<int>((::getpid() * 11 + 57) % 120);
+    domain_ = dds::testing::LeaseDomainId();
     dir_ =
         (std::filesystem::temp_directory_path() / ("col-intervene." + std::to_string(::getpid())))
             .string();

@@ -40,6 +40,7 @@
 #include "idl/proto/replay.pb.h"
 #include "idl/proto/stats.pb.h"
 #include "tests/actors/pilot/xvfb.h"
+#include "tests/dds/domain_lease.h"
 #include "tests/integration/launch_util.h"
 
 #ifdef COL_SANITIZED
@@ -66,9 +67,7 @@ constexpr std::chrono::seconds kRunDeadline{integration::kSanitized ? 480 : 300}
 class InterveneWindowTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    // 90..94: no other test uses these domains (tests/dds and the fault tests
-    // draw from 100..232 and 10..89; bad_input_sweep.sh uses 95).
-    domain_ = 90 + static_cast<int>(::getpid() % 5);
+    domain_ = dds::testing::LeaseDomainId();
     dir_ = (std::filesystem::temp_directory_path() /
             ("col-intervene-window." + std::to_string(::getpid()) + "." +
              ::testing::UnitTest::GetInstance()->current_test_info()->name()))

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "idl/dds/participant.h"
+#include "tests/dds/domain_lease.h"
 #include "tests/integration/launch_util.h"
 
 namespace col {
@@ -33,7 +34,7 @@ constexpr seconds kDeadline{integration::kSanitized ? 300 : 150};
 class LaunchKillTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    domain_ = 150 + static_cast<int>((::getpid() * 7 + 3) % 80);
+    domain_ = dds::testing::LeaseDomainId();
     dir_ = (fs::temp_directory_path() / ("col-launch-kill." + std::to_string(::getpid()))).string();
     fs::remove_all(dir_);
     fs::create_directories(dir_);

@@ -22,6 +22,7 @@
 #include "idl/proto/stats.pb.h"
 #include "idl/proto/transitions.pb.h"
 #include "idl/proto/weights.pb.h"
+#include "tests/dds/domain_lease.h"
 #include "tests/integration/launch_util.h"
 
 namespace col {
@@ -33,7 +34,7 @@ using std::chrono::seconds;
 class OneTopologyTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    domain_ = 100 + static_cast<int>((::getpid() * 7 + 3) % 120);
+    domain_ = dds::testing::LeaseDomainId();
     dir_ =
         std::filesystem::temp_directory_path() / ("col_one_topology_" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir_);

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/dds/domain_lease.h"
 #include "tests/integration/launch_util.h"
 
 namespace col {
@@ -204,8 +205,7 @@ void CheckFirstEvaluation(const std::string& who, const Csv& e) {
 class ParityTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    // A domain range of its own, apart from topology_test's 100..219.
-    domain_ = 221 + static_cast<int>(::getpid() % 11);
+    domain_ = dds::testing::LeaseDomainId();
     dir_ = (std::filesystem::temp_directory_path() / ("col-parity." + std::to_string(::getpid())))
                .string();
     std::filesystem::remove_all(dir_);

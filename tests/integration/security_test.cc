@@ -29,6 +29,7 @@
 #include "idl/proto/stats.pb.h"
 #include "idl/proto/transitions.pb.h"
 #include "idl/proto/weights.pb.h"
+#include "tests/dds/domain_lease.h"
 #include "tests/integration/launch_util.h"
 
 namespace col {
@@ -45,7 +46,7 @@ constexpr seconds kRunDeadline{integration::kSanitized ? 480 : 300};
 class SecurityTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    domain_ = 100 + static_cast<int>((::getpid() * 17 + 3) % 120);
+    domain_ = dds::testing::LeaseDomainId();
     dir_ = (std::filesystem::temp_directory_path() / ("col-security." + std::to_string(::getpid())))
                .string();
     std::filesystem::remove_all(dir_);

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "replay/checkpoint.h"
+#include "tests/dds/domain_lease.h"
 #include "tests/integration/launch_util.h"
 
 namespace col {
@@ -53,7 +54,7 @@ int Count(const std::string& text, const std::string& needle) {
 class ServiceKillTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    domain_ = 10 + static_cast<int>((::getpid() * 11 + 5) % 80);
+    domain_ = dds::testing::LeaseDomainId();
     dir_ =
         (fs::temp_directory_path() / ("col-service-kill." + std::to_string(::getpid()))).string();
     fs::remove_all(dir_);

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "replay/checkpoint.h"
+#include "tests/dds/domain_lease.h"
 #include "tests/integration/launch_util.h"
 
 namespace col {
@@ -56,7 +57,7 @@ Progress LastProgress(const std::string& launch_log) {
 class StallTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    domain_ = 10 + static_cast<int>((::getpid() * 13 + 7) % 80);
+    domain_ = dds::testing::LeaseDomainId();
     dir_ = (fs::temp_directory_path() / ("col-stall." + std::to_string(::getpid()))).string();
     fs::remove_all(dir_);
     fs::create_directories(dir_);

@@ -28,6 +28,7 @@
 #include "idl/proto/stats.pb.h"
 #include "idl/proto/transitions.pb.h"
 #include "idl/proto/weights.pb.h"
+#include "tests/dds/domain_lease.h"
 #include "tests/integration/launch_util.h"
 
 namespace col {
@@ -55,7 +56,8 @@ constexpr seconds kRunDeadline{kSanitized ? 420 : 240};
 class TopologyTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    domain_ = 100 + static_cast<int>((::getpid() * 7 + counter_++ * 13) % 120);
+    domain_ = dds::testing::LeaseDomainId();
+    ++counter_;
     dir_ = (std::filesystem::temp_directory_path() /
             ("col-topology." + std::to_string(::getpid()) + "." + std::to_string(counter_)))
                .string();

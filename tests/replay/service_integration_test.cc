@@ -22,6 +22,7 @@
 #include "idl/dds/writer.h"
 #include "idl/proto/stats.pb.h"
 #include "replay/checkpoint.h"
+#include "tests/dds/domain_lease.h"
 #include "tests/replay/test_util.h"
 
 extern char** environ;
@@ -93,7 +94,7 @@ std::optional<ReplayStats> AwaitStats(dds::Reader<Stats>& reader, Pred ok, secon
 class ReplayServiceTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    domain_ = 150 + static_cast<int>(::getpid() % 80);
+    domain_ = dds::testing::LeaseDomainId();
     dir_ = std::filesystem::temp_directory_path() /
            ("col_replay_service_" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir_);
