@@ -69,7 +69,7 @@ target_link_libraries(col_train_lib PUBLIC col_learner col_core col_envsim col_f
 col_warnings(col_train_lib)
 
 # col-learner: the learner process of a distributed run.
-add_library(col_learner_service STATIC service/learner_service.cc)
+add_library(col_learner_service STATIC service/learner_service.cc service/weights_hold.cc)
 target_link_libraries(col_learner_service PUBLIC col_train_lib col_dds_clients)
 col_warnings(col_learner_service)
 add_executable(col-learner tools/col_learner_main.cc ${COL_ASAN_OPTIONS_SRC})

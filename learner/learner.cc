@@ -109,7 +109,8 @@ Result<bool> Learner::Step(Phase phase, UpdateStats* stats, int batch_size) {
     COL_RETURN_IF_ERROR(replay_->UpdatePriorities(batch_.item_id, priorities_));
   }
   if (phase == Phase::kTrain && options_.publish &&
-      ++since_publish_ >= static_cast<uint64_t>(options_.publish_every)) {
+      ++since_publish_ >= static_cast<uint64_t>(options_.publish_every) &&
+      (!options_.publish_ready || options_.publish_ready())) {
     COL_RETURN_IF_ERROR(Publish());
   }
   return true;

@@ -38,6 +38,10 @@ struct LearnerOptions {
   // (in-process actors pull through VariableSource).
   std::function<Status(const WeightSnapshot&)> publish;
   int publish_every = 50;  // RL updates between pushed snapshots (with `publish`)
+  // When set, a due snapshot waits (asked again after each update) until this
+  // says the wire can take one: col-learner holds it while the previous one is
+  // not yet acknowledged, so a lossy reader is not starved by replacements.
+  std::function<bool()> publish_ready;
   // Longest one Step waits for a batch.
   std::chrono::milliseconds sample_timeout{0};
   // A Step without a batch is an error (col-train: the schedule only asks when

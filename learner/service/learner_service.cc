@@ -27,6 +27,7 @@
 #include "idl/proto/control.pb.h"
 #include "idl/proto/stats.pb.h"
 #include "learner/learner.h"
+#include "learner/service/weights_hold.h"
 #include "learner/train/metrics.h"
 #include "learner/train/progress.h"
 
@@ -81,6 +82,8 @@ class LearnerProcess {
   RunGapMonitor run_gaps_{"col-learner", std::chrono::seconds(5)};
   uint64_t stats_updates0_ = 0;  // learner step at the previous stats report
   Clock::time_point next_housekeeping_ = Clock::now();
+  WeightsHold weights_hold_{std::chrono::milliseconds(c_.weights_hold_ms)};
+  uint64_t hold_timeouts_logged_ = 0;
 };
 
 Status LearnerProcess::Open(const std::string& config_text) {
@@ -115,9 +118,27 @@ Status LearnerProcess::Open(const std::string& config_text) {
   lo.publish = [this](const WeightSnapshot& snapshot) {
     WeightSnapshot stamped = snapshot;
     stamped.set_learner_incarnation(incarnation_);
-    return weights_->Write(stamped);
+    COL_RETURN_IF_ERROR(weights_->Write(stamped));
+    weights_hold_.Published(Clock::now());
+    return Status::Ok();
   };
   lo.publish_every = c_.publish_every;
+  lo.publish_ready = [this] {
+    const bool ready = weights_hold_.Ready(Clock::now(), [this] {
+      return weights_->WaitForAcknowledgments(std::chrono::milliseconds(0)).ok();
+    });
+    if (weights_hold_.timeouts() != hold_timeouts_logged_) {
+      if (hold_timeouts_logged_ == 0) {
+        spdlog::warn(
+            "weights version {} not acknowledged by every reader within {} ms: publishing "
+            "the next anyway (a weights reader is stopped, cut off or on a lossy link; "
+            "counted in col/stats, said once)",
+            learner_->weights_version(), c_.weights_hold_ms);
+      }
+      hold_timeouts_logged_ = weights_hold_.timeouts();
+    }
+    return ready;
+  };
   lo.sample_timeout = std::chrono::milliseconds(100);
   // The evaluator reports at any moment: its results fill the next log row.
   lo.eval_with_next_row = t_.log_every > 0;
@@ -184,6 +205,8 @@ Status LearnerProcess::PublishStats() {
     l->set_q_mean(static_cast<float>(u.q_mean));
     l->set_batches_received(replay_->batches_received());
     l->set_requests_in_flight(static_cast<uint32_t>(replay_->requests_in_flight()));
+    l->set_weights_held(weights_hold_.held());
+    l->set_weights_hold_timeouts(weights_hold_.timeouts());
     stats_updates0_ = learner_->learner_step();
   });
 }
@@ -310,6 +333,7 @@ Status RunLearner(const LearnerServiceConfig& config, const std::string& resolve
   }
   if (config.max_in_flight < 1) return InvalidArgument("max_in_flight: must be >= 1");
   if (config.publish_every < 1) return InvalidArgument("publish_every: must be >= 1");
+  if (config.weights_hold_ms < 0) return InvalidArgument("weights_hold_ms: must be >= 0");
   if (config.stats_seconds <= 0) return InvalidArgument("stats_seconds: must be positive");
   LearnerProcess p(config, stop);
   return p.Run(resolved_config_text);

@@ -18,10 +18,13 @@
 namespace col::learner {
 
 struct LearnerServiceConfig {
-  TrainConfig train;              // algorithm, schedule, run folder (same keys as col-train)
-  uint32_t learner_id = 0;        // tags requests; replies for other learners are ignored
-  int max_in_flight = 2;          // sample requests outstanding (keeps the learner busy)
-  int publish_every = 50;         // updates between weight snapshots
+  TrainConfig train;        // algorithm, schedule, run folder (same keys as col-train)
+  uint32_t learner_id = 0;  // tags requests; replies for other learners are ignored
+  int max_in_flight = 2;    // sample requests outstanding (keeps the learner busy)
+  int publish_every = 50;   // updates between weight snapshots
+  // Longest a due snapshot waits for every weights reader to acknowledge the
+  // previous one (WeightsHold; 0 = never wait).
+  int weights_hold_ms = 1000;
   int request_timeout_ms = 1000;  // longest the replay may hold a request (rate limiter)
   double stats_seconds = 2.0;     // period of LearnerStats on col/stats
   bool shutdown_at_end = true;  // send CONTROL_SHUTDOWN to every process when env_steps is reached

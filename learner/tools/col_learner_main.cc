@@ -23,6 +23,12 @@ int main(int argc, char** argv) {
   app.add_option("--publish-every", c.publish_every, "Updates between weight snapshots")
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();
+  app.add_option("--weights-hold-ms", c.weights_hold_ms,
+                 "Longest a due weight snapshot waits for every weights reader to acknowledge "
+                 "the previous one, so a lossy reader is not starved by replacements (0 = never "
+                 "wait)")
+      ->check(CLI::Range(0, 600000))
+      ->capture_default_str();
   app.add_option("--request-timeout-ms", c.request_timeout_ms,
                  "Longest the replay may hold a sample request")
       ->capture_default_str();

@@ -122,6 +122,7 @@ done
 h2=colhost2-$run
 chunks2=$(last "chunks actor=2 " chunks)
 step=$(last "stats learner " step)
+version2=$(last "stats actor id=2 " policy_version)
 ip netns exec "$h2" "$bin_dir/nfq_delay" --queue 0 --delay-ms 50 \
   > "$work/nfq_delay.out" 2> "$work/nfq_delay.err" &
 delayer=$!
@@ -139,6 +140,20 @@ wait_for 10 "col-actor-2's chunks keep arriving through 10 % loss and 50 ms dela
 wait_for 10 "col-learner keeps updating" learner_step_ge $((step + 1))
 late() { ge "$(last "stats actor id=$1 " weights_latency_ms "$t_loss")" "$2"; }
 wait_for 10 "col-actor-2's weights arrive >= 50 ms after they were published" late 2 50
+# And they kept coming: a learner publishing ~57 snapshots/s on reliable KeepLast 1
+# replaced each one before its fragments were repaired over this link, and actor 2
+# acted with one version through the whole loss (issue 14; col-learner now holds a
+# snapshot until the previous one is acknowledged, WeightsHold).
+wait_for 10 "col-actor-2 takes >= 10 new weight versions during the loss" \
+  weights_at 2 "$t_loss" $((${version2:-0} + 10))
+# Measured without the hold: actor 2 took 71 of 1,236 versions in the 20 s (lag 1,165);
+# with it 206 of 207 (lag 1). Stats from host 2 arrive late, hence the margin.
+keeps_up() {
+  local learner actor
+  learner=$(last "stats learner " weights_version) actor=$(last "stats actor id=2 " policy_version)
+  [[ -n $learner && -n $actor ]] && ((learner - actor <= 50))
+}
+wait_for 10 "col-actor-2 keeps up with the learner's weights through the loss (lag <= 50)" keeps_up
 dropped=$(ip netns exec "$h2" iptables -L OUTPUT -v -x -n | awk '/statistic/ { print $1; exit }')
 ((${dropped:-0} > 0)) || fail "the loss rule dropped nothing (rule not hit?)"
 ip netns exec "$h2" iptables -F
@@ -150,7 +165,11 @@ held=$(sed -n 's/.*delayed \([0-9]*\) packets.*/\1/p' "$work/nfq_delay.out")
 note "host 2 lost $dropped of its outgoing packets, $held were held 50 ms; weights latency of" \
   "actor 2 $(last "stats actor id=2 " weights_latency_ms "$t_loss") ms, of actor 1" \
   "$(last "stats actor id=1 " weights_latency_ms "$t_loss") ms; chunks from host 2 $chunks2 ->" \
-  "$(last "chunks actor=2 " chunks)"
+  "$(last "chunks actor=2 " chunks); actor 2's version $version2 ->" \
+  "$(last "stats actor id=2 " policy_version)" "(learner at" \
+  "$(last "stats learner " weights_version), $(last "stats learner " updates_per_s) upd/s," \
+  "$(last "stats learner " weights_held) snapshots held for acknowledgment," \
+  "$(last "stats learner " weights_hold_timeouts) after the 1 s limit)"
 
 # The credit kept coming through the loss (a reliable KeepLast-1 credit topic did
 # not: actor 2 paused for want of it until the loss ended).

@@ -2,7 +2,7 @@
 // col DDS domain like any col process and prints one line per event on stdout
 // (t = Unix time in seconds, so a test can relate lines to what it did when):
 //   t=SECONDS stats replay inserts_total=N agent_size=N rejected=N
-//   t=SECONDS stats learner step=N phase=P weights_version=V
+//   t=SECONDS stats learner step=N phase=P weights_version=V updates_per_s=R weights_held=N ...
 //   t=SECONDS stats actor id=I env_steps=N chunks_sent=N weights_received=N policy_version=V ...
 //   t=SECONDS chunks actor=I chunks=N steps=N      (col/transitions seen here, once a second)
 //   t=SECONDS stats other source=NAME              (another monitor's --announce)
@@ -61,10 +61,13 @@ void PrintStats(double t, const col::Stats& s) {
         static_cast<unsigned long long>(s.replay().agent_size()),
         static_cast<unsigned long long>(rejected), s.replay().inserts_per_s());
   } else if (s.has_learner()) {
-    std::printf("t=%.2f stats learner step=%llu phase=%s weights_version=%llu updates_per_s=%.1f\n",
-                t, static_cast<unsigned long long>(s.learner().step()), s.learner().phase().c_str(),
-                static_cast<unsigned long long>(s.learner().weights_version()),
-                s.learner().updates_per_s());
+    std::printf(
+        "t=%.2f stats learner step=%llu phase=%s weights_version=%llu updates_per_s=%.1f "
+        "weights_held=%llu weights_hold_timeouts=%llu\n",
+        t, static_cast<unsigned long long>(s.learner().step()), s.learner().phase().c_str(),
+        static_cast<unsigned long long>(s.learner().weights_version()), s.learner().updates_per_s(),
+        static_cast<unsigned long long>(s.learner().weights_held()),
+        static_cast<unsigned long long>(s.learner().weights_hold_timeouts()));
   } else if (s.has_actor()) {
     const col::ActorStats& a = s.actor();
     std::printf(

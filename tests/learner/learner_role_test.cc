@@ -285,6 +285,38 @@ TEST_F(LearnerRoleTest, PublishesEveryNRlUpdatesAndNotInPretraining) {
   EXPECT_EQ(learner->Variables().version(), 12u);
 }
 
+TEST_F(LearnerRoleTest, ADueSnapshotWaitsUntilPublishReadySaysSoAndGoesAtTheNextUpdate) {
+  std::vector<WeightSnapshot> published;
+  bool ready = false;
+  int asked = 0;
+  LearnerOptions o;
+  o.publish = [&](const WeightSnapshot& w) {
+    published.push_back(w);
+    return Status::Ok();
+  };
+  o.publish_every = 2;
+  o.publish_ready = [&] {
+    ++asked;
+    return ready;
+  };
+  auto learner = Make(o);
+  ASSERT_TRUE(learner->Pretrain(nullptr, nullptr).ok());
+  learner->StartRl();
+  for (int i = 0; i < 5; ++i) ASSERT_TRUE(learner->Step(Phase::kTrain).ok());
+  EXPECT_TRUE(published.empty()) << "held while not ready";
+  EXPECT_EQ(asked, 4) << "asked at each update from the first due one on";
+  ready = true;
+  ASSERT_TRUE(learner->Step(Phase::kTrain).ok());
+  ASSERT_EQ(published.size(), 1u);
+  EXPECT_EQ(published[0].version(), 1u) << "a held snapshot takes no version";
+  EXPECT_EQ(published[0].learner_step(), learner->learner_step());
+  // The count restarts from the snapshot that went.
+  ASSERT_TRUE(learner->Step(Phase::kTrain).ok());
+  EXPECT_EQ(published.size(), 1u);
+  ASSERT_TRUE(learner->Step(Phase::kTrain).ok());
+  EXPECT_EQ(published.size(), 2u);
+}
+
 }  // namespace
 }  // namespace col::learner
 
