@@ -218,11 +218,25 @@ Status ActorProcess::ResendIfDue() {
     dropped_logged_ = retained_->dropped_chunks();
   }
   if (again.empty()) return Status::Ok();
-  spdlog::info("sending {} chunks (sequences {}..{}) again: {}", again.size(),
+  if (retained_->lost_again()) {
+    // Seen once in CI after col-replay was stopped 30 s: one actor's writer stayed
+    // matched, its chunks and their copies never arrived, and the other actor's did.
+    spdlog::warn(
+        "col-replay still lacks chunks {}..{} that were sent to it again {} ms ago, while its "
+        "credit keeps coming ({} readers matched): opening a new col/transitions writer",
+        again.front()->sequence(), again.back()->sequence(), c_.retention.resend_after.count(),
+        replay_->insert_readers());
+    COL_RETURN_IF_ERROR(replay_->ReopenInsertWriter());
+    // Not matched within 2 s (the replay went away meanwhile): these copies may be
+    // lost as well, and go again at the next resend.
+    (void)replay_->WaitForInsertReaders(std::chrono::seconds(2));
+  }
+  spdlog::info("sending {} chunks (sequences {}..{}) again: {} ({} readers matched)", again.size(),
                again.front()->sequence(), again.back()->sequence(),
                retained_->replay_restarts() != restarts
                    ? "col-replay was restarted and its checkpoint lacks them"
-                   : "col-replay lacks them (lost on the way)");
+                   : "col-replay lacks them (lost on the way)",
+               replay_->insert_readers());
   for (const TransitionChunk* chunk : again) {
     Status s = SendChunk(*chunk);
     if (!s.ok()) return s;
@@ -367,9 +381,9 @@ Status ActorProcess::RunTraining() {
   // but it is no error of this actor's.
   if (Status s = replay_->WaitForAcknowledgments(std::chrono::seconds(5)); !s.ok()) {
     spdlog::warn(
-        "not every chunk was acknowledged by col-replay within 5 s ({}); {} chunks were "
-        "still kept for a replay restart",
-        s.ToString(), retained_ ? retained_->size() : 0);
+        "not every chunk was acknowledged by col-replay within 5 s ({}; {} readers matched); {} "
+        "chunks were still kept for a replay restart",
+        s.ToString(), replay_->insert_readers(), retained_ ? retained_->size() : 0);
   }
   return Status::Ok();
 }

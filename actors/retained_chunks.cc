@@ -31,6 +31,7 @@ std::vector<const TransitionChunk*> RetainedChunks::Update(const InsertCredit& c
                                                            const ActorCredit* grant,
                                                            Clock::time_point now) {
   std::vector<const TransitionChunk*> again;
+  lost_again_ = false;
   const bool new_replay =
       replay_incarnation_ != 0 && credit.replay_incarnation() != replay_incarnation_;
   if (new_replay) ++replay_restarts_;
@@ -58,8 +59,10 @@ std::vector<const TransitionChunk*> RetainedChunks::Update(const InsertCredit& c
   if (!due) return again;
   for (Kept& k : kept_) {
     if (k.chunk.sequence() < from || k.chunk.sequence() >= to) continue;
+    if (!new_replay && k.sent_again) lost_again_ = true;
     again.push_back(&k.chunk);
     k.sent = now;
+    k.sent_again = true;
   }
   resent_ += again.size();
   return again;

@@ -60,6 +60,10 @@ class RetainedChunks {
   uint64_t resent() const { return resent_; }
   // Times a new replay incarnation was seen (not counting the first).
   uint64_t replay_restarts() const { return replay_restarts_; }
+  // The last Update found missing, at the same replay, a chunk it had already
+  // sent again: the copy went missing too, so the way to that replay is suspect
+  // (the actor then opens a new transitions writer).
+  bool lost_again() const { return lost_again_; }
 
   // The bytes a chunk counts for.
   static uint64_t Bytes(const TransitionChunk& chunk);
@@ -68,6 +72,7 @@ class RetainedChunks {
   struct Kept {
     TransitionChunk chunk;
     Clock::time_point sent;
+    bool sent_again = false;
   };
 
   const RetentionConfig config_;
@@ -78,6 +83,7 @@ class RetainedChunks {
   uint64_t dropped_steps_ = 0;
   uint64_t resent_ = 0;
   uint64_t replay_restarts_ = 0;
+  bool lost_again_ = false;
 };
 
 }  // namespace col::actors

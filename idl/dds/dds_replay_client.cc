@@ -11,13 +11,8 @@ using Clock = std::chrono::steady_clock;
 Result<std::unique_ptr<DdsReplayClient>> DdsReplayClient::Create(
     Participant& participant, const DdsReplayClientConfig& config) {
   if (config.max_in_flight < 1) return InvalidArgument("max_in_flight: must be >= 1");
-  std::unique_ptr<DdsReplayClient> c(new DdsReplayClient(config));
-  if (config.insert) {
-    COL_ASSIGN_OR_RETURN(auto t, Writer<TransitionChunk>::Create(
-                                     participant, kTransitions,
-                                     WriterOptions{.max_retry_time = config.insert_retry_time}));
-    c->transitions_.emplace(std::move(t));
-  }
+  std::unique_ptr<DdsReplayClient> c(new DdsReplayClient(participant, config));
+  if (config.insert) COL_RETURN_IF_ERROR(c->OpenInsertWriter());
   if (config.sample) {
     COL_ASSIGN_OR_RETURN(auto rq, Writer<SampleRequest>::Create(participant, kSampleRequests));
     c->requests_.emplace(std::move(rq));
@@ -27,6 +22,29 @@ Result<std::unique_ptr<DdsReplayClient>> DdsReplayClient::Create(
     c->priorities_.emplace(std::move(p));
   }
   return c;
+}
+
+Status DdsReplayClient::OpenInsertWriter() {
+  transitions_.reset();
+  COL_ASSIGN_OR_RETURN(auto t, Writer<TransitionChunk>::Create(
+                                   participant_, kTransitions,
+                                   WriterOptions{.max_retry_time = config_.insert_retry_time}));
+  transitions_.emplace(std::move(t));
+  return Status::Ok();
+}
+
+Status DdsReplayClient::ReopenInsertWriter() {
+  if (!transitions_) return FailedPrecondition("replay client opened without insert");
+  return OpenInsertWriter();
+}
+
+int DdsReplayClient::insert_readers() const {
+  return transitions_ ? transitions_->matched_readers() : 0;
+}
+
+Status DdsReplayClient::WaitForInsertReaders(std::chrono::milliseconds timeout) {
+  if (!transitions_) return FailedPrecondition("replay client opened without insert");
+  return transitions_->WaitForReaders(1, timeout);
 }
 
 Status DdsReplayClient::Insert(const TransitionChunk& chunk) {

@@ -49,6 +49,15 @@ class DdsReplayClient : public ReplayClient {
 
   // The replay's endpoints for this client's role are matched.
   bool connected() const;
+  // Replaces the col/transitions writer with a new one (another GUID, so the
+  // replay matches it afresh). For a way to the replay that lost chunks sent
+  // again to it; whatever the old writer had not delivered is dropped with it
+  // (the actor keeps and sends again what the replay lacks).
+  Status ReopenInsertWriter();
+  // Readers matched by the col/transitions writer (0 without insert).
+  int insert_readers() const;
+  // Waits until the col/transitions writer matched a reader; DeadlineExceeded otherwise.
+  Status WaitForInsertReaders(std::chrono::milliseconds timeout);
   // Waits until the replay acknowledged every chunk written (shutdown).
   Status WaitForAcknowledgments(std::chrono::milliseconds timeout);
   // Batches taken and trained on so far, and those the replay answered with an error
@@ -58,9 +67,12 @@ class DdsReplayClient : public ReplayClient {
   int requests_in_flight() const { return static_cast<int>(in_flight_.size()); }
 
  private:
-  explicit DdsReplayClient(const DdsReplayClientConfig& config) : config_(config) {}
+  DdsReplayClient(Participant& participant, const DdsReplayClientConfig& config)
+      : participant_(participant), config_(config) {}
   Status Request(const SampleSpec& spec);
+  Status OpenInsertWriter();
 
+  Participant& participant_;
   const DdsReplayClientConfig config_;
   std::optional<Writer<TransitionChunk>> transitions_;
   std::optional<Writer<SampleRequest>> requests_;

@@ -221,10 +221,11 @@ void ReplayProcess::IngestLoop() {
         const ReplayTable::Credit credit = table_->InsertCredit();
         spdlog::warn(
             "no chunk from actor {} for {:.0f} s (the rate limiter admits {} more transitions "
-            "now): the actor is stopped, cut off or finished, or waits for credit that the "
-            "learner's sampling frees",
+            "now; {} transition writers matched): the actor is stopped, cut off or finished, or "
+            "waits for credit that the learner's sampling frees",
             actor, ToSeconds(watch.missing_for(now)),
-            credit.unlimited ? std::string("any number of") : std::to_string(credit.steps));
+            credit.unlimited ? std::string("any number of") : std::to_string(credit.steps),
+            transitions_->matched_writers());
       }
     }
     auto demos = demonstrations_->Take();

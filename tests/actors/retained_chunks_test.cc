@@ -75,9 +75,12 @@ TEST(RetainedChunksTest, ResendsAGapOfLostChunksOnlyOnceItIsOldEnough) {
   EXPECT_TRUE(r.Update(m, &m.actors(0), t0 + milliseconds(500)).empty()) << "maybe in flight";
   EXPECT_EQ(Sequences(r.Update(m, &m.actors(0), t0 + milliseconds(1000))),
             (std::vector<uint64_t>{3, 4}));
+  EXPECT_FALSE(r.lost_again()) << "a first loss";
   // Sent again just now: not again until resend_after has passed once more.
   EXPECT_TRUE(r.Update(m, &m.actors(0), t0 + milliseconds(1500)).empty());
+  EXPECT_FALSE(r.lost_again());
   EXPECT_EQ(r.Update(m, &m.actors(0), t0 + milliseconds(2000)).size(), 2u);
+  EXPECT_TRUE(r.lost_again()) << "the copies went missing too";
   // Nothing missing: chunks in flight are not sent again, however old.
   m = Credit(11, 8, 0, 0);
   EXPECT_TRUE(r.Update(m, &m.actors(0), t0 + milliseconds(9000)).empty());
@@ -86,6 +89,7 @@ TEST(RetainedChunksTest, ResendsAGapOfLostChunksOnlyOnceItIsOldEnough) {
   r.Sent(Chunk(8), t0 + milliseconds(9000));
   EXPECT_EQ(Sequences(r.Update(m, &m.actors(0), t0 + milliseconds(10000))),
             (std::vector<uint64_t>{8}));
+  EXPECT_FALSE(r.lost_again()) << "8 was sent once before";
 }
 
 TEST(RetainedChunksTest, TheBoundDropsTheOldestAndCountsThem) {
