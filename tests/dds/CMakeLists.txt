@@ -22,4 +22,4 @@ target_link_libraries(col-dds-bench PRIVATE col_dds CLI11::CLI11)
 col_warnings(col-dds-bench)
 
 # DdsReplayClient on a real (loopback) domain: a reopened insert writer delivers.
-col_test(dds_replay_client_test SOURCES replay_client_test.cc LIBS col_dds_clients)
+col_test(dds_replay_client_test SOURCES replay_client_test.cc ${COL_ASAN_OPTIONS_SRC} LIBS col_dds_clients)

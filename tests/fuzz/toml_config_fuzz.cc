@@ -3,7 +3,7 @@
 // by a CLI::App carrying col-train's flags (learner/train/train_command.h
 // TrainFlags) and one subcommand with an option, then resolved. A parse error
 // must be a CLI::Error (RunMain's exit 2); a config that resolves is written
-// back as TOML and must load and resolve again.
+// back as TOML and must load and resolve again (on fresh apps, as col-train runs).
 #include <CLI/CLI.hpp>
 #include <cstdint>
 #include <cstdlib>
@@ -14,22 +14,40 @@
 
 namespace {
 
-// Parses `--config path` into a fresh col-train app. Returns the resolved
-// config as TOML, or "" when parsing or resolving refused the file.
-std::string ParseAndResolve(const std::string& path) {
-  CLI::App app("col-train (fuzz)");
-  col::learner::TrainConfig config;
-  col::learner::TrainFlags flags(&app, &config);
-  int capacity = 0;
-  app.add_subcommand("serve", "a subcommand with a table of its own")
-      ->add_option("--capacity", capacity);
-  try {
-    app.parse("--config " + path);
-  } catch (const CLI::Error&) {
-    return "";
+// col-train's flags on one CLI::App, as RunMain builds them.
+struct TrainApp {
+  TrainApp() : flags(&app, &config) {
+    app.add_subcommand("serve", "a subcommand with a table of its own")
+        ->add_option("--capacity", capacity);
   }
-  if (!flags.Resolve().ok()) return "";
-  return flags.ToToml();
+  // Parses `--config path`. Returns the resolved config as TOML, or "" when
+  // parsing or resolving refused the file.
+  std::string ParseAndResolve(const std::string& path) {
+    try {
+      app.parse("--config " + path);
+    } catch (const CLI::Error&) {
+      return "";
+    }
+    if (!flags.Resolve().ok()) return "";
+    return flags.ToToml();
+  }
+
+  CLI::App app{"col-train (fuzz)"};
+  col::learner::TrainConfig config;
+  col::learner::TrainFlags flags;
+  int capacity = 0;
+};
+
+// The same app parses every input: building col-train's ~80 options per input
+// was most of the cost (63 exec/s under ASan). Before each parse the bound
+// values go back to their defaults and CLI11 forgets the last parse, so a file
+// resolves as it does on a fresh app; the one verdict that aborts is confirmed
+// on fresh apps first, so the target fails exactly where the per-input build did.
+std::string ReusedParseAndResolve(TrainApp& reused, const std::string& path) {
+  reused.config = col::learner::TrainConfig();
+  reused.capacity = 0;
+  reused.app.clear();
+  return reused.ParseAndResolve(path);
 }
 
 }  // namespace
@@ -42,8 +60,14 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static col::fuzz::FuzzFile file("config.toml");
   static col::fuzz::FuzzFile resolved("resolved.toml");
-  const std::string toml = ParseAndResolve(file.Write(data, size));
+  static TrainApp* reused = new TrainApp();  // for the process's lifetime
+  const std::string& path = file.Write(data, size);
+  const std::string toml = ReusedParseAndResolve(*reused, path);
   if (toml.empty()) return 0;
-  if (ParseAndResolve(resolved.Write(toml)).empty()) std::abort();
+  if (!ReusedParseAndResolve(*reused, resolved.Write(toml)).empty()) return 0;
+  // The round trip failed: the verdict of fresh apps, as col-train builds them, decides.
+  const std::string fresh = TrainApp().ParseAndResolve(path);
+  if (fresh.empty()) return 0;
+  if (TrainApp().ParseAndResolve(resolved.Write(fresh)).empty()) std::abort();
   return 0;
 }
