@@ -24,7 +24,45 @@ struct TrainFlags::Binding {
 
 namespace {
 
-std::string Toml(const std::string& v) { return fmt::format("\"{}\"", v); }
+// A TOML basic string: quotes, backslashes and control characters escaped, so a
+// demos path or env name holding them loads back as written (toml_config_fuzz
+// found an env name with backslashes written back unescaped: it did not load).
+std::string Toml(const std::string& v) {
+  std::string out = "\"";
+  for (const char ch : v) {
+    const auto u = static_cast<unsigned char>(ch);
+    switch (ch) {
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\b':
+        out += "\\b";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\f':
+        out += "\\f";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      default:
+        if (u < 0x20 || u == 0x7f) {
+          out += fmt::format("\\u{:04X}", u);
+        } else {
+          out += ch;
+        }
+    }
+  }
+  return out + "\"";
+}
 std::string Toml(bool v) { return v ? "true" : "false"; }
 std::string Toml(const std::vector<int>& v) { return fmt::format("[{}]", fmt::join(v, ", ")); }
 template <typename T>

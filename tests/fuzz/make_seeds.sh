@@ -20,4 +20,9 @@ mkdir -p "$seeds/toml_config"
 "$bin/fuzz_seed_maker" "$tmp/demos.pb" "$tmp/run/checkpoints" "$seeds"
 cp "$src"/deploy/configs/*.toml "$seeds/toml_config/"
 cp "$tmp/run/config.toml" "$seeds/toml_config/resolved.toml" 2>/dev/null || true
+# Inputs that found a bug, kept in the source tree: every fuzz ctest replays them first.
+for d in "$src"/tests/fuzz/regressions/*/; do
+  mkdir -p "$seeds/$(basename "$d")"
+  cp "$d"* "$seeds/$(basename "$d")/"
+done
 for d in "$seeds"/*; do echo "make_seeds: $(basename "$d"): $(ls "$d" | wc -l) files"; done

@@ -24,7 +24,8 @@ struct TrainApp {
   // parsing or resolving refused the file.
   std::string ParseAndResolve(const std::string& path) {
     try {
-      app.parse("--config " + path);
+      // As a person runs it: the config file and a run folder (the one key it needs).
+      app.parse("--config " + path + " --out " + path + ".run");
     } catch (const CLI::Error&) {
       return "";
     }
@@ -43,6 +44,8 @@ struct TrainApp {
 // values go back to their defaults and CLI11 forgets the last parse, so a file
 // resolves as it does on a fresh app; the one verdict that aborts is confirmed
 // on fresh apps first, so the target fails exactly where the per-input build did.
+// Until session 10 the harness gave no --out, so every config was refused at
+// Resolve ("out: a run folder is required") and the round trip never ran.
 std::string ReusedParseAndResolve(TrainApp& reused, const std::string& path) {
   reused.config = col::learner::TrainConfig();
   reused.capacity = 0;
@@ -62,7 +65,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static col::fuzz::FuzzFile resolved("resolved.toml");
   static TrainApp* reused = new TrainApp();  // for the process's lifetime
   const std::string& path = file.Write(data, size);
+  static uint64_t inputs = 0;
   const std::string toml = ReusedParseAndResolve(*reused, path);
+  // Every 64th input also goes through a fresh app, and the verdicts must agree:
+  // the reuse itself is checked as the fuzzer goes.
+  if (++inputs % 64 == 0 && TrainApp().ParseAndResolve(path) != toml) std::abort();
   if (toml.empty()) return 0;
   if (!ReusedParseAndResolve(*reused, resolved.Write(toml)).empty()) return 0;
   // The round trip failed: the verdict of fresh apps, as col-train builds them, decides.

@@ -67,6 +67,35 @@ TEST(ConfigsTest, EveryShippedConfigResolvesToItsVariant) {
   EXPECT_EQ(n, 24);  // 8 variants x 3 tasks
 }
 
+// Found by toml_config_fuzz: a string value with backslashes was written back to
+// config.toml unescaped, and the file col-train says reproduces the run did not load.
+TEST(ConfigsTest, StringsWithQuotesBackslashesAndControlCharactersLoadBackAsWritten) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("col_configs_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string first = (dir / "first.toml").string(), again = (dir / "again.toml").string();
+  {
+    std::ofstream f(first);
+    f << "demos = \"a\\\"b\\\\c\\td\\u0001e\\u007F\"\n";
+  }
+  const std::string want = std::string("a\"b\\c\td\x01") + "e\x7f";
+  TrainConfig c;
+  std::string toml;
+  ASSERT_TRUE(Load({"--config", first, "--out", "x"}, &c, &toml).ok());
+  EXPECT_EQ(c.demos, want);
+  {
+    std::ofstream f(again);
+    f << toml;
+  }
+  TrainConfig d;
+  std::string toml_again;
+  const Status s = Load({"--config", again, "--out", "x"}, &d, &toml_again);
+  ASSERT_TRUE(s.ok()) << s.ToString() << "\n" << toml;
+  EXPECT_EQ(d.demos, want);
+  EXPECT_EQ(toml_again, toml);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(ConfigsTest, VariantDefaultsYieldToExplicitValues) {
   TrainConfig c;
   ASSERT_TRUE(Load({"--variant", "ddpg", "--batch-size", "128", "--out", "x"}, &c).ok());
