@@ -1,8 +1,6 @@
 // DdsReplayClient over a real DDS domain (loopback): a reopened col/transitions
 // writer is a new writer to the replay's reader, and chunks keep arriving
 // through it (the actor's way out of a writer whose chunks stopped arriving).
-#include "idl/dds/dds_replay_client.h"
-
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -10,6 +8,7 @@
 #include <thread>
 #include <vector>
 
+#include "idl/dds/dds_replay_client.h"
 #include "idl/dds/participant.h"
 #include "idl/dds/reader.h"
 #include "idl/dds/topics.h"
