@@ -180,7 +180,7 @@ std::map<std::string, double> ParseLine(const std::string& line) {
 }
 
 Result<RunResult> RunOnce(const BenchConfig& c, const std::string& profile, const char* self) {
-  const int domain = RandomDomainId();
+  const int domain = LeaseDomainId();
   auto peer =
       PeerProcess::Start({self, "--peer-profile", profile, "--domain", std::to_string(domain),
                           "--chunks", std::to_string(c.chunks), "--snapshots",

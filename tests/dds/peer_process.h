@@ -1,6 +1,7 @@
 // PeerProcess: a helper binary the DDS tests start (posix_spawn), talk to over
-// its stdin/stdout, and always end and reap by PID. Also the per-test domain id
-// and shared-memory cleanup. One owner; not thread-safe.
+// its stdin/stdout, and always end and reap by PID. Also shared-memory cleanup
+// (each test's domain id comes from tests/dds/domain_lease.h). One owner; not
+// thread-safe.
 #pragma once
 
 #include <fcntl.h>
@@ -145,10 +146,6 @@ class PeerProcess {
   int exit_code_ = -1;
   std::string buffer_;
 };
-
-// A DDS domain id for one test that no other test process holds (LeaseDomainId),
-// so parallel tests (and users of the default domain 0) do not see each other.
-inline int RandomDomainId() { return LeaseDomainId(); }
 
 // Removes Fast DDS shared-memory files that no live process holds (segments and
 // ports of the processes a test started and ended). Files in use by others stay.

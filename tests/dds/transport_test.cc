@@ -37,7 +37,7 @@ constexpr auto kTestDeadline = seconds(180);
 class TransportTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    config_.domain_id = RandomDomainId();
+    config_.domain_id = LeaseDomainId();
     config_.name = "dds_transport_test";
   }
   void TearDown() override {
@@ -268,7 +268,7 @@ TEST(ParticipantConfigTest, BadDomainAndMissingFilesAreClearErrors) {
   EXPECT_NE(f.status().message().find("/nonexistent/col.xml"), std::string::npos);
 
   ParticipantConfig good;
-  good.domain_id = RandomDomainId();
+  good.domain_id = LeaseDomainId();
   good.profile = "no-such-profile";
   auto p = Participant::Create(good);
   ASSERT_FALSE(p.ok());
