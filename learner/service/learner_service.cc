@@ -83,7 +83,6 @@ class LearnerProcess {
   uint64_t stats_updates0_ = 0;  // learner step at the previous stats report
   Clock::time_point next_housekeeping_ = Clock::now();
   WeightsHold weights_hold_{std::chrono::milliseconds(c_.weights_hold_ms)};
-  uint64_t hold_timeouts_logged_ = 0;
 };
 
 Status LearnerProcess::Open(const std::string& config_text) {
@@ -124,18 +123,16 @@ Status LearnerProcess::Open(const std::string& config_text) {
   };
   lo.publish_every = c_.publish_every;
   lo.publish_ready = [this] {
+    const uint64_t timeouts = weights_hold_.timeouts();
     const bool ready = weights_hold_.Ready(Clock::now(), [this] {
       return weights_->WaitForAcknowledgments(std::chrono::milliseconds(0)).ok();
     });
-    if (weights_hold_.timeouts() != hold_timeouts_logged_) {
-      if (hold_timeouts_logged_ == 0) {
-        spdlog::warn(
-            "weights version {} not acknowledged by every reader within {} ms: publishing "
-            "the next anyway (a weights reader is stopped, cut off or on a lossy link; "
-            "counted in col/stats, said once)",
-            learner_->weights_version(), c_.weights_hold_ms);
-      }
-      hold_timeouts_logged_ = weights_hold_.timeouts();
+    if (timeouts == 0 && weights_hold_.timeouts() == 1) {
+      spdlog::warn(
+          "weights version {} not acknowledged by every reader within {} ms: publishing the "
+          "next anyway (a weights reader is stopped, cut off or on a lossy link; counted in "
+          "col/stats, said once)",
+          learner_->weights_version(), c_.weights_hold_ms);
     }
     return ready;
   };
