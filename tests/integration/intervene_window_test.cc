@@ -14,10 +14,12 @@
 // the process's own): the lander's heuristic moves its sticks from the frame
 // hook, A takes control and gives it back, Back leaves.
 #include <SDL.h>
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -441,40 +443,63 @@ TEST_F(InterveneWindowTest, APersonFliesWithAGameControllerAndGivesItBack) {
   std::lock_guard<std::mutex> lock(mu);
   auto expert = envsim::MakeExpert("lunar-lander-continuous", "heuristic");
   ASSERT_TRUE(expert.ok());
-  uint64_t pilot_steps = 0, matching = 0, late = 0, policy_after = 0, episode = UINT64_MAX;
-  uint64_t last_sequence = 0;
+  // The person answers each state shown (a step's next_obs) with the heuristic's
+  // action; the actor applies the newest answer it has when it steps. On time, step
+  // i carries the answer to step i-1's next_obs; a frame late on a loaded machine,
+  // it carries an older answer (and the pipeline can stay one state behind for a
+  // few steps without an action being repeated). So: every pilot step carries the
+  // answer to one of the last kBehind states shown, and most carry it on time.
+  constexpr size_t kBehind = 4;
+  std::vector<std::array<float, 2>> answers;  // per live step: the answer to its next_obs
+  uint64_t pilot_steps = 0, on_time = 0, behind = 0, late = 0, policy_after = 0;
+  uint64_t episode = UINT64_MAX, last_sequence = 0;
+  std::vector<std::string> stray;
   for (const LiveStep& s : actor0_live) {
-    if (s.episode_id() != episode) episode = s.episode_id(), (*expert)->Reset(s.seed());
     if (s.controller() == CONTROLLER_PILOT) {
       EXPECT_EQ(s.pilot(), "pilot-pad");
       ++pilot_steps;
       // The actor stepped on with the previous action (the pilot's frame came late).
       late += s.action_sequence() == last_sequence;
       last_sequence = s.action_sequence();
-      float want[2];
-      (*expert)->Act({s.obs().data(), 8}, want);
-      matching += std::fabs(s.action(0) - std::clamp(want[0], -1.0f, 1.0f)) < 1e-4 &&
-                  std::fabs(s.action(1) - std::clamp(want[1], -1.0f, 1.0f)) < 1e-4;
+      auto is = [&](const std::array<float, 2>& want) {
+        return std::fabs(s.action(0) - want[0]) < 1e-4 && std::fabs(s.action(1) - want[1]) < 1e-4;
+      };
+      size_t back = 1;
+      while (back <= std::min(kBehind, answers.size()) && !is(answers[answers.size() - back]))
+        ++back;
+      if (back == 1) {
+        ++on_time;
+      } else if (back <= std::min(kBehind, answers.size())) {
+        ++behind;
+      } else {
+        stray.push_back(fmt::format("episode {} step {}: action ({}, {})", s.episode_id(), s.step(),
+                                    s.action(0), s.action(1)));
+      }
     } else if (pilot_steps > 0) {
       ++policy_after;
     }
+    if (s.episode_id() != episode) episode = s.episode_id(), (*expert)->Reset(s.seed());
+    float want[2];
+    (*expert)->Act({s.next_obs().data(), 8}, want);
+    answers.push_back({std::clamp(want[0], -1.0f, 1.0f), std::clamp(want[1], -1.0f, 1.0f)});
   }
   std::printf(
-      "pilot drove %llu steps with the virtual controller, %llu of them the heuristic's action "
-      "through the sticks (%llu late actions); then %llu policy steps; replay: %llu pilot steps in "
-      "the expert buffer\n",
-      static_cast<unsigned long long>(pilot_steps), static_cast<unsigned long long>(matching),
-      static_cast<unsigned long long>(late), static_cast<unsigned long long>(policy_after),
+      "pilot drove %llu steps with the virtual controller: %llu carried the heuristic's answer "
+      "to the state before through the sticks, %llu an older one (%llu late actions); then %llu "
+      "policy steps; replay: %llu pilot steps in the expert buffer\n",
+      static_cast<unsigned long long>(pilot_steps), static_cast<unsigned long long>(on_time),
+      static_cast<unsigned long long>(behind), static_cast<unsigned long long>(late),
+      static_cast<unsigned long long>(policy_after),
       static_cast<unsigned long long>(last_replay.expert_inserts_runtime()));
   // A gives control back at kHold steps; the steps the actor took before the
   // release arrived are the pilot's too (a frame or two).
   EXPECT_GE(pilot_steps, VirtualGamepadPerson::kHold);
   EXPECT_LE(pilot_steps, VirtualGamepadPerson::kHold + 10);
-  // The sticks carried the heuristic's actions for the state shown. A late action
-  // (the actor stepped on with the previous one: a frame late on a loaded
-  // machine) puts that step and the next answer one state behind.
+  // The sticks carried the heuristic's actions for states shown, and mostly on time.
+  EXPECT_TRUE(stray.empty()) << stray.size() << " pilot steps carry no answer to the last "
+                             << kBehind << " states, the first: " << stray.front();
   EXPECT_LE(late, pilot_steps / 4) << "the pilot's frames were late most of the time";
-  EXPECT_GE(matching + 2 * late + 1, pilot_steps);
+  EXPECT_GE(on_time, pilot_steps * 3 / 4) << "the pilot's answers were behind most of the time";
   EXPECT_GE(policy_after, VirtualGamepadPerson::kWatchAfter);
   EXPECT_EQ(from0, pilot_steps);
   EXPECT_EQ(last_replay.expert_inserts_runtime(), pilot_steps);
