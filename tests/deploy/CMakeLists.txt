@@ -23,3 +23,15 @@ endif()
 add_test(NAME bad_input_sweep
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input_sweep.sh --bin-dir ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(bad_input_sweep PROPERTIES TIMEOUT 300 LABELS "deploy")
+
+# deploy/reproduce.sh on a tiny budget: the Table-1 grid stopped, resumed, skipped,
+# its results.md and figure (docs/results.md, "Reproducing the paper"). Release only:
+# it drives col-train, whose code the sanitized suite covers through its own tests.
+if(NOT COL_SANITIZE)
+  add_test(NAME reproduce_grid
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_test.sh --bin-dir ${CMAKE_BINARY_DIR}/bin)
+  set_tests_properties(reproduce_grid PROPERTIES
+    TIMEOUT 600
+    LABELS "deploy"
+    ENVIRONMENT "COL_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+endif()
