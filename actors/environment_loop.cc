@@ -56,12 +56,21 @@ void EnvironmentLoop::StartEpisode(size_t i) {
   s.seed = EpisodeSeed(config_.seed, config_.actor_id, s.episode_id);
   s.length = 0;
   s.episode_return = 0.0;
+  s.discounted_return = 0.0;
+  s.discount_power = 1.0;
   s.interventions = 0;
   s.intervention_steps = 0;
   s.last_by_pilot = false;
   envs_[i]->Reset(s.seed, s.obs);
   s.noise = MakeNoise(config_.noise, spec().action_dim, SplitMix64(s.seed ^ 0x5bd1e995ULL));
   s.running = true;
+}
+
+void EnvironmentLoop::AddReward(Slot& s, double reward) const {
+  ++s.length;
+  s.episode_return += reward;
+  s.discounted_return += s.discount_power * reward;
+  s.discount_power *= config_.discount;
 }
 
 EpisodeSummary EnvironmentLoop::Summary(const Slot& s, EndReason end, bool evaluation) const {
@@ -78,6 +87,7 @@ EpisodeSummary EnvironmentLoop::Summary(const Slot& s, EndReason end, bool evalu
   e.set_actor_env_steps(env_steps_);
   e.set_wall_time(UnixSeconds());
   e.set_learner_step(actor_->learner_step());
+  if (config_.discount > 0.0) e.set_discounted_return(s.discounted_return);
   e.set_interventions(s.interventions);
   e.set_intervention_steps(s.intervention_steps);
   return e;
@@ -107,8 +117,7 @@ Status EnvironmentLoop::StepAll() {
     }
     const envsim::StepResult r = envs_[i]->Step(s.action, s.next_obs);
     ++env_steps_;
-    ++s.length;
-    s.episode_return += r.reward;
+    AddReward(s, r.reward);
     Step step{
         s.obs, s.action, r.reward, s.next_obs, r.terminated, r.truncated, actor_->policy_version()};
     Status st;
@@ -158,15 +167,18 @@ std::vector<EpisodeSummary> EnvironmentLoop::Evaluate(std::span<const uint64_t> 
     e.episode_id = seed;
     e.length = 0;
     e.episode_return = 0.0;
+    e.discounted_return = 0.0;
+    e.discount_power = 1.0;
     env.Reset(seed, e.obs);
+    const std::vector<float> initial_obs = e.obs;
     for (;;) {
       actor_->SelectAction(e.obs, e.action);
       const envsim::StepResult r = env.Step(e.action, e.next_obs);
-      ++e.length;
-      e.episode_return += r.reward;
+      AddReward(e, r.reward);
       std::swap(e.obs, e.next_obs);
       if (r.terminated || r.truncated) {
         out.push_back(Summary(e, r.end, /*evaluation=*/true));
+        out.back().mutable_initial_obs()->Assign(initial_obs.begin(), initial_obs.end());
         if (on_episode_) on_episode_(out.back());
         break;
       }

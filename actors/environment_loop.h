@@ -30,6 +30,9 @@ struct LoopConfig {
   // policy, std from its weights, actions left unclipped). Evaluate never adds
   // noise (a Gaussian policy evaluates its mean).
   NoiseConfig noise{.kind = "none"};
+  // Discount of EpisodeSummary.discounted_return (the learner's gamma; 0: the
+  // summaries have none).
+  double discount = 0.0;
 };
 
 // Deterministic, well-spread episode seed for (base seed, actor, episode index),
@@ -86,6 +89,8 @@ class EnvironmentLoop {
     uint64_t seed = 0;
     uint32_t length = 0;
     double episode_return = 0.0;
+    double discounted_return = 0.0;   // sum of discount^t r_t so far
+    double discount_power = 1.0;      // discount^length
     uint32_t interventions = 0;       // runs of pilot steps in this episode
     uint32_t intervention_steps = 0;  // pilot steps in this episode
     bool last_by_pilot = false;       // the previous step of this episode was a pilot's
@@ -93,6 +98,8 @@ class EnvironmentLoop {
     std::unique_ptr<ActionNoise> noise;  // this episode's noise (null: none)
   };
   void StartEpisode(size_t i);
+  // Adds a step's reward to the slot's returns and length.
+  void AddReward(Slot& s, double reward) const;
   EpisodeSummary Summary(const Slot& s, EndReason end, bool evaluation) const;
 
   std::vector<std::unique_ptr<envsim::Environment>> envs_;

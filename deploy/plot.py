@@ -22,17 +22,17 @@ import sys
 from collections import OrderedDict
 
 
-def read_metrics(run_dir):
+def read_metrics(run_dir, column="eval_return_mean"):
+    """(env steps, value, phase) of the rows where `column` has a value."""
     path = os.path.join(run_dir, "metrics.csv")
     if not os.path.exists(path):
         sys.exit(f"plot.py: {path} does not exist (is {run_dir} a col run folder?)")
     rows = []
     with open(path, newline="") as f:
         for row in csv.DictReader(f):
-            if row.get("eval_return_mean", "") in ("", "nan"):
+            if (row.get(column) or "") in ("", "nan"):
                 continue
-            rows.append((int(float(row["env_steps"])), float(row["eval_return_mean"]),
-                         row.get("phase", "")))
+            rows.append((int(float(row["env_steps"])), float(row[column]), row.get("phase", "")))
     return rows
 
 
@@ -109,6 +109,10 @@ def main():
     p.add_argument("--bc", action="append", default=[], help="BC run folder(s) for the band")
     p.add_argument("--out", default="figure.png", help="output image")
     p.add_argument("--title", default="")
+    p.add_argument("--value", action="store_true",
+                   help="draw the critic's estimate Q(s0, pi(s0)) (dashed, eval_initial_value) "
+                        "against the evaluations' discounted return (solid, "
+                        "eval_discounted_return) instead of the return: overestimation")
     a = p.parse_args()
 
     groups = OrderedDict()
@@ -136,6 +140,15 @@ def main():
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(7, 4.5))
+    if a.value:
+        for name, dirs in groups.items():
+            for column, style, what in (("eval_discounted_return", "-", "discounted return"),
+                                        ("eval_initial_value", "--", "Q(s0, pi(s0))")):
+                xs, ms, _ = aligned_curve([r for r in (read_metrics(d, column) for d in dirs) if r])
+                if xs:
+                    ax.plot(xs, ms, style, label=f"{name}: {what}")
+        data = OrderedDict()  # the return curves are not drawn
+        bc_final = []
     for name, runs in data.items():
         xs, ms, es = aligned_curve([r for r in runs if r])
         if not xs:
@@ -148,7 +161,7 @@ def main():
         ax.axhspan(m - e, m + e, color="gray", alpha=0.3, label=f"BC ({len(bc_final)} seeds)")
         ax.axhline(m, color="gray", lw=1)
     ax.set_xlabel("environment steps")
-    ax.set_ylabel("evaluation return")
+    ax.set_ylabel("discounted return from s0" if a.value else "evaluation return")
     if a.title:
         ax.set_title(a.title)
     ax.grid(alpha=0.3)

@@ -7,6 +7,8 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -66,6 +68,14 @@ class Algorithm {
   virtual int batch_size(Phase phase) const = 0;
   // Whether each update sends |TD error| priorities back to the replay.
   virtual bool prioritized() const = 0;
+  // The algorithm's estimate of the discounted return (its gamma, the env's
+  // reward units) from observation `obs` under its deterministic policy (CoL:
+  // Q(s, pi(s)) / reward_scale), to set against evaluation episodes' discounted
+  // returns. nullopt: the algorithm has none (DAPG), or `obs` has the wrong size.
+  virtual std::optional<double> InitialValue(std::span<const float> obs) const {
+    (void)obs;
+    return std::nullopt;
+  }
 };
 
 }  // namespace col::learner

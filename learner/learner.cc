@@ -156,8 +156,19 @@ WeightSnapshot Learner::Variables() const {
   return w;
 }
 
-Status Learner::ObserveEpisode(const EpisodeSummary& e) {
+Status Learner::ObserveEpisode(const EpisodeSummary& episode) {
   COL_CHECK(writer_ != nullptr);
+  std::optional<EpisodeSummary> valued;
+  if (episode.evaluation() && episode.initial_obs_size() > 0 &&
+      episode.learner_step() == algorithm_->learner_step()) {
+    const std::optional<double> v = algorithm_->InitialValue(
+        {episode.initial_obs().data(), static_cast<size_t>(episode.initial_obs_size())});
+    if (v) {
+      valued = episode;
+      valued->set_initial_value(*v);
+    }
+  }
+  const EpisodeSummary& e = valued ? *valued : episode;
   COL_RETURN_IF_ERROR(writer_->WriteEpisode(e));
   interventions_ += e.interventions();
   intervention_steps_ += e.intervention_steps();
@@ -166,29 +177,36 @@ Status Learner::ObserveEpisode(const EpisodeSummary& e) {
     ++train_returns_;
     return Status::Ok();
   }
-  std::vector<double>& returns = eval_returns_[e.learner_step()];
-  returns.push_back(e.episode_return());
-  if (static_cast<int>(returns.size()) < config_.eval_episodes) return Status::Ok();
-  const MeanStderr m = ComputeMeanStderr(returns);
-  eval_returns_.erase(e.learner_step());
+  EvalEpisodes& group = eval_episodes_[e.learner_step()];
+  group.returns.push_back(e.episode_return());
+  if (e.has_discounted_return()) group.discounted.push_back(e.discounted_return());
+  if (e.has_initial_value()) group.values.push_back(e.initial_value());
+  if (static_cast<int>(group.returns.size()) < config_.eval_episodes) return Status::Ok();
+  EvalResult result;
+  result.ret = ComputeMeanStderr(group.returns);
+  if (!group.discounted.empty()) result.discounted = ComputeMeanStderr(group.discounted).mean;
+  if (!group.values.empty()) result.value = ComputeMeanStderr(group.values).mean;
+  eval_episodes_.erase(e.learner_step());
+  const MeanStderr& m = result.ret;
   last_eval_ = m.mean;
   spdlog::info(
       "evaluation of learner step {} at env step {}: mean return {:.1f} +- {:.1f} over {} "
       "episodes",
       e.learner_step(), options_.env_steps(), m.mean, m.stderr_of_mean, config_.eval_episodes);
-  if (!options_.eval_with_next_row) return WriteRow(m.mean, m.stderr_of_mean);
+  if (!options_.eval_with_next_row) return WriteRowWith(result);
   if (pending_eval_) COL_RETURN_IF_ERROR(WriteRow());
-  pending_eval_ = m;
+  pending_eval_ = result;
   return Status::Ok();
 }
 
-Status Learner::WriteRow(std::optional<double> eval_mean, std::optional<double> eval_stderr) {
+Status Learner::WriteRow() {
+  std::optional<EvalResult> eval = std::move(pending_eval_);
+  pending_eval_.reset();
+  return WriteRowWith(std::move(eval));
+}
+
+Status Learner::WriteRowWith(std::optional<EvalResult> eval) {
   COL_CHECK(writer_ != nullptr);
-  if (!eval_mean && pending_eval_) {
-    eval_mean = pending_eval_->mean;
-    eval_stderr = pending_eval_->stderr_of_mean;
-    pending_eval_.reset();
-  }
   const auto now = Clock::now();
   MetricsRow row;
   row.env_steps = options_.env_steps();
@@ -198,8 +216,12 @@ Status Learner::WriteRow(std::optional<double> eval_mean, std::optional<double> 
   if (train_returns_ > 0) row.train_return_mean = train_return_sum_ / train_returns_;
   train_return_sum_ = 0;
   train_returns_ = 0;
-  row.eval_return_mean = eval_mean;
-  row.eval_return_stderr = eval_stderr;
+  if (eval) {
+    row.eval_return_mean = eval->ret.mean;
+    row.eval_return_stderr = eval->ret.stderr_of_mean;
+    row.eval_discounted_return = eval->discounted;
+    row.eval_initial_value = eval->value;
+  }
   losses_.FillAndReset(&row);
   row.interventions = interventions_;
   row.intervention_steps = intervention_steps_;

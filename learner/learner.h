@@ -103,12 +103,13 @@ class Learner : public VariableSource {
   // return goes into the next row's train_return_mean; evaluation episodes are
   // grouped by the learner step they evaluated and make one evaluation row when
   // eval_episodes of them arrived (with options.eval_with_next_row: fill the
-  // next row; a second one finished before that row writes the first's).
+  // next row; a second one finished before that row writes the first's). An
+  // evaluation episode of the weights the algorithm has now gets the algorithm's
+  // InitialValue of its first state (episodes.csv's initial_value).
   Status ObserveEpisode(const EpisodeSummary& episode);
   // A metrics row now (interval means since the last row), carrying the
-  // evaluation waiting for it, if any, when `eval_mean` is not given.
-  Status WriteRow(std::optional<double> eval_mean = std::nullopt,
-                  std::optional<double> eval_stderr = std::nullopt);
+  // evaluation waiting for it, if any.
+  Status WriteRow();
   // The row at the end of a run, unless the last row already is at this point
   // and no evaluation waits for a row.
   Status Finish();
@@ -162,9 +163,21 @@ class Learner : public VariableSource {
   uint64_t since_publish_ = 0;
   double train_return_sum_ = 0;
   int train_returns_ = 0;
-  std::map<uint64_t, std::vector<double>> eval_returns_;  // learner step -> returns
+  // One evaluation's episodes so far: returns, discounted returns and the
+  // algorithm's estimates of them (those the episodes have).
+  struct EvalEpisodes {
+    std::vector<double> returns, discounted, values;
+  };
+  // A finished evaluation: what its metrics row carries.
+  struct EvalResult {
+    MeanStderr ret;
+    std::optional<double> discounted, value;
+  };
+  std::map<uint64_t, EvalEpisodes> eval_episodes_;  // learner step -> its episodes
   std::optional<double> last_eval_;
-  std::optional<MeanStderr> pending_eval_;  // finished, waiting for the next row
+  std::optional<EvalResult> pending_eval_;  // finished, waiting for the next row
+  // Writes a metrics row now, carrying `eval` when given.
+  Status WriteRowWith(std::optional<EvalResult> eval);
   // Human interventions and their steps in the episodes observed (metrics.csv).
   uint64_t interventions_ = 0, intervention_steps_ = 0;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();

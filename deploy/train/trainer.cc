@@ -47,6 +47,12 @@ Batch DemonstrationBatch(const std::vector<DemoEpisode>& demos, const Environmen
   return b;
 }
 
+// The algorithm's discount: the episodes' discounted returns are what its
+// value estimates estimate.
+double Discount(const TrainConfig& c) {
+  return learner::IsDapg(c) ? c.dapg.gamma : static_cast<double>(c.learner.gamma);
+}
+
 // Everything one training run owns, in construction order.
 class Run {
  public:
@@ -164,11 +170,13 @@ Status Run::Setup(const std::string& config_text) {
       .kind = c_.noise, .sigma = c_.noise_sigma, .ou_theta = c_.ou_theta};
   loop_ = std::make_unique<actors::EnvironmentLoop>(
       std::move(envs), actor_.get(),
-      actors::LoopConfig{.actor_id = 0, .seed = c_.seed, .noise = noise}, on_episode);
+      actors::LoopConfig{.actor_id = 0, .seed = c_.seed, .noise = noise, .discount = Discount(c_)},
+      on_episode);
   std::vector<std::unique_ptr<envsim::Environment>> eval_envs;
   eval_envs.push_back(std::move(probe));
   eval_loop_ = std::make_unique<actors::EnvironmentLoop>(
-      std::move(eval_envs), actor_.get(), actors::LoopConfig{.actor_id = 1000000, .seed = c_.seed},
+      std::move(eval_envs), actor_.get(),
+      actors::LoopConfig{.actor_id = 1000000, .seed = c_.seed, .discount = Discount(c_)},
       on_episode);
 
   const bool have_checkpoint = std::filesystem::exists(CheckpointDir() + "/learner.ckpt", ec);

@@ -1,6 +1,8 @@
 #include "learner/col/col_learner.h"
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <random>
 #include <sstream>
 #include <string>
@@ -270,5 +272,22 @@ uint64_t CoLLearner::pretrain_steps_total() const {
 }
 int CoLLearner::batch_size(Phase) const { return state_->config.batch_size; }
 bool CoLLearner::prioritized() const { return state_->config.prioritized_replay; }
+
+std::optional<double> CoLLearner::InitialValue(std::span<const float> obs) const {
+  const State& s = *state_;
+  if (obs.size() != static_cast<size_t>(s.obs_dim) || s.config.reward_scale == 0.0f ||
+      !std::all_of(obs.begin(), obs.end(), [](float v) { return std::isfinite(v); })) {
+    return std::nullopt;
+  }
+  nn::Matrix x = Eigen::Map<const nn::Matrix>(obs.data(), s.obs_dim, 1);
+  if (s.config.obs_clip > 0.0f) {
+    nn::ClipObservations(std::span<float>(x.data(), static_cast<size_t>(x.size())),
+                         s.config.obs_clip);
+  }
+  nn::MlpTape actor_tape, critic_tape;
+  const nn::Matrix action = s.actor.Forward(x, nn::Matrix(), &actor_tape);
+  const nn::Matrix& q = s.critic.Forward(x, action, &critic_tape);
+  return static_cast<double>(q(0, 0)) / static_cast<double>(s.config.reward_scale);
+}
 
 }  // namespace col::learner

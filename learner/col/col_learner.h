@@ -54,6 +54,7 @@ class CoLLearner final : public Algorithm {
   // config.batch_size in both phases.
   int batch_size(Phase phase) const override;
   bool prioritized() const override;
+  std::optional<double> InitialValue(std::span<const float> obs) const override;
 
  private:
   struct State;

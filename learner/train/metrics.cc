@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 
 #include "envsim/environment.h"
 #include "idl/checkpoint_file.h"
@@ -16,10 +17,10 @@ namespace col::learner {
 const char* RunWriter::kMetricsHeader =
     "env_steps,updates,phase,wall_s,train_return_mean,eval_return_mean,eval_return_stderr,"
     "loss_q,loss_actor,loss_bc,q_mean,updates_per_s,env_steps_per_s,interventions,"
-    "intervention_steps";
+    "intervention_steps,eval_discounted_return,eval_initial_value";
 const char* RunWriter::kEpisodesHeader =
     "wall_time,actor_id,episode_id,evaluation,seed,return,length,end,policy_version,"
-    "learner_step,actor_env_steps";
+    "learner_step,actor_env_steps,discounted_return,initial_value";
 
 MeanStderr ComputeMeanStderr(const std::vector<double>& values) {
   MeanStderr r;
@@ -53,6 +54,18 @@ Result<std::unique_ptr<CsvFile>> CsvFile::Open(const std::string& path, const st
                                                bool append) {
   std::error_code ec;
   const bool exists = std::filesystem::exists(path, ec) && std::filesystem::file_size(path, ec) > 0;
+  if (append && exists) {
+    // Rows under another header would be read as the wrong columns.
+    std::ifstream in(path);
+    std::string first;
+    std::getline(in, first);
+    if (first != header) {
+      return FailedPrecondition(fmt::format(
+          "{} has other columns than this col writes (another version made it: its header is "
+          "'{}'); continue that run with the col that started it, or start a new run folder",
+          path, first));
+    }
+  }
   std::FILE* f = std::fopen(path.c_str(), append ? "a" : "w");
   if (f == nullptr) {
     return Unavailable(fmt::format("cannot open {} for writing: {}", path, std::strerror(errno)));
@@ -88,18 +101,21 @@ std::string Opt(const std::optional<double>& v) {
 }  // namespace
 
 Status RunWriter::WriteMetrics(const MetricsRow& r) {
-  return metrics_->WriteLine(fmt::format(
-      "{},{},{},{:.3f},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.2f},{:.2f},{},{}", r.env_steps,
-      r.updates, r.phase, r.wall_s, Opt(r.train_return_mean), Opt(r.eval_return_mean),
-      Opt(r.eval_return_stderr), r.loss_q, r.loss_actor, r.loss_bc, r.q_mean, r.updates_per_s,
-      r.env_steps_per_s, r.interventions, r.intervention_steps));
+  return metrics_->WriteLine(
+      fmt::format("{},{},{},{:.3f},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.2f},{:.2f},{},{},{},{}",
+                  r.env_steps, r.updates, r.phase, r.wall_s, Opt(r.train_return_mean),
+                  Opt(r.eval_return_mean), Opt(r.eval_return_stderr), r.loss_q, r.loss_actor,
+                  r.loss_bc, r.q_mean, r.updates_per_s, r.env_steps_per_s, r.interventions,
+                  r.intervention_steps, Opt(r.eval_discounted_return), Opt(r.eval_initial_value)));
 }
 
 Status RunWriter::WriteEpisode(const EpisodeSummary& e) {
   return episodes_->WriteLine(fmt::format(
-      "{:.3f},{},{},{},{},{:.4f},{},{},{},{},{}", e.wall_time(), e.actor_id(), e.episode_id(),
+      "{:.3f},{},{},{},{},{:.4f},{},{},{},{},{},{},{}", e.wall_time(), e.actor_id(), e.episode_id(),
       e.evaluation() ? 1 : 0, e.seed(), e.episode_return(), e.length(),
-      envsim::EndReasonName(e.end()), e.policy_version(), e.learner_step(), e.actor_env_steps()));
+      envsim::EndReasonName(e.end()), e.policy_version(), e.learner_step(), e.actor_env_steps(),
+      Opt(e.has_discounted_return() ? std::optional(e.discounted_return()) : std::nullopt),
+      Opt(e.has_initial_value() ? std::optional(e.initial_value()) : std::nullopt)));
 }
 
 }  // namespace col::learner

@@ -25,6 +25,11 @@ struct MetricsRow {
   std::optional<double> train_return_mean;  // training episodes since the last row
   std::optional<double> eval_return_mean;   // the evaluation made at this row, if any
   std::optional<double> eval_return_stderr;
+  // The evaluation's mean discounted return (the learner's gamma) and the mean of
+  // the learner's estimate of it at the episodes' first states (CoL: Q(s0, pi(s0)));
+  // their gap is the critic's over- or under-estimation.
+  std::optional<double> eval_discounted_return;
+  std::optional<double> eval_initial_value;
   float loss_q = 0.0f;
   float loss_actor = 0.0f;
   float loss_bc = 0.0f;
@@ -40,7 +45,8 @@ struct MetricsRow {
 class CsvFile {
  public:
   // Opens `path` for writing (or appending, when `append` and the file exists, in
-  // which case the header is not written again).
+  // which case the header is not written again; a file whose first line is not
+  // `header`, written by another col version, is FailedPrecondition naming it).
   static Result<std::unique_ptr<CsvFile>> Open(const std::string& path, const std::string& header,
                                                bool append);
   ~CsvFile();

@@ -205,6 +205,59 @@ TEST(ActorTest, TheLoopStampsEpisodesAndTheAdderReceivesEverySteps) {
   EXPECT_EQ(steps_sent, loop.env_steps()) << "evaluation steps are not observed";
 }
 
+// With a discount, every episode carries sum_t discount^t r_t and an evaluation
+// episode its first state (what a critic's Q(s0, pi(s0)) is set against); the
+// same episode stepped by hand gives the same numbers. Without one, neither.
+TEST(ActorTest, EpisodesCarryTheirDiscountedReturnAndEvaluationsTheirFirstState) {
+  auto make_env = [] { return envsim::MakeEnvironment("lunar-lander-continuous").value(); };
+  const EnvironmentSpec spec = make_env()->spec();
+  Source source(spec.obs_dim, spec.action_dim);
+  source.version = 2;
+  LocalVariableClient client(&source);
+  ChunkAdder adder(0, spec, 1, AdderConfig{}, [](TransitionChunk&&) { return Status::Ok(); });
+  Actor actor(&client, &adder);
+  ASSERT_TRUE(actor.Update().ok());
+  std::vector<EpisodeSummary> episodes;
+  std::vector<std::unique_ptr<envsim::Environment>> envs;
+  envs.push_back(make_env());
+  EnvironmentLoop loop(std::move(envs), &actor,
+                       LoopConfig{.actor_id = 0, .seed = 1, .discount = 0.9},
+                       [&](const EpisodeSummary& e) { episodes.push_back(e); });
+  while (episodes.empty()) ASSERT_TRUE(loop.StepAll().ok());
+  EXPECT_TRUE(episodes[0].has_discounted_return());
+  EXPECT_EQ(episodes[0].initial_obs_size(), 0) << "training episodes do not carry s0";
+  const auto evals = loop.Evaluate(std::vector<uint64_t>{7});
+  ASSERT_EQ(evals.size(), 1u);
+
+  auto env = make_env();
+  std::vector<float> obs(static_cast<size_t>(spec.obs_dim)), next(obs.size()),
+      action(static_cast<size_t>(spec.action_dim));
+  env->Reset(7, obs);
+  const std::vector<float> s0 = obs;
+  double discounted = 0, power = 1, undiscounted = 0;
+  for (;;) {
+    actor.SelectAction(obs, action);
+    const envsim::StepResult r = env->Step(action, next);
+    undiscounted += r.reward;
+    discounted += power * r.reward;
+    power *= 0.9;
+    std::swap(obs, next);
+    if (r.terminated || r.truncated) break;
+  }
+  EXPECT_EQ(evals[0].episode_return(), undiscounted);
+  ASSERT_TRUE(evals[0].has_discounted_return());
+  EXPECT_NEAR(evals[0].discounted_return(), discounted,
+              1e-9 * std::fabs(discounted));  // FMA may differ
+  EXPECT_NE(discounted, undiscounted);
+  EXPECT_EQ(std::vector<float>(evals[0].initial_obs().begin(), evals[0].initial_obs().end()), s0);
+
+  std::vector<std::unique_ptr<envsim::Environment>> plain_envs;
+  plain_envs.push_back(make_env());
+  EnvironmentLoop plain(std::move(plain_envs), &actor, LoopConfig{.actor_id = 0, .seed = 1},
+                        nullptr);
+  EXPECT_FALSE(plain.Evaluate(std::vector<uint64_t>{7})[0].has_discounted_return());
+}
+
 TEST(EvaluationScheduleTest, FirstAtOnceThenEveryNUpdatesOrAfterSecondsWithNewWeights) {
   using Clock = EvaluationSchedule::Clock;
   const Clock::time_point t0 = Clock::now();

@@ -134,15 +134,19 @@ TEST(GoldenTest, ShortCoLRunReproducesTheRecordedRunBitForBit) {
   ASSERT_EQ(std::system(cmd.c_str()), 0) << ReadText((dir / "log.txt").string());
 
   // The intervention columns came after the recording; col-train has no pilot,
-  // so they are 0 on every row (checked below) and left out of the pin.
+  // so they are 0 on every row (checked below) and left out of the pin. So did
+  // the discounted-return and initial-value columns (tests/learner/run_files_test.cc
+  // checks them); the pin shows that adding them changed nothing else.
   const std::string metrics = DeterministicColumns(
-      run + "/metrics.csv",
-      {"wall_s", "updates_per_s", "env_steps_per_s", "interventions", "intervention_steps"});
+      run + "/metrics.csv", {"wall_s", "updates_per_s", "env_steps_per_s", "interventions",
+                             "intervention_steps", "eval_discounted_return", "eval_initial_value"});
   const std::string interventions = DeterministicColumns(
-      run + "/metrics.csv", {"env_steps", "updates", "phase", "wall_s", "train_return_mean",
-                             "eval_return_mean", "eval_return_stderr", "loss_q", "loss_actor",
-                             "loss_bc", "q_mean", "updates_per_s", "env_steps_per_s"});
-  const std::string episodes_csv = DeterministicColumns(run + "/episodes.csv", {"wall_time"});
+      run + "/metrics.csv",
+      {"env_steps", "updates", "phase", "wall_s", "train_return_mean", "eval_return_mean",
+       "eval_return_stderr", "loss_q", "loss_actor", "loss_bc", "q_mean", "updates_per_s",
+       "env_steps_per_s", "eval_discounted_return", "eval_initial_value"});
+  const std::string episodes_csv = DeterministicColumns(
+      run + "/episodes.csv", {"wall_time", "discounted_return", "initial_value"});
   const std::string digest = CheckpointDigest(run);
 
   if (std::getenv("COL_GOLDEN_RECORD") != nullptr) {

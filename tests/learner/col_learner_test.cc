@@ -4,10 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <optional>
 #include <random>
 
 #include "learner/nn/limits.h"
+#include "learner/nn/mlp.h"
 #include "learner/nn/policy.h"
+#include "learner/nn/snapshot.h"
 #include "tests/learner/test_util.h"
 
 namespace col::learner {
@@ -163,6 +167,48 @@ TEST(CoLLearnerTest, StatsMatchTheirDefinitions) {
   for (float td : stats.td_error) q1_unweighted += td * td;
   EXPECT_NEAR(stats.loss_bc, bc_all / static_cast<double>(b.action.size()), 1e-5);
   EXPECT_NEAR(stats.loss_q, q1_unweighted / 16, 1e-6);
+}
+
+// InitialValue is the critic's Q(s, pi(s)) in the env's reward units: rebuilt here
+// from the checkpoint's actor and critic, after a few updates moved both.
+TEST(CoLLearnerTest, InitialValueIsTheCriticsQOfThePolicysActionInRewardUnits) {
+  CoLConfig c = SmallConfig();
+  c.reward_scale = 0.25f;
+  auto learner = MakeLearner(c);
+  const Batch b = MakeBatch(32, kObs, kAct, 8, 5);
+  UpdateStats stats;
+  for (int i = 0; i < 3; ++i) ASSERT_TRUE(learner->Update(b, Phase::kTrain, &stats).ok());
+  LearnerCheckpoint ckpt;
+  learner->SaveCheckpoint(&ckpt);
+  nn::Mlp actor(nn::MlpSpec{.input_dim = kObs,
+                            .hidden = c.actor_hidden,
+                            .output_dim = kAct,
+                            .hidden_activation = c.hidden_activation,
+                            .output_activation = nn::Activation::kTanh});
+  nn::Mlp critic(
+      nn::MlpSpec{.input_dim = kObs,
+                  .hidden = c.critic_hidden,
+                  .output_dim = 1,
+                  .hidden_activation = c.hidden_activation,
+                  .side_input_dim = kAct,
+                  .side_input_layer = c.critic_action_join == CriticActionJoin::kInput ? 0 : 1});
+  ASSERT_TRUE(nn::FromSnapshot(ckpt.actor(), "actor", &actor).ok());
+  ASSERT_TRUE(nn::FromSnapshot(ckpt.critic(), "critic", &critic).ok());
+  for (int row = 0; row < 4; ++row) {
+    const std::span<const float> s0(b.obs.data() + row * kObs, kObs);
+    const nn::Matrix x = Eigen::Map<const nn::Matrix>(s0.data(), kObs, 1);
+    nn::MlpTape at, ct;
+    const nn::Matrix a = actor.Forward(x, nn::Matrix(), &at);
+    const double q = critic.Forward(x, a, &ct)(0, 0);
+    const std::optional<double> v = learner->InitialValue(s0);
+    ASSERT_TRUE(v.has_value());
+    EXPECT_NEAR(*v, q / 0.25, 1e-5 * std::max(1.0, std::fabs(q / 0.25))) << "row " << row;
+  }
+  // Nothing to say about an observation of the wrong size or a non-finite one.
+  EXPECT_FALSE(learner->InitialValue(std::vector<float>(kObs + 1, 0.0f)).has_value());
+  std::vector<float> bad(b.obs.begin(), b.obs.begin() + kObs);
+  bad[1] = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_FALSE(learner->InitialValue(bad).has_value());
 }
 
 TEST(CoLLearnerTest, TruncationBootstrapsUnlessConfiguredAsTerminal) {

@@ -113,7 +113,7 @@ class LearnerRoleTest : public ::testing::Test {
 
 // Column indices of RunWriter::kMetricsHeader.
 constexpr size_t kEnvSteps = 0, kUpdates = 1, kPhase = 2, kEvalMean = 5, kLossQ = 7,
-                 kUpdatesPerS = 11;
+                 kUpdatesPerS = 11, kEvalDiscounted = 15, kEvalInitialValue = 16;
 
 TEST_F(LearnerRoleTest, PretrainTakesExactlyTheBudgetOnExpertBatches) {
   auto learner = Make();
@@ -204,6 +204,54 @@ TEST_F(LearnerRoleTest, EvaluationRowWhenEveryEpisodeOfAStepIsIn) {
   EXPECT_EQ(std::stod(rows[0][kEvalMean]), 15.0);
   ASSERT_TRUE(learner->last_eval().has_value());
   EXPECT_EQ(*learner->last_eval(), 15.0);
+}
+
+// An evaluation of the weights the learner has now: each episode's first state
+// gets the algorithm's estimate of its discounted return, and the row carries the
+// means of both, so the critic's overestimation can be read off metrics.csv.
+TEST_F(LearnerRoleTest, EvaluationRowsCarryTheDiscountedReturnAndTheCriticsEstimate) {
+  auto learner = Make();
+  const std::vector<float> s0a(kObs, 0.25f), s0b(kObs, -0.5f);
+  const double va = *learner->algorithm().InitialValue(s0a);
+  const double vb = *learner->algorithm().InitialValue(s0b);
+  EXPECT_NE(va, vb);
+  EpisodeSummary e;
+  e.set_evaluation(true);
+  e.set_learner_step(learner->learner_step());
+  e.set_episode_return(10);
+  e.set_discounted_return(6);
+  e.mutable_initial_obs()->Assign(s0a.begin(), s0a.end());
+  ASSERT_TRUE(learner->ObserveEpisode(e).ok());
+  e.set_discounted_return(8);
+  e.mutable_initial_obs()->Assign(s0b.begin(), s0b.end());
+  ASSERT_TRUE(learner->ObserveEpisode(e).ok());
+  const auto rows = Rows();
+  ASSERT_EQ(rows.size(), 1u);
+  ASSERT_EQ(rows[0].size(), kEvalInitialValue + 1);
+  EXPECT_EQ(std::stod(rows[0][kEvalDiscounted]), 7.0);
+  EXPECT_NEAR(std::stod(rows[0][kEvalInitialValue]), (va + vb) / 2, 1e-4);
+  // episodes.csv: each episode's own pair, the estimate in the last column.
+  std::ifstream in(dir_ / "episodes.csv");
+  std::string header, first, second;
+  std::getline(in, header);
+  std::getline(in, first);
+  std::getline(in, second);
+  EXPECT_EQ(header.substr(header.size() - 32), ",discounted_return,initial_value") << header;
+  EXPECT_NEAR(std::stod(first.substr(first.rfind(',') + 1)), va, 1e-4) << first;
+  EXPECT_NE(first.find(",6.0000,"), std::string::npos) << first;
+  EXPECT_NEAR(std::stod(second.substr(second.rfind(',') + 1)), vb, 1e-4) << second;
+
+  // Episodes of older weights (a remote evaluator's, late) get no estimate: the
+  // critic has moved on. Their discounted return still counts.
+  learner->StartRl();
+  ASSERT_TRUE(learner->Step(Phase::kTrain).ok());
+  e.set_learner_step(0);
+  ASSERT_TRUE(learner->ObserveEpisode(e).ok());
+  ASSERT_TRUE(learner->ObserveEpisode(e).ok());
+  const auto later = Rows();
+  ASSERT_EQ(later.size(), 2u);
+  EXPECT_EQ(std::stod(later[1][kEvalDiscounted]), 8.0);
+  EXPECT_EQ(later[1][kEvalInitialValue], "");
 }
 
 // col-learner's evaluator reports at any moment: the evaluation waits for the

@@ -73,6 +73,23 @@ TEST(RunWriterTest, WritesHeadersRowsAndAppendsOnResume) {
   std::filesystem::remove_all(dir);
 }
 
+// A run folder of an older col (fewer columns) is not continued under this
+// header: its rows would be read as the wrong columns.
+TEST(RunWriterTest, AResumeOntoAnotherVersionsColumnsIsRefusedNamingTheFile) {
+  const std::string dir = TempDir("run_writer_old");
+  std::filesystem::create_directories(dir);
+  const std::string old = "env_steps,updates,phase\n5000,22500,train\n";
+  std::ofstream(dir + "/metrics.csv") << old;
+  auto w = RunWriter::Open(dir, /*resume=*/true);
+  ASSERT_FALSE(w.ok());
+  EXPECT_EQ(w.status().code(), StatusCode::kFailedPrecondition);
+  EXPECT_NE(w.status().message().find(dir + "/metrics.csv"), std::string::npos)
+      << w.status().ToString();
+  EXPECT_NE(w.status().message().find("another version"), std::string::npos);
+  EXPECT_EQ(ReadAll(dir + "/metrics.csv"), old) << "the file is left as it was";
+  std::filesystem::remove_all(dir);
+}
+
 TEST(RunWriterTest, UnwritableFolderIsAClearError) {
   auto w = RunWriter::Open("/proc/col-cannot-write-here", false);
   ASSERT_FALSE(w.ok());
