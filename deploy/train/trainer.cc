@@ -187,7 +187,8 @@ Status Run::Setup(const std::string& config_text) {
   }
   COL_RETURN_IF_ERROR(learner_->OpenRunFiles(c_.resume && have_checkpoint));
   progress_ =
-      std::make_unique<learner::ProgressLine>(c_.progress_seconds, isatty(STDERR_FILENO) != 0);
+      std::make_unique<learner::ProgressLine>(c_.progress_seconds, isatty(STDERR_FILENO) != 0,
+                                              loop_->env_steps(), learner_->learner_step());
   return Status::Ok();
 }
 

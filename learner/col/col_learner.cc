@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <string>
@@ -20,6 +21,8 @@ constexpr char kActor[] = "actor";
 constexpr char kCritic[] = "critic";
 constexpr char kActorTarget[] = "actor_target";
 constexpr char kCriticTarget[] = "critic_target";
+constexpr char kCritic2[] = "critic2";
+constexpr char kCritic2Target[] = "critic2_target";
 constexpr char kPretrainCounter[] = "pretrain_steps_done";
 constexpr char kInitRng[] = "learner_init";
 
@@ -69,7 +72,13 @@ struct CoLLearner::State {
         actor_adam(AdamFor(c, c.actor_lr), actor.spec()),
         critic_adam(AdamFor(c, c.critic_lr), critic.spec()),
         actor_grad(nn::MlpParams::Zeros(actor.spec())),
-        critic_grad(nn::MlpParams::Zeros(critic.spec())) {}
+        critic_grad(nn::MlpParams::Zeros(critic.spec())) {
+    if (c.twin_critic) {
+      critic2.emplace(critic.spec());
+      critic2_target.emplace(critic.spec());
+      critic2_adam.emplace(AdamFor(c, c.critic_lr), critic.spec());
+    }
+  }
 
   // The networks and optimiser state a checkpoint restores, copied as a unit.
   CoLConfig config;
@@ -90,6 +99,13 @@ struct CoLLearner::State {
   LossWorkspace workspace;
   nn::MlpParams actor_grad;
   nn::MlpParams critic_grad;
+
+  // twin_critic: the second critic (none without it) and the first target
+  // critic's y, kept while the second's is computed.
+  std::optional<nn::Mlp> critic2;
+  std::optional<nn::Mlp> critic2_target;
+  std::optional<nn::Adam> critic2_adam;
+  nn::RowVector target1;
 
   // Validates `b` and converts it into `batch`.
   Status Fill(const Batch& b);
@@ -158,6 +174,10 @@ Result<std::unique_ptr<CoLLearner>> CoLLearner::Create(const CoLConfig& config, 
   state->critic.Initialize(state->init_rng);
   state->actor_target = state->actor;
   state->critic_target = state->critic;
+  if (config.twin_critic) {  // drawn last: without it, the other networks are as before
+    state->critic2->Initialize(state->init_rng);
+    state->critic2_target = state->critic2;
+  }
   return std::unique_ptr<CoLLearner>(new CoLLearner(std::move(state)));
 }
 
@@ -177,6 +197,17 @@ Status CoLLearner::Update(const Batch& batch, Phase phase, UpdateStats* stats) {
     w.bc = 1.0f;
   } else {
     ComputeTdTargets(s.actor_target, s.critic_target, s.batch, s.config.gamma, &s.workspace);
+    if (s.config.twin_critic) {
+      // y is monotone in Q' (gamma >= 0, not_done in {0, 1}), so the smaller y is
+      // r + gamma not_done min(Q1', Q2'), rounded the same way.
+      s.target1 = s.workspace.target;
+      ComputeTdTargets(s.actor_target, *s.critic2_target, s.batch, s.config.gamma, &s.workspace);
+      s.workspace.target = s.workspace.target.cwiseMin(s.target1);
+      // The second critic first: the first's loss leaves its TD errors in the
+      // workspace (the priorities and stats are the first critic's).
+      CriticLoss(*s.critic2, s.batch, w, &s.workspace, &s.critic_grad);
+      s.critic2_adam->Step(s.critic_grad, &*s.critic2);
+    }
     const CriticLossValue c = CriticLoss(s.critic, s.batch, w, &s.workspace, &s.critic_grad);
     s.critic_adam.Step(s.critic_grad, &s.critic);
     stats->loss_q = c.q1;
@@ -194,6 +225,7 @@ Status CoLLearner::Update(const Batch& batch, Phase phase, UpdateStats* stats) {
 
   nn::PolyakUpdate(s.actor, s.config.tau, &s.actor_target);
   nn::PolyakUpdate(s.critic, s.config.tau, &s.critic_target);
+  if (s.config.twin_critic) nn::PolyakUpdate(*s.critic2, s.config.tau, &*s.critic2_target);
   ++s.learner_step;
   if (phase == Phase::kPretrain) ++s.pretrain_steps;
   return Status::Ok();
@@ -224,6 +256,11 @@ void CoLLearner::SaveCheckpoint(LearnerCheckpoint* ckpt) const {
   *ckpt->mutable_critic_target() = s.Snapshot(s.critic_target, kCriticTarget);
   nn::SaveAdam(s.actor_adam, kActor, ckpt->mutable_actor_adam());
   nn::SaveAdam(s.critic_adam, kCritic, ckpt->mutable_critic_adam());
+  if (s.config.twin_critic) {
+    *ckpt->mutable_critic2() = s.Snapshot(*s.critic2, kCritic2);
+    *ckpt->mutable_critic2_target() = s.Snapshot(*s.critic2_target, kCritic2Target);
+    nn::SaveAdam(*s.critic2_adam, kCritic2, ckpt->mutable_critic2_adam());
+  }
   (*ckpt->mutable_counters())[kPretrainCounter] = static_cast<double>(s.pretrain_steps);
   std::ostringstream rng;
   rng << s.init_rng;
@@ -247,6 +284,20 @@ Status CoLLearner::LoadCheckpoint(const LearnerCheckpoint& ckpt) {
   COL_RETURN_IF_ERROR(
       nn::LoadAdam(ckpt.critic_adam(), kCritic, next->critic.spec(), &next->critic_adam)
           .WithContext(ctx("critic_adam")));
+  if (cur.config.twin_critic) {
+    COL_RETURN_IF_ERROR(
+        nn::FromSnapshot(ckpt.critic2(), kCritic2, &*next->critic2).WithContext(ctx("critic2")));
+    COL_RETURN_IF_ERROR(
+        nn::FromSnapshot(ckpt.critic2_target(), kCritic2Target, &*next->critic2_target)
+            .WithContext(ctx("critic2_target")));
+    COL_RETURN_IF_ERROR(
+        nn::LoadAdam(ckpt.critic2_adam(), kCritic2, next->critic2->spec(), &*next->critic2_adam)
+            .WithContext(ctx("critic2_adam")));
+  } else if (ckpt.has_critic2()) {
+    return FailedPrecondition(
+        ctx("it has a second critic (twin_critic = true); this learner has one (twin_critic = "
+            "false)"));
+  }
   next->learner_step = ckpt.learner_step();
   Result<uint64_t> pretrain = nn::ReadCounter(ckpt, kPretrainCounter);
   if (!pretrain.ok()) return pretrain.status().WithContext(ctx("counters"));

@@ -67,6 +67,10 @@ struct CoLConfig {
   bool bc_on_whole_batch = false;       // true: BC on every sample (authors' code), not only expert
   bool truncation_as_terminal = false;  // true: no bootstrap at time-limit ends (authors' code)
   bool use_importance_weights = true;   // weight the TD loss by batch.weight (PER)
+  // From outside the paper (TD3's clipped double Q, Fujimoto et al. 2018): a second
+  // critic, trained on the same targets; the TD target takes the smaller of the two
+  // target critics' Q. The actor follows the first critic.
+  bool twin_critic = false;
 
   // Input scaling (authors' early code: reward_scale 0.01, obs_clip 5).
   float reward_scale = 1.0f;  // rewards are multiplied by this before the TD target

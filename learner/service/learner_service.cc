@@ -157,7 +157,8 @@ Status LearnerProcess::Open(const std::string& config_text) {
                  learner_->learner_step(), learner_->weights_version(), ck.env_steps());
   }
   COL_RETURN_IF_ERROR(learner_->OpenRunFiles(resume));
-  progress_ = std::make_unique<ProgressLine>(t_.progress_seconds, false);
+  progress_ = std::make_unique<ProgressLine>(t_.progress_seconds, false, last_log_steps_,
+                                             learner_->learner_step());
   return Status::Ok();
 }
 

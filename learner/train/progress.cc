@@ -33,11 +33,14 @@ ProgressState MakeProgressState(std::string phase, uint64_t env_steps, uint64_t 
   return p;
 }
 
-ProgressLine::ProgressLine(double period_seconds, bool interactive)
+ProgressLine::ProgressLine(double period_seconds, bool interactive, uint64_t env_steps,
+                           uint64_t updates)
     : period_(period_seconds),
       interactive_(interactive),
       start_(std::chrono::steady_clock::now()),
-      last_(start_) {}
+      last_(start_),
+      last_env_steps_(env_steps),
+      last_updates_(updates) {}
 
 std::string ProgressLine::Format(const ProgressState& s, double env_steps_per_s,
                                  double updates_per_s, double elapsed_s) {

@@ -31,7 +31,10 @@ ProgressState MakeProgressState(std::string phase, uint64_t env_steps, uint64_t 
 
 class ProgressLine {
  public:
-  ProgressLine(double period_seconds, bool interactive);
+  // `env_steps` and `updates` are the counts the process starts from (a resumed
+  // run's): the first line's rates count only this process's work.
+  ProgressLine(double period_seconds, bool interactive, uint64_t env_steps = 0,
+               uint64_t updates = 0);
   // Prints when the period has passed since the last line (or `force`).
   void Update(const ProgressState& state, bool force = false);
   // Ends an in-place line with a newline.

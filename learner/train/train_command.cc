@@ -202,6 +202,8 @@ TrainFlags::TrainFlags(CLI::App* app, TrainConfig* c) : app_(app), config_(c) {
               "BC on every sample (authors' code) instead of expert samples only");
   BindLearner("truncation_as_terminal", &CoLConfig::truncation_as_terminal,
               "No bootstrap at time-limit ends (authors' code)");
+  BindLearner("twin_critic", &CoLConfig::twin_critic,
+              "Two critics, TD target from the smaller target Q (TD3; not in the paper)");
   BindLearner("use_importance_weights", &CoLConfig::use_importance_weights,
               "Weight the TD loss by PER importance weights");
   BindLearner("reward_scale", &CoLConfig::reward_scale, "Reward multiplier before the TD target");

@@ -323,6 +323,111 @@ TEST(CoLLearnerTest, CheckpointResumesBitForBit) {
   EXPECT_EQ(end_a.SerializeAsString(), end_b.SerializeAsString());
 }
 
+nn::MlpSpec TestCriticSpec(const CoLConfig& c) {
+  return nn::MlpSpec{.input_dim = kObs,
+                     .hidden = c.critic_hidden,
+                     .output_dim = 1,
+                     .hidden_activation = c.hidden_activation,
+                     .side_input_dim = kAct,
+                     .side_input_layer = c.critic_action_join == CriticActionJoin::kInput ? 0 : 1};
+}
+
+// twin_critic (TD3's clipped double Q): the TD target is r + gamma not_done
+// min(Q1', Q2'), rebuilt here from the checkpoint's target networks, and the TD
+// errors are the first critic's against it.
+TEST(CoLLearnerTest, TwinCriticTargetsTheSmallerOfTheTwoTargetCritics) {
+  CoLConfig c = SmallConfig();
+  c.twin_critic = true;
+  c.reward_scale = 0.5f;
+  auto learner = MakeLearner(c);
+  UpdateStats stats;
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_TRUE(learner->Update(MakeBatch(32, kObs, kAct, 8, 40 + i), Phase::kTrain, &stats).ok());
+  }
+  LearnerCheckpoint ckpt;
+  learner->SaveCheckpoint(&ckpt);
+  ASSERT_TRUE(ckpt.has_critic2() && ckpt.has_critic2_target() && ckpt.has_critic2_adam());
+  nn::Mlp actor_target(nn::MlpSpec{.input_dim = kObs,
+                                   .hidden = c.actor_hidden,
+                                   .output_dim = kAct,
+                                   .hidden_activation = c.hidden_activation,
+                                   .output_activation = nn::Activation::kTanh});
+  nn::Mlp critic(TestCriticSpec(c)), target1(TestCriticSpec(c)), target2(TestCriticSpec(c));
+  ASSERT_TRUE(nn::FromSnapshot(ckpt.actor_target(), "actor_target", &actor_target).ok());
+  ASSERT_TRUE(nn::FromSnapshot(ckpt.critic(), "critic", &critic).ok());
+  ASSERT_TRUE(nn::FromSnapshot(ckpt.critic_target(), "critic_target", &target1).ok());
+  ASSERT_TRUE(nn::FromSnapshot(ckpt.critic2_target(), "critic2_target", &target2).ok());
+
+  Batch b = SyntheticBatch(32, kObs, kAct, 8, /*terminal_fraction=*/0.3f, 50);
+  ASSERT_TRUE(learner->Update(b, Phase::kTrain, &stats).ok());
+  ASSERT_EQ(stats.td_error.size(), 32u);
+  using Map = Eigen::Map<const nn::Matrix>;
+  const nn::Matrix s = Map(b.obs.data(), kObs, 32), s1 = Map(b.next_obs.data(), kObs, 32),
+                   a = Map(b.action.data(), kAct, 32);
+  nn::MlpTape t0, t1, t2, t3;
+  const nn::Matrix a1 = actor_target.Forward(s1, nn::Matrix(), &t0);
+  const nn::Matrix q1 = target1.Forward(s1, a1, &t1);
+  const nn::Matrix q2 = target2.Forward(s1, a1, &t2);
+  const nn::Matrix q = critic.Forward(s, a, &t3);
+  int first_smaller = 0, second_smaller = 0;
+  for (int i = 0; i < 32; ++i) {
+    const auto ui = static_cast<size_t>(i);
+    const float not_done = b.terminal[ui] != 0 ? 0.0f : 1.0f;
+    const float y = 0.5f * b.reward[ui] + c.gamma * not_done * std::min(q1(0, i), q2(0, i));
+    EXPECT_NEAR(stats.td_error[ui], y - q(0, i), 1e-5f) << "row " << i;
+    if (not_done > 0) (q1(0, i) < q2(0, i) ? first_smaller : second_smaller) += 1;
+  }
+  EXPECT_GT(first_smaller, 0);  // the minimum is taken both ways in this batch
+  EXPECT_GT(second_smaller, 0);
+}
+
+TEST(CoLLearnerTest, TwinCriticCheckpointsResumeBitForBitAndDoNotMixWithOneCritic) {
+  CoLConfig c = SmallConfig();
+  c.twin_critic = true;
+  auto original = MakeLearner(c);
+  UpdateStats a, b;
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_TRUE(original->Update(MakeBatch(32, kObs, kAct, 8, 60 + i), Phase::kTrain, &a).ok());
+  }
+  LearnerCheckpoint ckpt;
+  original->SaveCheckpoint(&ckpt);
+  auto resumed = MakeLearner(c);
+  ASSERT_TRUE(resumed->LoadCheckpoint(ckpt).ok());
+  for (int i = 0; i < 3; ++i) {
+    const Batch batch = MakeBatch(32, kObs, kAct, 8, 70 + i);
+    ASSERT_TRUE(original->Update(batch, Phase::kTrain, &a).ok());
+    ASSERT_TRUE(resumed->Update(batch, Phase::kTrain, &b).ok());
+    EXPECT_EQ(a.td_error, b.td_error);
+  }
+  LearnerCheckpoint end_a, end_b;
+  original->SaveCheckpoint(&end_a);
+  resumed->SaveCheckpoint(&end_b);
+  EXPECT_EQ(end_a.SerializeAsString(), end_b.SerializeAsString());
+
+  // One critic's learner refuses a twin checkpoint, and the other way round.
+  auto single = MakeLearner(SmallConfig());
+  const Status refused = single->LoadCheckpoint(ckpt);
+  EXPECT_EQ(refused.code(), StatusCode::kFailedPrecondition) << refused.ToString();
+  EXPECT_NE(refused.message().find("twin_critic"), std::string::npos) << refused.ToString();
+  LearnerCheckpoint one;
+  single->SaveCheckpoint(&one);
+  const Status missing = resumed->LoadCheckpoint(one);
+  EXPECT_FALSE(missing.ok());
+  EXPECT_NE(missing.message().find("critic2"), std::string::npos) << missing.ToString();
+  // Without twin_critic the networks are drawn as before: the same first update.
+  auto again = MakeLearner(SmallConfig());
+  LearnerCheckpoint fresh_a, fresh_b;
+  single->SaveCheckpoint(&fresh_a);
+  again->SaveCheckpoint(&fresh_b);
+  EXPECT_EQ(fresh_a.SerializeAsString(), fresh_b.SerializeAsString());
+  CoLConfig twin = SmallConfig();
+  twin.twin_critic = true;
+  LearnerCheckpoint twin_fresh;
+  MakeLearner(twin)->SaveCheckpoint(&twin_fresh);
+  EXPECT_EQ(twin_fresh.actor().SerializeAsString(), fresh_a.actor().SerializeAsString());
+  EXPECT_EQ(twin_fresh.critic().SerializeAsString(), fresh_a.critic().SerializeAsString());
+}
+
 // learner_checkpoint_fuzz's first long run (session 9): a checkpoint whose pretraining
 // counter was 4.5e280 reached a double-to-uint64 cast (UB). A counter that is not a whole
 // number in [0, 2^53] is now refused, naming it, and the learner is unchanged.

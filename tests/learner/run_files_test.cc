@@ -122,6 +122,20 @@ TEST(ProgressLineTest, FormatsPhaseCountsEvalAndEta) {
   EXPECT_NE(pre.find("eval -"), std::string::npos) << pre;
 }
 
+// A resumed run's first line counted the restored updates as this process's:
+// "875580072 upd/s" after resuming a finished run. It counts from the resume.
+TEST(ProgressLineTest, AResumedRunsFirstRateCountsOnlyItsOwnWork) {
+  ProgressLine progress(0.0, /*interactive=*/false, /*env_steps=*/300000, /*updates=*/20000);
+  ProgressState s;
+  s.phase = "train";
+  s.env_steps = 300000;
+  s.updates = 20000;
+  ::testing::internal::CaptureStderr();
+  progress.Update(s, /*force=*/true);
+  const std::string out = ::testing::internal::GetCapturedStderr();
+  EXPECT_NE(out.find("| 0 st/s | 0 upd/s"), std::string::npos) << out;
+}
+
 // Issue 14: a replay restored to fewer inserts made col-launch print
 // "8971934684332227584 st/s" (an unsigned wrap). A counter going back is 0 st/s.
 TEST(ProgressLineTest, ACounterGoingBackIsARateOfZero) {
