@@ -425,9 +425,11 @@ def claims(curves, runs_by_key):
         if len(ms) < 2:
             continue
         drop = ms[0] - min(ms[1:])
-        out.append(f"- No drop from pre-training to RL, CoL on {env}: the mean curve starts at "
-                   f"{ms[0]:.1f} and its lowest later point is {min(ms[1:]):.1f} (a drop of "
-                   f"{drop:.1f}; {'holds' if drop <= 50 else 'does not hold'} with a 50 margin).")
+        fall = "never falls below it" if drop <= 0 else f"falls {drop:.1f} below it"
+        out.append(f"- No drop from pre-training to RL, CoL on {env}: the mean curve over seeds "
+                   f"starts at {ms[0]:.1f} right after pre-training and its lowest later point is "
+                   f"{min(ms[1:]):.1f}: it {fall} ({'holds' if drop <= 50 else 'does not hold'} "
+                   "with a margin of 50).")
     return out + [""]
 
 
