@@ -244,9 +244,10 @@ def run_grid(a, runs, log):
     stop = {"asked": False}
 
     def ask_stop(signum, frame):
-        if not stop["asked"]:
-            log("stopping: every running col-train writes its checkpoint; run the same command "
-                "again to continue")
+        if stop["asked"]:
+            return  # once: a second SIGINT would make col-train exit without its checkpoint
+        log("stopping: every running col-train writes its checkpoint; run the same command "
+            "again to continue")
         stop["asked"] = True
         for r in running:
             r.proc.send_signal(signal.SIGINT)
