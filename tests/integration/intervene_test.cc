@@ -18,6 +18,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <map>
@@ -347,9 +348,20 @@ TEST_F(InterveneTest, APilotTakesOverActor0ForKStepsAndGivesItBack) {
   std::getline(metrics, header);
   EXPECT_NE(header.find(",interventions,intervention_steps"), std::string::npos) << header;
   while (std::getline(metrics, row)) last = row;
-  const size_t comma = last.rfind(',');
-  ASSERT_NE(comma, std::string::npos);
-  const uint64_t metric_steps = std::stoull(last.substr(comma + 1));
+  // By name: columns are added at the end as col grows.
+  auto cells = [](const std::string& line) {
+    std::vector<std::string> split;
+    std::istringstream in(line);
+    for (std::string cell; std::getline(in, cell, ',');) split.push_back(cell);
+    if (!line.empty() && line.back() == ',') split.emplace_back();
+    return split;
+  };
+  const std::vector<std::string> names = cells(header), values = cells(last);
+  const auto at = std::find(names.begin(), names.end(), "intervention_steps");
+  ASSERT_NE(at, names.end()) << header;
+  const auto column = static_cast<size_t>(at - names.begin());
+  ASSERT_LT(column, values.size()) << last;
+  const uint64_t metric_steps = std::stoull(values[column]);
   EXPECT_GE(metric_steps, static_cast<uint64_t>(kHoldSteps));
   EXPECT_LE(metric_steps, from0 + from1);
 
