@@ -52,6 +52,7 @@ class ActorProcess {
  private:
   Status Open();
   // Takes every waiting snapshot and swaps the newest in. True when one arrived.
+  // An on-policy actor (noise "policy") does so only between episodes.
   Result<bool> PollWeights();
   // Applies CONTROL_SHUTDOWN.
   Status PollControl();
@@ -245,6 +246,12 @@ Status ActorProcess::ResendIfDue() {
 }
 
 Result<bool> ActorProcess::PollWeights() {
+  // On-policy (DAPG's Gaussian policy): an episode is acted by one policy version
+  // from its first step to its last, so the learner can keep or drop it whole.
+  if (c_.noise.kind == "policy" && !c_.evaluator && loop_ != nullptr &&
+      !loop_->between_episodes()) {
+    return false;
+  }
   COL_ASSIGN_OR_RETURN(const bool updated, actor_->Update());
   if (!updated) return false;
   spdlog::debug("acting with weights version {} (learner step {})", actor_->policy_version(),

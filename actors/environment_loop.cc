@@ -93,6 +93,10 @@ EpisodeSummary EnvironmentLoop::Summary(const Slot& s, EndReason end, bool evalu
   return e;
 }
 
+bool EnvironmentLoop::between_episodes() const {
+  return std::none_of(slots_.begin(), slots_.end(), [](const Slot& s) { return s.running; });
+}
+
 Status EnvironmentLoop::StepAll() {
   Status first_error;
   for (size_t i = 0; i < envs_.size(); ++i) {

@@ -68,6 +68,10 @@ class EnvironmentLoop {
   // Lets `cockpit` (outliving the loop; null: none) drive slot 0 and see its steps.
   void set_cockpit(Cockpit* cockpit) { cockpit_ = cockpit; }
 
+  // No episode is running: the next StepAll starts new ones. An on-policy actor
+  // (DAPG) takes new weights only then, so each episode is one policy's.
+  bool between_episodes() const;
+
   const EnvironmentSpec& spec() const { return envs_.front()->spec(); }
   uint64_t env_steps() const { return env_steps_; }
   // Human interventions since start: maximal runs of pilot-driven steps in one

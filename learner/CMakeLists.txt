@@ -27,6 +27,7 @@ add_library(col_learner STATIC
   dapg/gae.cc
   dapg/gaussian_policy.cc
   dapg/npg.cc
+  dapg/on_policy_episodes.cc
   dapg/value_baseline.cc
   tools/bench_update.cc)
 target_link_libraries(col_learner PUBLIC col_base col_proto col_core Eigen3::Eigen)

@@ -32,6 +32,20 @@ void Learner::LossAverages::FillAndReset(MetricsRow* row) {
   *this = LossAverages();
 }
 
+Batch DemonstrationBatch(const std::vector<DemoEpisode>& demos, const EnvironmentSpec& spec) {
+  int n = 0;
+  for (const DemoEpisode& e : demos) n += static_cast<int>(e.num_steps());
+  Batch b;
+  b.Resize(n, spec.obs_dim, spec.action_dim);
+  b.obs.clear();
+  b.action.clear();
+  for (const DemoEpisode& e : demos) {
+    b.obs.insert(b.obs.end(), e.obs().begin(), e.obs().end());
+    b.action.insert(b.action.end(), e.action().begin(), e.action().end());
+  }
+  return b;
+}
+
 Result<std::unique_ptr<Learner>> Learner::Create(const TrainConfig& config,
                                                  const EnvironmentSpec& spec, ReplayClient* replay,
                                                  LearnerOptions options) {
@@ -90,7 +104,18 @@ Result<bool> Learner::Step(Phase phase, UpdateStats* stats, int batch_size) {
     return Unavailable(fmt::format("the replay could not serve a{} batch of {}",
                                    spec.expert_only ? "n expert-only" : "", spec.batch_size));
   }
-  COL_RETURN_IF_ERROR(algorithm_->Update(batch_, phase, &last_stats_));
+  COL_RETURN_IF_ERROR(Train(batch_, phase, stats));
+  if (phase == Phase::kTrain && options_.publish &&
+      ++since_publish_ >= static_cast<uint64_t>(options_.publish_every) &&
+      (!options_.publish_ready || options_.publish_ready())) {
+    COL_RETURN_IF_ERROR(Publish());
+  }
+  return true;
+}
+
+Status Learner::Train(const Batch& batch, Phase phase, UpdateStats* stats) {
+  if (poisoned_) return FailedPrecondition(*poisoned_);
+  COL_RETURN_IF_ERROR(algorithm_->Update(batch, phase, &last_stats_));
   const UpdateStats& u = last_stats_;
   if (!std::isfinite(u.loss_q) || !std::isfinite(u.loss_actor) || !std::isfinite(u.loss_bc)) {
     return Poison(fmt::format(
@@ -106,14 +131,9 @@ Result<bool> Learner::Step(Phase phase, UpdateStats* stats, int batch_size) {
     for (size_t i = 0; i < priorities_.size(); ++i) {
       priorities_[i] = std::fabs(last_stats_.td_error[i]);
     }
-    COL_RETURN_IF_ERROR(replay_->UpdatePriorities(batch_.item_id, priorities_));
+    COL_RETURN_IF_ERROR(replay_->UpdatePriorities(batch.item_id, priorities_));
   }
-  if (phase == Phase::kTrain && options_.publish &&
-      ++since_publish_ >= static_cast<uint64_t>(options_.publish_every) &&
-      (!options_.publish_ready || options_.publish_ready())) {
-    COL_RETURN_IF_ERROR(Publish());
-  }
-  return true;
+  return Status::Ok();
 }
 
 Status Learner::Pretrain(const std::function<bool()>& stopping,

@@ -23,6 +23,7 @@
 #include "idl/core/replay_client.h"
 #include "idl/core/variable_client.h"
 #include "idl/proto/checkpoint.pb.h"
+#include "idl/proto/demos.pb.h"
 #include "learner/algorithm.h"
 #include "learner/train/metrics.h"
 #include "learner/train/progress.h"
@@ -58,6 +59,10 @@ struct LearnerOptions {
   Batch demonstrations;
 };
 
+// Every demonstration transition in one batch (obs and action only: what
+// DAPG's augmented gradient uses each iteration, LearnerOptions.demonstrations).
+Batch DemonstrationBatch(const std::vector<DemoEpisode>& demos, const EnvironmentSpec& spec);
+
 class Learner : public VariableSource {
  public:
   // Builds the variant's algorithm (learner::Algorithm: DapgLearner from
@@ -83,6 +88,10 @@ class Learner : public VariableSource {
   // `stats`, when given, receives the update's statistics. `batch_size` > 0
   // overrides the algorithm's batch size for the phase (required when that is 0).
   Result<bool> Step(Phase phase, UpdateStats* stats = nullptr, int batch_size = 0);
+  // One update on a batch the caller assembled (col-learner's DAPG iterations,
+  // from OnPolicyEpisodes): Step without the sampling and without the pushed
+  // snapshot (the caller publishes). Poisons on a non-finite loss as Step does.
+  Status Train(const Batch& batch, Phase phase, UpdateStats* stats = nullptr);
 
   // The pre-training schedule, the same in every process: Steps until exactly
   // the configured pre-training updates are done (none when the pre-training

@@ -326,6 +326,16 @@ Status ReplayTable::Sample(int batch_size, bool expert_only, std::chrono::millis
       out->probability[static_cast<size_t>(i)] = s.probability;
       out->weight[static_cast<size_t>(i)] = s.weight;
     }
+    if (!expert_only && selector_->name() == "queue") {
+      // On-policy batches carry their episodes (the rows' storage is the agent buffer's).
+      out->actor_id.resize(static_cast<size_t>(batch_size));
+      out->episode_id.resize(static_cast<size_t>(batch_size));
+      for (int i = 0; i < batch_size; ++i) {
+        const int64_t slot = selection_[static_cast<size_t>(i)].slot;
+        out->actor_id[static_cast<size_t>(i)] = agent_->storage().actor_id(slot);
+        out->episode_id[static_cast<size_t>(i)] = agent_->storage().episode_id(slot);
+      }
+    }
     if (!expert_only) limiter_.Sampled(batch_size);
     samples_total_ += static_cast<uint64_t>(batch_size);
     ++batches_served_;

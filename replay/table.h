@@ -89,7 +89,8 @@ class ReplayTable {
   // Draws a batch. expert_only draws from the expert buffer only (pre-training)
   // and bypasses the rate limiter. Waits up to `timeout` for the rate limiter
   // and the selector (e.g. an empty agent buffer); DeadlineExceeded says why.
-  // InvalidArgument for batch_size outside 1..max_batch_size.
+  // InvalidArgument for batch_size outside 1..max_batch_size. The queue
+  // selector's agent batches also carry each row's actor and episode.
   Result<Batch> Sample(int batch_size, bool expert_only, std::chrono::milliseconds timeout);
   // Same, reusing `out`'s allocations.
   Status Sample(int batch_size, bool expert_only, std::chrono::milliseconds timeout, Batch* out);

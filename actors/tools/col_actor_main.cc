@@ -31,8 +31,10 @@ int main(int argc, char** argv) {
   app.add_option("--num-envs", c.num_envs, "Environments stepped together")
       ->check(CLI::Range(1, 1024))
       ->capture_default_str();
-  app.add_option("--noise", c.noise.kind, "Exploration noise")
-      ->check(CLI::IsMember({"gaussian", "ou", "none"}))
+  app.add_option("--noise", c.noise.kind,
+                 "Exploration noise (policy: a Gaussian policy's own std, DAPG; the actor then "
+                 "takes new weights only between episodes)")
+      ->check(CLI::IsMember({"gaussian", "ou", "none", "policy"}))
       ->capture_default_str();
   app.add_option("--noise-sigma", c.noise.sigma, "Gaussian std / OU sigma")->capture_default_str();
   app.add_option("--ou-theta", c.noise.ou_theta, "OU mean reversion")->capture_default_str();

@@ -386,11 +386,6 @@ int main(int argc, char** argv) {
       return Clean(domain);
     }
     COL_RETURN_IF_ERROR(col::FlagValueError(flags.Resolve()).WithContext("config refused"));
-    if (col::learner::IsDapg(train)) {
-      return col::InvalidArgument(
-          "config refused: variant: dapg trains in col-train only (its distributed path is not "
-          "built)");
-    }
     if (col::envsim::IsExternalEnvName(train.env) && (o.actors > 0 || o.evaluators > 0)) {
       return col::InvalidArgument(
           "--env " + train.env +

@@ -9,6 +9,13 @@ namespace {
 
 std::string Fmt(double v) { return fmt::format("{}", v); }
 
+// DAPG over DDS: agent rows the actors may insert beyond what the learner has
+// taken from the queue (the rate limiter's error buffer at 1 sample per insert).
+// What they step while the learner takes an iteration is of the old policy and
+// dropped, so this bounds that waste; it must exceed the learner's request of
+// 100 rows and an actor's chunk.
+constexpr int kOnPolicyLead = 1000;
+
 void Append(std::vector<std::string>* args, std::initializer_list<std::string> more) {
   args->insert(args->end(), more.begin(), more.end());
 }
@@ -16,6 +23,9 @@ void Append(std::vector<std::string>* args, std::initializer_list<std::string> m
 }  // namespace
 
 uint64_t EvalEveryUpdates(const learner::TrainConfig& train) {
+  // DAPG: an update is an iteration on trajectories_per_iteration whole episodes
+  // (far more env steps than eval_every): every iteration is evaluated.
+  if (learner::IsDapg(train)) return 1;
   return static_cast<uint64_t>(
       std::max(1.0, static_cast<double>(train.eval_every) * train.learner.updates_per_env_step));
 }
@@ -52,35 +62,41 @@ Topology BuildTopology(const learner::TrainConfig& train, const LaunchOptions& o
   if (ctx.discovery_server) t.children.push_back(*ctx.discovery_server);
 
   // col-replay takes --log-level before its subcommand.
-  std::vector<std::string> replay_args = {
-      "--log-level",
-      ctx.log_level,
-      "serve",
-      "--env",
-      train.env,
-      "--seed",
-      std::to_string(train.seed),
-      "--agent-capacity",
-      std::to_string(train.agent_capacity),
-      "--selector",
-      learner::ReplaySelectorFor(train),
-      "--expert-fraction",
-      Fmt(L.expert_fraction),
-      "--per-alpha",
-      Fmt(train.per_alpha),
-      "--per-beta",
-      Fmt(train.per_beta),
-      "--per-epsilon",
-      Fmt(train.per_epsilon),
-      "--samples-per-insert",
-      Fmt(samples_per_insert),
-      "--min-size",
-      std::to_string(train.min_replay_size),
-      "--block-inserts",  // actors wait for the learner: holds the update-to-data ratio
-      "--checkpoint",
-      out + "/checkpoints/replay.ckpt",
-      "--checkpoint-seconds",
-      Fmt(o.replay_checkpoint_seconds)};
+  std::vector<std::string> replay_args = {"--log-level",
+                                          ctx.log_level,
+                                          "serve",
+                                          "--env",
+                                          train.env,
+                                          "--seed",
+                                          std::to_string(train.seed),
+                                          "--agent-capacity",
+                                          std::to_string(train.agent_capacity),
+                                          "--selector",
+                                          learner::ReplaySelectorFor(train),
+                                          "--expert-fraction",
+                                          Fmt(L.expert_fraction),
+                                          "--per-alpha",
+                                          Fmt(train.per_alpha),
+                                          "--per-beta",
+                                          Fmt(train.per_beta),
+                                          "--per-epsilon",
+                                          Fmt(train.per_epsilon),
+                                          "--checkpoint",
+                                          out + "/checkpoints/replay.ckpt",
+                                          "--checkpoint-seconds",
+                                          Fmt(o.replay_checkpoint_seconds)};
+  if (learner::IsDapg(train)) {
+    // On-policy: every row is taken once, as it comes (1 sample per insert), and
+    // the actors run at most kOnPolicyLead rows ahead of the learner: while it
+    // takes an iteration they wait instead of stepping with the old policy.
+    Append(&replay_args, {"--samples-per-insert", "1", "--min-size", "1", "--error-buffer",
+                          std::to_string(kOnPolicyLead), "--block-inserts"});
+  } else {
+    Append(&replay_args, {"--samples-per-insert", Fmt(samples_per_insert), "--min-size",
+                          std::to_string(train.min_replay_size),
+                          // actors wait for the learner: holds the update-to-data ratio
+                          "--block-inserts"});
+  }
   if (!train.demos.empty()) Append(&replay_args, {"--demos", train.demos});
   if (o.stats_seconds > 0) Append(&replay_args, {"--stats-seconds", Fmt(o.stats_seconds)});
   if (train.resume) replay_args.push_back("--restore");

@@ -68,7 +68,7 @@ Topology BuildTopology(const learner::TrainConfig& train, const LaunchOptions& o
                        const LaunchContext& context);
 
 // Learner updates between evaluations: eval_every env steps at the configured
-// updates per env step (at least 1).
+// updates per env step (at least 1); 1 for DAPG (each iteration is evaluated).
 uint64_t EvalEveryUpdates(const learner::TrainConfig& train);
 
 }  // namespace col::launch

@@ -31,22 +31,6 @@ namespace {
 using learner::Phase;
 using learner::TrainConfig;
 
-// Every demonstration transition in one batch (obs and action; what DAPG's
-// augmented gradient uses each iteration).
-Batch DemonstrationBatch(const std::vector<DemoEpisode>& demos, const EnvironmentSpec& spec) {
-  int n = 0;
-  for (const DemoEpisode& e : demos) n += static_cast<int>(e.num_steps());
-  Batch b;
-  b.Resize(n, spec.obs_dim, spec.action_dim);
-  b.obs.clear();
-  b.action.clear();
-  for (const DemoEpisode& e : demos) {
-    b.obs.insert(b.obs.end(), e.obs().begin(), e.obs().end());
-    b.action.insert(b.action.end(), e.action().begin(), e.action().end());
-  }
-  return b;
-}
-
 // The algorithm's discount: the episodes' discounted returns are what its
 // value estimates estimate.
 double Discount(const TrainConfig& c) {
@@ -137,7 +121,7 @@ Status Run::Setup(const std::string& config_text) {
   learner::LearnerOptions lo;
   lo.env_steps = [this] { return loop_->env_steps(); };
   lo.batch_required = true;  // the schedule asks only when the table can serve
-  if (learner::IsDapg(c_)) lo.demonstrations = DemonstrationBatch(demos, spec_);
+  if (learner::IsDapg(c_)) lo.demonstrations = learner::DemonstrationBatch(demos, spec_);
   COL_ASSIGN_OR_RETURN(learner_, learner::Learner::Create(c_, spec_, replay_.get(), lo));
 
   std::error_code ec;

@@ -21,6 +21,8 @@ void Batch::Resize(int n, int obs_dim_, int action_dim_) {
   probability.resize(rows);
   weight.resize(rows);
   policy_version.resize(rows);
+  actor_id.clear();  // the queue selector's table fills them
+  episode_id.clear();
 }
 
 int Batch::CountExpert() const {
@@ -63,6 +65,8 @@ void BatchToProto(const Batch& b, SampleBatch* out) {
   out->mutable_probability()->Assign(b.probability.begin(), b.probability.end());
   out->mutable_weight()->Assign(b.weight.begin(), b.weight.end());
   out->mutable_policy_version()->Assign(b.policy_version.begin(), b.policy_version.end());
+  out->mutable_actor_id()->Assign(b.actor_id.begin(), b.actor_id.end());
+  out->mutable_episode_id()->Assign(b.episode_id.begin(), b.episode_id.end());
 }
 
 Result<Batch> BatchFromProto(const SampleBatch& p) {
@@ -97,6 +101,11 @@ Result<Batch> BatchFromProto(const SampleBatch& p) {
     b.policy_version.assign(n, 0);
   } else {
     COL_RETURN_IF_ERROR(CopyChecked(p.policy_version(), n, "policy_version", &b.policy_version));
+  }
+  // Episode keys come together or not at all (only the queue selector sends them).
+  if (p.actor_id_size() > 0 || p.episode_id_size() > 0) {
+    COL_RETURN_IF_ERROR(CopyChecked(p.actor_id(), n, "actor_id", &b.actor_id));
+    COL_RETURN_IF_ERROR(CopyChecked(p.episode_id(), n, "episode_id", &b.episode_id));
   }
   return b;
 }

@@ -27,8 +27,13 @@ struct Batch {
   std::vector<float> probability;        // size, probability each item was drawn with
   std::vector<float> weight;             // size, importance weights (1 when not prioritized)
   std::vector<uint64_t> policy_version;  // size, policy that acted (0 for demonstrations)
+  // The actor and its episode of each row: size values from the queue selector
+  // (on-policy learners rebuild episodes from them), empty from the others.
+  std::vector<uint32_t> actor_id;
+  std::vector<uint64_t> episode_id;
 
-  // Sizes every array for `n` rows of the given dims.
+  // Sizes every array for `n` rows of the given dims (actor_id and episode_id
+  // are left empty).
   void Resize(int n, int obs_dim_, int action_dim_);
   // Number of rows from the expert buffer.
   int CountExpert() const;

@@ -11,6 +11,7 @@
 #include <string_view>
 #include <thread>
 
+#include "envsim/demo_file.h"
 #include "envsim/environment.h"
 #include "idl/base/clock.h"
 #include "idl/base/main_runner.h"
@@ -26,6 +27,7 @@
 #include "idl/dds/writer.h"
 #include "idl/proto/control.pb.h"
 #include "idl/proto/stats.pb.h"
+#include "learner/dapg/on_policy_episodes.h"
 #include "learner/learner.h"
 #include "learner/service/weights_hold.h"
 #include "learner/train/metrics.h"
@@ -38,6 +40,9 @@ using Clock = std::chrono::steady_clock;
 
 constexpr std::string_view kName = "col-learner";  // role and address on col/control, col/stats
 constexpr auto kHousekeepingPeriod = std::chrono::milliseconds(5);
+// Rows one on-policy request takes from the queue (DAPG): the queue serves a
+// request once this many rows wait, and the actors keep adding.
+constexpr int kOnPolicyRows = 100;
 
 class LearnerProcess {
  public:
@@ -48,6 +53,15 @@ class LearnerProcess {
  private:
   Status Open(const std::string& config_text);
   Status WaitForReplay();
+  // The RL phase of the CoL family: a batch and an update whenever the replay
+  // serves one, snapshots every publish_every updates.
+  Status TrainOffPolicy();
+  // DAPG's RL phase: complete episodes of the published policy version from the
+  // queue (OnPolicyEpisodes), an iteration on trajectories_per_iteration of them,
+  // then the new version published at once.
+  Status TrainOnPolicy();
+  // Checkpoints when env steps or seconds since the last one say so.
+  Status CheckpointIfDue();
   // Everything between updates: episodes (RL phase), stats, control, progress. At
   // most every kHousekeepingPeriod while batches keep coming (each DDS take costs
   // a little; the updates come first), and whenever a Step found no batch.
@@ -67,6 +81,7 @@ class LearnerProcess {
   const TrainConfig& t_;
   const std::atomic<bool>& stop_;
   bool shutdown_ = false;
+  EnvironmentSpec spec_;  // of t_.env
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<dds::DdsReplayClient> replay_;
   std::unique_ptr<Learner> learner_;
@@ -86,8 +101,8 @@ class LearnerProcess {
 };
 
 Status LearnerProcess::Open(const std::string& config_text) {
-  COL_ASSIGN_OR_RETURN(const EnvironmentSpec spec,
-                       FlagValueError(envsim::EnvironmentSpecFor(t_.env)));
+  COL_ASSIGN_OR_RETURN(spec_, FlagValueError(envsim::EnvironmentSpecFor(t_.env)));
+  const EnvironmentSpec& spec = spec_;
 
   dds::ParticipantConfig pc = c_.dds;
   pc.name = std::string(kName);
@@ -96,10 +111,12 @@ Status LearnerProcess::Open(const std::string& config_text) {
   COL_RETURN_IF_ERROR(dds::CheckSoleWriter(
       *participant_, dds::kWeights.spec, WeightSnapshot(), kName,
       std::chrono::milliseconds(static_cast<int64_t>(c_.exclusive_check_seconds * 1000))));
+  // On-policy batches must come in queue order: one request at a time.
+  const int in_flight = IsDapg(t_) ? 1 : c_.max_in_flight;
   COL_ASSIGN_OR_RETURN(replay_, dds::DdsReplayClient::Create(
                                     *participant_, {.sample = true,
                                                     .learner_id = c_.learner_id,
-                                                    .max_in_flight = c_.max_in_flight,
+                                                    .max_in_flight = in_flight,
                                                     .request_timeout_ms = c_.request_timeout_ms}));
   COL_RETURN_IF_ERROR(dds::Open(*participant_, dds::kWeights, &weights_));
   COL_ASSIGN_OR_RETURN(
@@ -137,6 +154,12 @@ Status LearnerProcess::Open(const std::string& config_text) {
     return ready;
   };
   lo.sample_timeout = std::chrono::milliseconds(100);
+  if (IsDapg(t_) && !t_.demos.empty()) {
+    // DAPG's augmented gradient uses every demonstration each iteration.
+    COL_ASSIGN_OR_RETURN(envsim::DemoFile demos, envsim::ReadDemoFile(t_.demos, &spec));
+    if (!demos.warning.empty()) spdlog::warn("{}", demos.warning);
+    lo.demonstrations = DemonstrationBatch(demos.episodes, spec);
+  }
   // The evaluator reports at any moment: its results fill the next log row.
   lo.eval_with_next_row = t_.log_every > 0;
   COL_ASSIGN_OR_RETURN(learner_, Learner::Create(t_, spec, replay_.get(), lo));
@@ -266,20 +289,16 @@ Status LearnerProcess::Checkpoint() {
   return WriteLearnerCheckpoint(CheckpointPath(), ck);
 }
 
-Status LearnerProcess::Run(const std::string& config_text) {
-  COL_RETURN_IF_ERROR(Open(config_text));
-  spdlog::info("col-learner: variant {} on {}, domain {}, {} requests in flight",
-               t_.learner.variant, t_.env, participant_->domain_id(), c_.max_in_flight);
-  COL_RETURN_IF_ERROR(WaitForReplay());
-  COL_RETURN_IF_ERROR(
-      learner_->Pretrain([this] { return Stopping(); },
-                         [this] { return Housekeeping(/*rl=*/false, /*force=*/false); }));
-  learner_->StartRl();
-  if (!Stopping()) {
-    COL_RETURN_IF_ERROR(learner_->Publish());
-    COL_RETURN_IF_ERROR(Checkpoint());
-    spdlog::info("RL phase: weights version {} published", learner_->weights_version());
-  }
+Status LearnerProcess::CheckpointIfDue() {
+  const bool by_steps = t_.checkpoint_every > 0 && replay_->inserts_total() - last_ckpt_steps_ >=
+                                                       static_cast<uint64_t>(t_.checkpoint_every);
+  const bool by_time = c_.checkpoint_seconds > 0 &&
+                       ToSeconds(Clock::now() - last_ckpt_time_) >= c_.checkpoint_seconds;
+  if (by_steps || by_time) return Checkpoint();
+  return Status::Ok();
+}
+
+Status LearnerProcess::TrainOffPolicy() {
   const bool learns = t_.learner.train_loss != PhaseLoss::kNone;
   StallWatch batches(std::chrono::seconds(5), Clock::now());
   RunGapWatch loop_gap(std::chrono::seconds(3), Clock::now());
@@ -293,12 +312,66 @@ Status LearnerProcess::Run(const std::string& config_text) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
     COL_RETURN_IF_ERROR(Housekeeping(/*rl=*/true, /*force=*/!stepped));
-    const bool by_steps = t_.checkpoint_every > 0 && replay_->inserts_total() - last_ckpt_steps_ >=
-                                                         static_cast<uint64_t>(t_.checkpoint_every);
-    const bool by_time = c_.checkpoint_seconds > 0 &&
-                         ToSeconds(Clock::now() - last_ckpt_time_) >= c_.checkpoint_seconds;
-    if (by_steps || by_time) COL_RETURN_IF_ERROR(Checkpoint());
+    COL_RETURN_IF_ERROR(CheckpointIfDue());
   }
+  return Status::Ok();
+}
+
+Status LearnerProcess::TrainOnPolicy() {
+  const int n = t_.dapg.trajectories_per_iteration;
+  OnPolicyEpisodes episodes(spec_.obs_dim, spec_.action_dim);
+  episodes.Expect(learner_->weights_version());
+  const SampleSpec request{
+      .batch_size = kOnPolicyRows, .expert_only = false, .timeout = std::chrono::milliseconds(100)};
+  Batch batch;
+  auto last_log = Clock::now();
+  while (!Stopping() && replay_->inserts_total() < static_cast<uint64_t>(t_.env_steps)) {
+    COL_ASSIGN_OR_RETURN(const bool got, replay_->Sample(request, &batch));
+    if (got) COL_RETURN_IF_ERROR(episodes.Add(batch));
+    if (episodes.complete() >= n) {
+      const Batch iteration = episodes.Take(n);
+      double returns = 0;
+      for (const float r : iteration.reward) returns += r;
+      COL_RETURN_IF_ERROR(learner_->Train(iteration, Phase::kTrain));
+      COL_RETURN_IF_ERROR(learner_->Publish());
+      const UpdateStats& u = learner_->last_stats();
+      spdlog::info(
+          "DAPG iteration on {} episodes of weights version {} ({} steps, mean return {:.1f}): "
+          "kl {:.4f}, baseline mse {:.3g}; weights version {} published ({} rows of older "
+          "versions dropped so far)",
+          n, episodes.expected(), iteration.size, returns / n, u.loss_actor, u.loss_q,
+          learner_->weights_version(), episodes.dropped_rows());
+      episodes.Expect(learner_->weights_version());
+      last_log = Clock::now();
+    } else if (ToSeconds(Clock::now() - last_log) >= 30.0) {
+      spdlog::info(
+          "DAPG: {} of the {} episodes an iteration needs are in for weights version {} ({} "
+          "running)",
+          episodes.complete(), n, episodes.expected(), episodes.in_progress());
+      last_log = Clock::now();
+    }
+    COL_RETURN_IF_ERROR(Housekeeping(/*rl=*/true, /*force=*/!got));
+    COL_RETURN_IF_ERROR(CheckpointIfDue());
+  }
+  return Status::Ok();
+}
+
+Status LearnerProcess::Run(const std::string& config_text) {
+  COL_RETURN_IF_ERROR(Open(config_text));
+  spdlog::info("col-learner: variant {} on {}, domain {}, {} requests in flight",
+               t_.learner.variant, t_.env, participant_->domain_id(),
+               IsDapg(t_) ? 1 : c_.max_in_flight);
+  COL_RETURN_IF_ERROR(WaitForReplay());
+  COL_RETURN_IF_ERROR(
+      learner_->Pretrain([this] { return Stopping(); },
+                         [this] { return Housekeeping(/*rl=*/false, /*force=*/false); }));
+  learner_->StartRl();
+  if (!Stopping()) {
+    COL_RETURN_IF_ERROR(learner_->Publish());
+    COL_RETURN_IF_ERROR(Checkpoint());
+    spdlog::info("RL phase: weights version {} published", learner_->weights_version());
+  }
+  COL_RETURN_IF_ERROR(IsDapg(t_) ? TrainOnPolicy() : TrainOffPolicy());
   // Collect the evaluations still arriving for a moment, then the final row and checkpoint.
   const auto until = Clock::now() + std::chrono::seconds(1);
   while (Clock::now() < until) {
@@ -325,10 +398,6 @@ Status LearnerProcess::Run(const std::string& config_text) {
 Status RunLearner(const LearnerServiceConfig& config, const std::string& resolved_config_text,
                   const std::atomic<bool>& stop) {
   COL_RETURN_IF_ERROR(ValidateTrainConfig(config.train));
-  if (IsDapg(config.train)) {
-    return InvalidArgument(
-        "variant: dapg trains in col-train only (its distributed path is not built)");
-  }
   if (config.max_in_flight < 1) return InvalidArgument("max_in_flight: must be >= 1");
   if (config.publish_every < 1) return InvalidArgument("publish_every: must be >= 1");
   if (config.weights_hold_ms < 0) return InvalidArgument("weights_hold_ms: must be >= 0");

@@ -194,7 +194,11 @@ TEST(ActorTest, TheLoopStampsEpisodesAndTheAdderReceivesEverySteps) {
   envs.push_back(std::move(env).value());
   EnvironmentLoop loop(std::move(envs), &actor, LoopConfig{.actor_id = 0, .seed = 1},
                        [&](const EpisodeSummary& e) { episodes.push_back(e); });
+  EXPECT_TRUE(loop.between_episodes());
+  ASSERT_TRUE(loop.StepAll().ok());
+  EXPECT_FALSE(loop.between_episodes());  // an on-policy actor keeps its weights now
   while (episodes.empty()) ASSERT_TRUE(loop.StepAll().ok());
+  EXPECT_TRUE(loop.between_episodes());  // the one episode ended; the next not begun
   ASSERT_TRUE(loop.AbortEpisodes().ok());
   EXPECT_EQ(steps_sent, loop.env_steps());
   EXPECT_EQ(episodes[0].policy_version(), 4u);

@@ -163,6 +163,33 @@ TEST_F(LaunchTopologyTest, PerVariantPassesThePrioritizedSelector) {
       "uniform");
 }
 
+// DAPG over DDS: the replay serves every row once through the queue and holds
+// the actors a bounded lead ahead of the learner, the actors act with the
+// Gaussian policy, and every iteration (one learner update of many episodes) is
+// evaluated.
+TEST_F(LaunchTopologyTest, DapgRunsOnPolicyThroughTheQueue) {
+  train_.learner.variant = "dapg";
+  train_.noise = "policy";
+  train_.num_envs = 1;
+  const Topology t = BuildTopology(train_, options_, ctx_);
+  const ChildSpec& replay = Child(t, "col-replay");
+  EXPECT_EQ(FlagValue(replay.args, "--selector"), "queue");
+  // Every row sampled once; the actors held 1000 rows ahead of the learner.
+  EXPECT_EQ(FlagValue(replay.args, "--samples-per-insert"), "1");
+  EXPECT_EQ(FlagValue(replay.args, "--min-size"), "1");
+  EXPECT_EQ(FlagValue(replay.args, "--error-buffer"), "1000");
+  EXPECT_TRUE(Has(replay.args, "--block-inserts"));
+  EXPECT_EQ(FlagValue(replay.restart_args, "--error-buffer"), "1000");
+  EXPECT_EQ(FlagValue(replay.args, "--demos"), "/data/demos.pb");
+  for (int i = 0; i < 2; ++i) {
+    const ChildSpec& a = Child(t, "col-actor-" + std::to_string(i));
+    EXPECT_EQ(FlagValue(a.args, "--noise"), "policy");
+    EXPECT_EQ(FlagValue(a.args, "--num-envs"), "1");
+  }
+  EXPECT_EQ(EvalEveryUpdates(train_), 1u);
+  EXPECT_EQ(FlagValue(Child(t, "col-evaluator-0").args, "--eval-every-updates"), "1");
+}
+
 TEST_F(LaunchTopologyTest, StatsSecondsReachesEveryChild) {
   options_.stats_seconds = 0.5;
   options_.evaluators = 2;

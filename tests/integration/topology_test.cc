@@ -5,7 +5,8 @@
 // the exact 25/75 ratio, weight versions advance at the actors, evaluation
 // episodes are recorded; shutdown leaves no process and no shared-memory file
 // of the domain. A second run kills an actor with SIGKILL mid-run; a third
-// checks that a late-joining subscriber gets the current weights at once.
+// checks that a late-joining subscriber gets the current weights at once; a
+// fourth trains DAPG on-policy over the same topology.
 // Under ASan+UBSan (COL_SANITIZED) every process is several times slower: the
 // runs use smaller networks and batches and get longer deadlines, and the test
 // checks the same properties.
@@ -19,6 +20,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "idl/dds/participant.h"
@@ -242,6 +244,100 @@ TEST_F(TopologyTest, ShortCoLRunOverDds) {
   EXPECT_TRUE(ProcessesMentioning(out).empty());
   batches = Status(Cancelled("done"));
   stats = Status(Cancelled("done"));
+  observer_.reset();
+  EXPECT_EQ(LeftInShm(), std::vector<std::string>{});
+}
+
+// DAPG over DDS: two actors act with the Gaussian policy and stream to the
+// replay's queue; the learner rebuilds whole episodes of the policy version it
+// published last, takes an iteration on 4 of them and publishes the next
+// version at once. On the wire every episode is one version's (an on-policy
+// actor takes new weights only between episodes); in the learner's log every
+// iteration trained on the version published just before it.
+TEST_F(TopologyTest, DapgTrainsOnItsOwnEpisodesOverDds) {
+  auto chunks = dds::Reader<TransitionChunk>::Create(*observer_, dds::kTransitions);
+  ASSERT_TRUE(chunks.ok());
+  const std::string out = dir_ + "/dapg";
+  ChildProcess launch = Launch({"--config",
+                                std::string(COL_CONFIG_DIR) + "/dapg-lunar-dense.toml",
+                                "--demos",
+                                demos_,
+                                "--out",
+                                out,
+                                "--env-steps",
+                                "16000",
+                                "--dapg-trajectories-per-iteration",
+                                "4",
+                                "--eval-episodes",
+                                "2",
+                                "--actors",
+                                "2",
+                                "--evaluators",
+                                "1",
+                                "--dds-domain",
+                                std::to_string(domain_),
+                                "--progress-seconds",
+                                "1",
+                                "--no-plot"},
+                               dir_ + "/launch.log");
+  ASSERT_GT(launch.pid(), 0);
+  // (actor, incarnation, episode) -> the policy versions its steps were acted by.
+  std::map<std::tuple<uint32_t, uint64_t, uint64_t>, std::set<uint64_t>> versions;
+  const auto until = Clock::now() + kRunDeadline;
+  while (launch.running() && Clock::now() < until) {
+    auto taken = chunks->WaitTake(milliseconds(50));
+    ASSERT_TRUE(taken.ok());
+    for (const TransitionChunk& c : *taken) {
+      auto& v = versions[{c.actor_id(), c.incarnation(), c.episode_id()}];
+      v.insert(c.policy_version());
+      for (uint64_t step_version : c.step_policy_version()) v.insert(step_version);
+    }
+  }
+  const int rc = launch.Wait(seconds(60));
+  const std::string learner_log = ReadFile(out + "/logs/col-learner.log");
+  ASSERT_EQ(rc, 0) << ReadFile(dir_ + "/launch.log") << learner_log;
+
+  EXPECT_GT(versions.size(), 12u);  // at least 3 iterations of 4 episodes
+  for (const auto& [key, v] : versions) {
+    EXPECT_EQ(v.size(), 1u) << "actor " << std::get<0>(key) << " episode " << std::get<2>(key)
+                            << " was acted by " << v.size() << " policy versions";
+  }
+  // Each iteration on the version published last; the next published at once.
+  std::vector<long long> trained;
+  size_t from = 0, end = 0;
+  for (long long v; (v = NumberAfter(learner_log, "episodes of weights version ", from, &end)) >= 0;
+       from = end) {
+    trained.push_back(v);
+  }
+  ASSERT_GE(trained.size(), 3u) << learner_log;
+  EXPECT_NE(learner_log.find("DAPG iteration on 4 episodes"), std::string::npos) << learner_log;
+  for (size_t k = 1; k < trained.size(); ++k) EXPECT_EQ(trained[k], trained[k - 1] + 1) << k;
+
+  // Both actors' training episodes reached the learner; iterations were evaluated.
+  const std::string episodes = ReadFile(out + "/episodes.csv");
+  std::istringstream lines(episodes);
+  std::string line;
+  std::getline(lines, line);
+  std::set<int> actors;
+  int evals = 0;
+  while (std::getline(lines, line)) {
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    for (std::string cell; std::getline(ls, cell, ',');) f.push_back(cell);
+    ASSERT_GE(f.size(), 8u) << line;
+    if (f[3] == "1") {
+      ++evals;
+    } else {
+      actors.insert(std::stoi(f[1]));
+    }
+  }
+  EXPECT_EQ(actors, (std::set<int>{0, 1}));
+  EXPECT_GE(evals, 4);
+  EXPECT_NE(ReadFile(out + "/metrics.csv").find(",train,"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(out + "/checkpoints/learner.ckpt"));
+
+  EXPECT_TRUE(ProcessesMentioning(out).empty());
+  chunks = Status(Cancelled("done"));
   observer_.reset();
   EXPECT_EQ(LeftInShm(), std::vector<std::string>{});
 }

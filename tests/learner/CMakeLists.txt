@@ -6,5 +6,5 @@ col_test(train_test SOURCES run_files_test.cc configs_test.cc resume_test.cc lea
   dapg_train_test.cc weights_hold_test.cc
   LIBS col_trainer col_learner_service)
 col_test(dapg_test
-  SOURCES dapg_math_test.cc dapg_gae_test.cc dapg_learner_test.cc
+  SOURCES dapg_math_test.cc dapg_gae_test.cc dapg_learner_test.cc on_policy_episodes_test.cc
   LIBS col_learner col_envsim)

@@ -123,6 +123,36 @@ TEST(ReplayTableTest, QueueServesEachAgentItemOnceInOrder) {
   EXPECT_NE(empty.status().message().find("0 unsampled"), std::string::npos);
 }
 
+TEST(ReplayTableTest, QueueBatchesCarryEachRowsActorAndEpisodeAndOthersDoNot) {
+  auto table = testing::MakeTable(testing::OpenConfig("queue", 1000));
+  // Two actors' chunks interleaved: actor 3's episode 40, actor 5's episode 7.
+  ASSERT_TRUE(table->InsertChunk(IndexedChunk(3, 40, /*actor=*/3, /*sequence=*/0)).ok());
+  TransitionChunk other = IndexedChunk(2, 7, /*actor=*/5, /*sequence=*/0);
+  ASSERT_TRUE(table->InsertChunk(other).ok());
+  auto batch = table->Sample(5, false, milliseconds(0));
+  ASSERT_TRUE(batch.ok()) << batch.status().ToString();
+  EXPECT_EQ(batch->actor_id, (std::vector<uint32_t>{3, 3, 3, 5, 5}));
+  EXPECT_EQ(batch->episode_id, (std::vector<uint64_t>{40, 40, 40, 7, 7}));
+  SampleBatch proto;
+  BatchToProto(*batch, &proto);
+  auto back = BatchFromProto(proto);
+  ASSERT_TRUE(back.ok()) << back.status().ToString();
+  EXPECT_EQ(back->actor_id, batch->actor_id);
+  EXPECT_EQ(back->episode_id, batch->episode_id);
+  proto.mutable_episode_id()->RemoveLast();
+  EXPECT_NE(BatchFromProto(proto).status().message().find("episode_id has 4"), std::string::npos);
+  // Expert-only draws (pre-training) and the other selectors carry none.
+  ASSERT_TRUE(table->InsertDemoEpisodes({testing::IndexedEpisode(10, 0)}).ok());
+  auto expert = table->Sample(4, true, milliseconds(0));
+  ASSERT_TRUE(expert.ok());
+  EXPECT_TRUE(expert->actor_id.empty() && expert->episode_id.empty());
+  auto uniform = testing::MakeTable(testing::OpenConfig("uniform", 1000));
+  ASSERT_TRUE(uniform->InsertChunk(IndexedChunk(5, 0)).ok());
+  auto drawn = uniform->Sample(4, false, milliseconds(0));
+  ASSERT_TRUE(drawn.ok()) << drawn.status().ToString();
+  EXPECT_TRUE(drawn->actor_id.empty() && drawn->episode_id.empty());
+}
+
 TEST(ReplayTableTest, ARetransmittedChunkIsRejectedAsDuplicateAndCountsStayConserved) {
   auto table = testing::MakeTable(testing::OpenConfig("fixed_ratio", 1000));
   TransitionChunk chunk = IndexedChunk(8, 0, /*actor=*/4, /*sequence=*/0);
