@@ -7,7 +7,7 @@
 //   COL_GOLDEN_RECORD=1 build/release/bin/golden_test
 // The data depends on the floating-point code the compiler emits for this CPU
 // (-march=native), so it is registered for the Release build only and records
-// the CPU it was made on.
+// the CPU it was made on (model and vector extensions).
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -101,13 +101,31 @@ std::string CheckpointDigest(const std::string& run) {
   return out.str();
 }
 
+// The CPU model and the vector extensions -march=native compiles for: two
+// "AMD EPYC" of other generations (AVX2 only, or AVX-512 too) round differently.
 std::string CpuModel() {
   std::ifstream in("/proc/cpuinfo");
-  std::string line;
+  std::string line, model = "unknown", flags;
   while (std::getline(in, line)) {
-    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+    if (line.rfind("model name", 0) == 0 && model == "unknown") {
+      model = line.substr(line.find(':') + 2);
+    } else if (line.rfind("flags", 0) == 0 && flags.empty()) {
+      flags.assign(1, ' ');
+      flags += line.substr(line.find(':') + 2);
+      flags += ' ';
+    }
   }
-  return "unknown";
+  // Appended piecewise: GCC 12's -Wrestrict misfires on literal + string (PR105651).
+  std::string out = model;
+  for (const char* f : {"avx2", "fma", "avx512f", "avx512bw", "avx512vl", "avx512_bf16"}) {
+    std::string needle(1, ' ');
+    needle += f;
+    needle += ' ';
+    if (flags.find(needle) == std::string::npos) continue;
+    out += out.size() == model.size() ? ';' : ' ';
+    out += f;
+  }
+  return out;
 }
 
 TEST(GoldenTest, ShortCoLRunReproducesTheRecordedRunBitForBit) {
@@ -157,8 +175,11 @@ TEST(GoldenTest, ShortCoLRunReproducesTheRecordedRunBitForBit) {
     GTEST_SKIP() << "recorded into " << kData;
   }
   const std::string recorded_on = ReadText(kData + "/cpu.txt");
-  const std::string note = "recorded on CPU '" + recorded_on.substr(0, recorded_on.size() - 1) +
-                           "', this is '" + CpuModel() + "'";
+  const std::string note =
+      "recorded on CPU '" + recorded_on.substr(0, recorded_on.size() - 1) + "', this is '" +
+      CpuModel() +
+      "' (another CPU rounds differently: re-record on this one from the commit before your "
+      "change, then check your change against it)";
   EXPECT_EQ(ReadText(kData + "/metrics.csv"), metrics) << note;
   {
     std::istringstream rows(interventions);
