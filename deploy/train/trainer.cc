@@ -158,10 +158,15 @@ Status Run::Setup(const std::string& config_text) {
       on_episode);
   std::vector<std::unique_ptr<envsim::Environment>> eval_envs;
   eval_envs.push_back(std::move(probe));
-  eval_loop_ = std::make_unique<actors::EnvironmentLoop>(
-      std::move(eval_envs), actor_.get(),
-      actors::LoopConfig{.actor_id = 1000000, .seed = c_.seed, .discount = Discount(c_)},
-      on_episode);
+  // A named config, noise "none" said: GCC 12's -Wmaybe-uninitialized misfires on
+  // the defaulted std::string of a designated-initializer temporary (portable build).
+  actors::LoopConfig eval_config;
+  eval_config.actor_id = 1000000;
+  eval_config.seed = c_.seed;
+  eval_config.noise.kind = "none";
+  eval_config.discount = Discount(c_);
+  eval_loop_ = std::make_unique<actors::EnvironmentLoop>(std::move(eval_envs), actor_.get(),
+                                                         eval_config, on_episode);
 
   const bool have_checkpoint = std::filesystem::exists(CheckpointDir() + "/learner.ckpt", ec);
   if (c_.resume && have_checkpoint) {
