@@ -55,6 +55,35 @@ constexpr int kPretrainSteps = 600;
 // How long one run may take before the test gives up on it.
 constexpr seconds kRunDeadline{kSanitized ? 420 : 240};
 
+// What a run's episodes.csv holds: the actors of its training episodes and the
+// number of evaluation episodes; bad_line is the first row with too few cells.
+struct EpisodeCounts {
+  std::set<int> training_actors;
+  int evaluations = 0;
+  std::string bad_line;
+};
+EpisodeCounts CountEpisodes(const std::string& path) {
+  EpisodeCounts counts;
+  std::istringstream lines(ReadFile(path));
+  std::string line;
+  std::getline(lines, line);
+  while (std::getline(lines, line)) {
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    for (std::string cell; std::getline(ls, cell, ',');) f.push_back(cell);
+    if (f.size() < 8u) {
+      if (counts.bad_line.empty()) counts.bad_line = line;
+      continue;
+    }
+    if (f[3] == "1") {
+      ++counts.evaluations;
+    } else {
+      counts.training_actors.insert(std::stoi(f[1]));
+    }
+  }
+  return counts;
+}
+
 class TopologyTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -215,23 +244,10 @@ TEST_F(TopologyTest, ShortCoLRunOverDds) {
   EXPECT_GE(rl_batches, static_cast<int>(replay_inserts * 3 / 10));
 
   // Evaluation episodes were recorded and turned into metrics rows.
-  const std::string episodes = ReadFile(out + "/episodes.csv");
-  std::istringstream lines(episodes);
-  std::string line;
-  std::getline(lines, line);
-  std::set<int> actors;
-  int evals = 0;
-  while (std::getline(lines, line)) {
-    std::vector<std::string> f;
-    std::stringstream ls(line);
-    for (std::string cell; std::getline(ls, cell, ',');) f.push_back(cell);
-    ASSERT_GE(f.size(), 8u) << line;
-    if (f[3] == "1") {
-      ++evals;
-    } else {
-      actors.insert(std::stoi(f[1]));
-    }
-  }
+  const EpisodeCounts counts = CountEpisodes(out + "/episodes.csv");
+  ASSERT_TRUE(counts.bad_line.empty()) << counts.bad_line;
+  const std::set<int>& actors = counts.training_actors;
+  const int evals = counts.evaluations;
   EXPECT_EQ(actors, (std::set<int>{0, 1}));
   EXPECT_GE(evals, 3);
   const std::string metrics = ReadFile(out + "/metrics.csv");
@@ -314,23 +330,10 @@ TEST_F(TopologyTest, DapgTrainsOnItsOwnEpisodesOverDds) {
   for (size_t k = 1; k < trained.size(); ++k) EXPECT_EQ(trained[k], trained[k - 1] + 1) << k;
 
   // Both actors' training episodes reached the learner; iterations were evaluated.
-  const std::string episodes = ReadFile(out + "/episodes.csv");
-  std::istringstream lines(episodes);
-  std::string line;
-  std::getline(lines, line);
-  std::set<int> actors;
-  int evals = 0;
-  while (std::getline(lines, line)) {
-    std::vector<std::string> f;
-    std::stringstream ls(line);
-    for (std::string cell; std::getline(ls, cell, ',');) f.push_back(cell);
-    ASSERT_GE(f.size(), 8u) << line;
-    if (f[3] == "1") {
-      ++evals;
-    } else {
-      actors.insert(std::stoi(f[1]));
-    }
-  }
+  const EpisodeCounts counts = CountEpisodes(out + "/episodes.csv");
+  ASSERT_TRUE(counts.bad_line.empty()) << counts.bad_line;
+  const std::set<int>& actors = counts.training_actors;
+  const int evals = counts.evaluations;
   EXPECT_EQ(actors, (std::set<int>{0, 1}));
   EXPECT_GE(evals, 4);
   EXPECT_NE(ReadFile(out + "/metrics.csv").find(",train,"), std::string::npos);
