@@ -129,6 +129,12 @@ class TopologyTest : public ::testing::Test {
     return ChildProcess(COL_LAUNCH_BIN, args, log, {"COL_DDS_DOMAIN=" + std::to_string(domain_)});
   }
 
+  // 2 actors and 1 evaluator on the test's domain, progress every second, no plot.
+  std::vector<std::string> TopologyFlags() const {
+    return {"--actors",           "2", "--evaluators", "1", "--dds-domain", std::to_string(domain_),
+            "--progress-seconds", "1", "--no-plot"};
+  }
+
   std::vector<std::string> Args(const std::string& out, int env_steps) const {
     std::vector<std::string> args = {"--config",
                                      std::string(COL_CONFIG_DIR) + "/col-lunar-dense.toml",
@@ -147,16 +153,9 @@ class TopologyTest : public ::testing::Test {
                                      "--min-replay-size",
                                      "500",
                                      "--batch-size",
-                                     std::to_string(kBatchSize),
-                                     "--actors",
-                                     "2",
-                                     "--evaluators",
-                                     "1",
-                                     "--dds-domain",
-                                     std::to_string(domain_),
-                                     "--progress-seconds",
-                                     "1",
-                                     "--no-plot"};
+                                     std::to_string(kBatchSize)};
+    const std::vector<std::string> topology = TopologyFlags();
+    args.insert(args.end(), topology.begin(), topology.end());
     if (kSanitized) {  // smaller networks than the config's 3 x 128
       for (const char* flag : {"--actor-hidden", "--critic-hidden"}) {
         args.insert(args.end(), {flag, "64", "64"});
@@ -274,28 +273,21 @@ TEST_F(TopologyTest, DapgTrainsOnItsOwnEpisodesOverDds) {
   auto chunks = dds::Reader<TransitionChunk>::Create(*observer_, dds::kTransitions);
   ASSERT_TRUE(chunks.ok());
   const std::string out = dir_ + "/dapg";
-  ChildProcess launch = Launch({"--config",
-                                std::string(COL_CONFIG_DIR) + "/dapg-lunar-dense.toml",
-                                "--demos",
-                                demos_,
-                                "--out",
-                                out,
-                                "--env-steps",
-                                "16000",
-                                "--dapg-trajectories-per-iteration",
-                                "4",
-                                "--eval-episodes",
-                                "2",
-                                "--actors",
-                                "2",
-                                "--evaluators",
-                                "1",
-                                "--dds-domain",
-                                std::to_string(domain_),
-                                "--progress-seconds",
-                                "1",
-                                "--no-plot"},
-                               dir_ + "/launch.log");
+  std::vector<std::string> args = {"--config",
+                                   std::string(COL_CONFIG_DIR) + "/dapg-lunar-dense.toml",
+                                   "--demos",
+                                   demos_,
+                                   "--out",
+                                   out,
+                                   "--env-steps",
+                                   "16000",
+                                   "--dapg-trajectories-per-iteration",
+                                   "4",
+                                   "--eval-episodes",
+                                   "2"};
+  const std::vector<std::string> topology = TopologyFlags();
+  args.insert(args.end(), topology.begin(), topology.end());
+  ChildProcess launch = Launch(args, dir_ + "/launch.log");
   ASSERT_GT(launch.pid(), 0);
   // (actor, incarnation, episode) -> the policy versions its steps were acted by.
   std::map<std::tuple<uint32_t, uint64_t, uint64_t>, std::set<uint64_t>> versions;
