@@ -196,6 +196,7 @@ Status CoLLearner::Update(const Batch& batch, Phase phase, UpdateStats* stats) {
     w.a = 0.0f;
     w.bc = 1.0f;
   } else {
+    w.q_filter = s.config.q_filter && phase == Phase::kTrain;
     ComputeTdTargets(s.actor_target, s.critic_target, s.batch, s.config.gamma, &s.workspace);
     if (s.config.twin_critic) {
       // y is monotone in Q' (gamma >= 0, not_done in {0, 1}), so the smaller y is

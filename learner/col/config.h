@@ -71,6 +71,10 @@ struct CoLConfig {
   // critic, trained on the same targets; the TD target takes the smaller of the two
   // target critics' Q. The actor follows the first critic.
   bool twin_critic = false;
+  // From outside the paper (Nair et al. 2018's Q-filter): in the RL phase, BC only on
+  // the rows where the critic prefers the batch's action, Q(s, a) > Q(s, pi(s)).
+  // Pre-training is unfiltered (the critic has seen nothing but the demonstrations).
+  bool q_filter = false;
 
   // Input scaling (authors' early code: reward_scale 0.01, obs_clip 5).
   float reward_scale = 1.0f;  // rewards are multiplied by this before the TD target

@@ -46,20 +46,32 @@ ActorLossValue ActorLoss(const nn::Mlp& actor, const nn::Mlp& critic, const Trai
   const nn::Matrix& pi = actor.Forward(batch.obs, nn::Matrix(), &ws->actor);
   ActorLossValue v;
   ws->d_action.resize(action_dim, n);
-  if (weights.a != 0.0f) {
+  const nn::RowVector* bc_mask = &batch.bc_mask;
+  if (weights.a != 0.0f || weights.q_filter) {
     const nn::Matrix& q = critic.Forward(batch.obs, pi, &ws->critic);
     v.a = -static_cast<double>(q.sum()) / n;
-    if (grad != nullptr) {
+    if (weights.q_filter) {
+      const nn::Matrix& q_data = critic.Forward(batch.obs, batch.action, &ws->critic_data);
+      ws->bc_mask =
+          batch.bc_mask.array() * (q_data.row(0).array() > q.row(0).array()).cast<float>();
+      bc_mask = &ws->bc_mask;
+    }
+    if (grad != nullptr && weights.a != 0.0f) {
       ws->d_q.setConstant(1, n, -weights.a / static_cast<float>(n));
       critic.Backward(&ws->critic, ws->d_q, nullptr, &ws->d_action, nullptr);
+    } else if (grad != nullptr) {
+      ws->d_action.setZero();
     }
   } else if (grad != nullptr) {
     ws->d_action.setZero();
   }
-  const float bc_count = batch.bc_mask.sum();
-  if (bc_count > 0.0f) {
-    const float norm = 1.0f / (bc_count * static_cast<float>(action_dim));
-    ws->bc_diff.noalias() = (pi - batch.action) * batch.bc_mask.asDiagonal();
+  // The mean over the BC rows: the rows the Q-filter drops count as 0, so the
+  // term's scale does not grow as the filter keeps fewer.
+  const float bc_rows = batch.bc_mask.sum();
+  if (bc_rows > 0.0f) {
+    v.bc_kept = weights.q_filter ? static_cast<double>(bc_mask->sum() / bc_rows) : 1.0;
+    const float norm = 1.0f / (bc_rows * static_cast<float>(action_dim));
+    ws->bc_diff.noalias() = (pi - batch.action) * bc_mask->asDiagonal();
     v.bc = static_cast<double>(ws->bc_diff.squaredNorm()) * norm;
     if (grad != nullptr && weights.bc != 0.0f)
       ws->d_action += (2.0f * weights.bc * norm) * ws->bc_diff;

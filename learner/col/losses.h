@@ -26,16 +26,21 @@ struct LossWeights {
   float bc = 1.0f;
   float l2q = 1e-5f;
   float l2pi = 1e-5f;
+  // The Q-filter (Nair et al. 2018): BC only on the rows where the critic prefers
+  // the batch's action to the policy's, Q(s, a) > Q(s, pi(s)).
+  bool q_filter = false;
 };
 
 // Scratch reused across steps; reuse with the same batch size allocates nothing.
 struct LossWorkspace {
   nn::MlpTape actor_target, critic_target, critic, actor;
-  nn::RowVector target;  // y_i
-  nn::RowVector td;      // y_i - Q(s_i, a_i)
-  nn::Matrix d_q;        // 1 x n
-  nn::Matrix d_action;   // action_dim x n
-  nn::Matrix bc_diff;    // action_dim x n
+  nn::MlpTape critic_data;  // Q(s, a) for the Q-filter
+  nn::RowVector target;     // y_i
+  nn::RowVector td;         // y_i - Q(s_i, a_i)
+  nn::Matrix d_q;           // 1 x n
+  nn::Matrix d_action;      // action_dim x n
+  nn::Matrix bc_diff;       // action_dim x n
+  nn::RowVector bc_mask;    // n, the batch's BC mask after the Q-filter
 };
 
 // y_i = r_i + gamma * not_done_i * Q'(s'_i, pi'(s'_i)) into ws->target.
@@ -55,14 +60,15 @@ CriticLossValue CriticLoss(const nn::Mlp& critic, const TrainingBatch& batch,
                            const LossWeights& weights, LossWorkspace* ws, nn::MlpParams* grad);
 
 struct ActorLossValue {
-  double total = 0;  // lambda_a * a + lambda_bc * bc + lambda_l2pi * l2
-  double a = 0;      // -mean_i Q(s_i, pi(s_i))
-  double bc = 0;     // mean over BC samples and action dims of (pi(s) - a)^2 (0 if none)
-  double l2 = 0;     // sum over actor weight matrices of W^2 / 2
+  double total = 0;    // lambda_a * a + lambda_bc * bc + lambda_l2pi * l2
+  double a = 0;        // -mean_i Q(s_i, pi(s_i))
+  double bc = 0;       // mean over BC samples and action dims of (pi(s) - a)^2 (0 if none)
+  double l2 = 0;       // sum over actor weight matrices of W^2 / 2
+  double bc_kept = 0;  // share of the BC rows the Q-filter kept (1 without it; 0 if none)
 };
 
-// The actor's loss through `critic` (not changed); lambda_a = 0 skips the
-// critic entirely. With `grad`, its gradient with respect to the actor.
+// The actor's loss through `critic` (not changed); lambda_a = 0 without the
+// Q-filter skips the critic entirely. With `grad`, its gradient with respect to the actor.
 ActorLossValue ActorLoss(const nn::Mlp& actor, const nn::Mlp& critic, const TrainingBatch& batch,
                          const LossWeights& weights, LossWorkspace* ws, nn::MlpParams* grad);
 

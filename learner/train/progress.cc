@@ -70,7 +70,7 @@ std::string ProgressLine::Format(const ProgressState& s, double env_steps_per_s,
 void ProgressLine::Update(const ProgressState& s, bool force) {
   const auto now = std::chrono::steady_clock::now();
   const double dt = std::chrono::duration<double>(now - last_).count();
-  if (!force && dt < period_) return;
+  if (!force && (period_ <= 0 || dt < period_)) return;  // period 0: the forced (last) line only
   // A counter that went back (a replay restored from an older checkpoint, a
   // second replay's stats) is a rate of 0, never an unsigned wrap to 1e19.
   const auto rate = [dt](uint64_t now_count, uint64_t then_count) {

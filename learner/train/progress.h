@@ -35,7 +35,8 @@ class ProgressLine {
   // run's): the first line's rates count only this process's work.
   ProgressLine(double period_seconds, bool interactive, uint64_t env_steps = 0,
                uint64_t updates = 0);
-  // Prints when the period has passed since the last line (or `force`).
+  // Prints when the period has passed since the last line, or with `force`
+  // (the run's last line); a period <= 0 prints the forced lines only.
   void Update(const ProgressState& state, bool force = false);
   // Ends an in-place line with a newline.
   void Finish();

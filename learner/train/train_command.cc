@@ -171,7 +171,8 @@ TrainFlags::TrainFlags(CLI::App* app, TrainConfig* c) : app_(app), config_(c) {
   Bind("eval_seed", &c->eval_seed, "First evaluation seed");
   Bind("log_every", &c->log_every, "Env steps (pre-training: updates) between metrics rows");
   Bind("checkpoint_every", &c->checkpoint_every, "Env steps between checkpoints (0: at the end)");
-  Bind("progress_seconds", &c->progress_seconds, "Seconds between progress lines");
+  Bind("progress_seconds", &c->progress_seconds,
+       "Seconds between progress lines (0: the last line only)");
 
   BindLearner("lambda_q1", &CoLConfig::lambda_q1, "Weight of the 1-step TD loss");
   BindLearner("lambda_bc", &CoLConfig::lambda_bc, "Weight of behaviour cloning");
@@ -204,6 +205,8 @@ TrainFlags::TrainFlags(CLI::App* app, TrainConfig* c) : app_(app), config_(c) {
               "No bootstrap at time-limit ends (authors' code)");
   BindLearner("twin_critic", &CoLConfig::twin_critic,
               "Two critics, TD target from the smaller target Q (TD3; not in the paper)");
+  BindLearner("q_filter", &CoLConfig::q_filter,
+              "RL-phase BC only where Q(s, a) > Q(s, pi(s)) (Nair et al.; not in the paper)");
   BindLearner("use_importance_weights", &CoLConfig::use_importance_weights,
               "Weight the TD loss by PER importance weights");
   BindLearner("reward_scale", &CoLConfig::reward_scale, "Reward multiplier before the TD target");

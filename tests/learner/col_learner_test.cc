@@ -428,6 +428,33 @@ TEST(CoLLearnerTest, TwinCriticCheckpointsResumeBitForBitAndDoNotMixWithOneCriti
   EXPECT_EQ(twin_fresh.critic().SerializeAsString(), fresh_a.critic().SerializeAsString());
 }
 
+// q_filter leaves pre-training alone (bit for bit) and filters BC in the RL
+// phase: the same critic and Q term, a smaller BC term.
+TEST(CoLLearnerTest, QFilterAppliesToTheRlPhaseOnly) {
+  CoLConfig c = SmallConfig();
+  auto plain = MakeLearner(c);
+  c.q_filter = true;
+  auto filtered = MakeLearner(c);
+  UpdateStats a, b;
+  for (int i = 0; i < 3; ++i) {
+    const Batch pre = MakeBatch(32, kObs, kAct, 32, 60 + i);
+    ASSERT_TRUE(plain->Update(pre, Phase::kPretrain, &a).ok());
+    ASSERT_TRUE(filtered->Update(pre, Phase::kPretrain, &b).ok());
+    EXPECT_EQ(a.loss_bc, b.loss_bc);
+  }
+  LearnerCheckpoint ca, cb;
+  plain->SaveCheckpoint(&ca);
+  filtered->SaveCheckpoint(&cb);
+  EXPECT_EQ(ca.SerializeAsString(), cb.SerializeAsString());
+
+  const Batch rl = MakeBatch(32, kObs, kAct, 16, 70);
+  ASSERT_TRUE(plain->Update(rl, Phase::kTrain, &a).ok());
+  ASSERT_TRUE(filtered->Update(rl, Phase::kTrain, &b).ok());
+  EXPECT_EQ(a.loss_q, b.loss_q);
+  EXPECT_EQ(a.loss_actor, b.loss_actor);
+  EXPECT_LT(b.loss_bc, a.loss_bc);
+}
+
 // learner_checkpoint_fuzz's first long run (session 9): a checkpoint whose pretraining
 // counter was 4.5e280 reached a double-to-uint64 cast (UB). A counter that is not a whole
 // number in [0, 2^53] is now refused, naming it, and the learner is unchanged.

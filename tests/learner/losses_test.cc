@@ -167,5 +167,49 @@ TEST_F(LossesTest, BcAppliesToMaskedSamplesOnly) {
   EXPECT_DOUBLE_EQ(ActorLoss(actor_, critic_, batch_, LossWeights{}, &ws_, nullptr).bc, 0.0);
 }
 
+// The Q-filter (Nair et al.): BC counts only the masked rows where the critic
+// prefers the batch's action, Q(s, a) > Q(s, pi(s)); the mean stays over every
+// masked row, and the Q term is unchanged.
+TEST_F(LossesTest, QFilterKeepsTheRowsWhereTheCriticPrefersTheBatchAction) {
+  batch_.bc_mask.setOnes();
+  nn::MlpTape t, tq;
+  const Matrix pi = actor_.Forward(batch_.obs, Matrix(), &t);
+  const Matrix q_pi = critic_.Forward(batch_.obs, pi, &tq);
+  nn::MlpTape td;
+  const Matrix q_data = critic_.Forward(batch_.obs, batch_.action, &td);
+  double bc = 0;
+  int kept = 0;
+  for (int i = 0; i < kN; ++i) {
+    if (q_data(0, i) <= q_pi(0, i)) continue;
+    bc += (pi.col(i) - batch_.action.col(i)).squaredNorm();
+    ++kept;
+  }
+  // The random networks must split the rows, or the test shows nothing.
+  ASSERT_GT(kept, 0);
+  ASSERT_LT(kept, kN);
+
+  LossWeights w{0, 1.0f, 1.0f, 0, 0};
+  const ActorLossValue plain = ActorLoss(actor_, critic_, batch_, w, &ws_, nullptr);
+  w.q_filter = true;
+  const ActorLossValue filtered = ActorLoss(actor_, critic_, batch_, w, &ws_, nullptr);
+  EXPECT_NEAR(filtered.bc, bc / (kN * kAct), 1e-6);
+  EXPECT_LT(filtered.bc, plain.bc);
+  EXPECT_DOUBLE_EQ(filtered.bc_kept, static_cast<double>(kept) / kN);
+  EXPECT_DOUBLE_EQ(plain.bc_kept, 1.0);
+  EXPECT_DOUBLE_EQ(filtered.a, plain.a);
+  EXPECT_NEAR(filtered.a, -q_pi.mean(), 1e-6);
+
+  // A row outside the BC mask stays out, whatever the critic says.
+  batch_.bc_mask.setZero();
+  EXPECT_DOUBLE_EQ(ActorLoss(actor_, critic_, batch_, w, &ws_, nullptr).bc, 0.0);
+}
+
+TEST_F(LossesTest, QFilteredActorGradient) {
+  batch_.bc_mask.setOnes();
+  LossWeights w{0, 1.0f, 2.0f, 0, 0.1f};
+  w.q_filter = true;
+  EXPECT_LT(ActorGradError(w), kTolerance);
+}
+
 }  // namespace
 }  // namespace col::learner

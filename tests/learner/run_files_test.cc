@@ -1,6 +1,7 @@
 // The run folder's CSV files and the progress line (learner/train).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -159,6 +160,23 @@ TEST(ProgressLineTest, ACounterGoingBackIsARateOfZero) {
   for (const char* huge : {"18446744", "8971934"}) {
     EXPECT_EQ(line.find(huge), std::string::npos) << line;
   }
+}
+
+// `--progress-seconds 0` printed a line after every update (170k lines in a
+// 300k-step run's log); it now means the forced last line only.
+TEST(ProgressLineTest, AZeroPeriodPrintsOnlyTheForcedLine) {
+  ProgressLine progress(0.0, /*interactive=*/false);
+  ProgressState s;
+  s.phase = "train";
+  ::testing::internal::CaptureStderr();
+  for (uint64_t i = 1; i <= 50; ++i) {
+    s.env_steps = i;
+    progress.Update(s);
+  }
+  progress.Update(s, /*force=*/true);
+  const std::string out = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
+  EXPECT_NE(out.find("env 50"), std::string::npos) << out;
 }
 
 TEST(ProgressLineTest, StateComesFromTheLearnerAndTheCaller) {
