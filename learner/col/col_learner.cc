@@ -196,7 +196,9 @@ Status CoLLearner::Update(const Batch& batch, Phase phase, UpdateStats* stats) {
     w.a = 0.0f;
     w.bc = 1.0f;
   } else {
-    w.q_filter = s.config.q_filter && phase == Phase::kTrain;
+    w.q_filter =
+        s.config.q_filter && phase == Phase::kTrain &&
+        s.learner_step - s.pretrain_steps >= static_cast<uint64_t>(s.config.q_filter_after);
     ComputeTdTargets(s.actor_target, s.critic_target, s.batch, s.config.gamma, &s.workspace);
     if (s.config.twin_critic) {
       // y is monotone in Q' (gamma >= 0, not_done in {0, 1}), so the smaller y is

@@ -87,6 +87,7 @@ Status ValidateConfig(const CoLConfig& c) {
     return bad("expert_fraction", "must be in [0, 1]");
   }
   if (c.threads <= 0) return bad("threads", "must be > 0");
+  if (c.q_filter_after < 0) return bad("q_filter_after", "must be >= 0");
   for (auto [name, widths] :
        {std::pair{"actor_hidden", &c.actor_hidden}, {"critic_hidden", &c.critic_hidden}}) {
     for (int w : *widths) {

@@ -73,8 +73,12 @@ struct CoLConfig {
   bool twin_critic = false;
   // From outside the paper (Nair et al. 2018's Q-filter): in the RL phase, BC only on
   // the rows where the critic prefers the batch's action, Q(s, a) > Q(s, pi(s)).
-  // Pre-training is unfiltered (the critic has seen nothing but the demonstrations).
+  // Pre-training is unfiltered (the critic has seen nothing but the demonstrations),
+  // and so are the first q_filter_after RL updates: from the start, the filter drops
+  // nearly every BC row (the actor maximises the critic it is compared with) and the
+  // policy runs off (docs/results.md, section 6).
   bool q_filter = false;
+  int64_t q_filter_after = 0;  // RL-phase updates before the Q-filter applies
 
   // Input scaling (authors' early code: reward_scale 0.01, obs_clip 5).
   float reward_scale = 1.0f;  // rewards are multiplied by this before the TD target

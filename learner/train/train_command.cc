@@ -207,6 +207,8 @@ TrainFlags::TrainFlags(CLI::App* app, TrainConfig* c) : app_(app), config_(c) {
               "Two critics, TD target from the smaller target Q (TD3; not in the paper)");
   BindLearner("q_filter", &CoLConfig::q_filter,
               "RL-phase BC only where Q(s, a) > Q(s, pi(s)) (Nair et al.; not in the paper)");
+  BindLearner("q_filter_after", &CoLConfig::q_filter_after,
+              "RL-phase updates before the Q-filter applies");
   BindLearner("use_importance_weights", &CoLConfig::use_importance_weights,
               "Weight the TD loss by PER importance weights");
   BindLearner("reward_scale", &CoLConfig::reward_scale, "Reward multiplier before the TD target");

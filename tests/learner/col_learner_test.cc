@@ -428,24 +428,34 @@ TEST(CoLLearnerTest, TwinCriticCheckpointsResumeBitForBitAndDoNotMixWithOneCriti
   EXPECT_EQ(twin_fresh.critic().SerializeAsString(), fresh_a.critic().SerializeAsString());
 }
 
-// q_filter leaves pre-training alone (bit for bit) and filters BC in the RL
-// phase: the same critic and Q term, a smaller BC term.
-TEST(CoLLearnerTest, QFilterAppliesToTheRlPhaseOnly) {
+// q_filter leaves pre-training and the first q_filter_after RL updates alone
+// (bit for bit), then filters BC: the same critic and Q term, a smaller BC term.
+TEST(CoLLearnerTest, QFilterAppliesToTheRlPhaseAfterItsDelay) {
   CoLConfig c = SmallConfig();
   auto plain = MakeLearner(c);
   c.q_filter = true;
+  c.q_filter_after = 2;
   auto filtered = MakeLearner(c);
   UpdateStats a, b;
+  const auto same_networks = [&] {
+    LearnerCheckpoint ca, cb;
+    plain->SaveCheckpoint(&ca);
+    filtered->SaveCheckpoint(&cb);
+    return ca.SerializeAsString() == cb.SerializeAsString();
+  };
   for (int i = 0; i < 3; ++i) {
     const Batch pre = MakeBatch(32, kObs, kAct, 32, 60 + i);
     ASSERT_TRUE(plain->Update(pre, Phase::kPretrain, &a).ok());
     ASSERT_TRUE(filtered->Update(pre, Phase::kPretrain, &b).ok());
     EXPECT_EQ(a.loss_bc, b.loss_bc);
   }
-  LearnerCheckpoint ca, cb;
-  plain->SaveCheckpoint(&ca);
-  filtered->SaveCheckpoint(&cb);
-  EXPECT_EQ(ca.SerializeAsString(), cb.SerializeAsString());
+  for (int i = 0; i < 2; ++i) {  // the delay
+    const Batch rl = MakeBatch(32, kObs, kAct, 16, 65 + i);
+    ASSERT_TRUE(plain->Update(rl, Phase::kTrain, &a).ok());
+    ASSERT_TRUE(filtered->Update(rl, Phase::kTrain, &b).ok());
+    EXPECT_EQ(a.loss_bc, b.loss_bc) << "RL update " << i;
+  }
+  EXPECT_TRUE(same_networks());
 
   const Batch rl = MakeBatch(32, kObs, kAct, 16, 70);
   ASSERT_TRUE(plain->Update(rl, Phase::kTrain, &a).ok());
@@ -453,6 +463,10 @@ TEST(CoLLearnerTest, QFilterAppliesToTheRlPhaseOnly) {
   EXPECT_EQ(a.loss_q, b.loss_q);
   EXPECT_EQ(a.loss_actor, b.loss_actor);
   EXPECT_LT(b.loss_bc, a.loss_bc);
+  EXPECT_FALSE(same_networks());
+
+  c.q_filter_after = -1;
+  EXPECT_NE(ValidateConfig(c).message().find("q_filter_after"), std::string::npos);
 }
 
 // learner_checkpoint_fuzz's first long run (session 9): a checkpoint whose pretraining
