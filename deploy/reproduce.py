@@ -14,8 +14,6 @@ deploy/configs/<variant>-<env>.toml):
   quadrotor  the quadrotor landing task: CoL, DDPG, DAPG, BC (Figure 2 kind)
   ablations  dense and sparse: CoL, CoL-PT, CoL-BC, BC+DDPG (Figure 3 kind)
   buffers    dense and sparse: CoL, CoL+PER (Figure 4 kind)
-  qfilter    dense, sparse and the quadrotor: CoL against CoL+Q-filter (not in the paper:
-             deploy/configs/col-qfilter-*.toml, docs/results.md section 6)
   all        every one of them (a run two experiments share is made once)
 
 The grid is resumable: a finished run is skipped, an interrupted one continues from its
@@ -50,9 +48,6 @@ METHODS = OrderedDict([
     ("CoL", "col"), ("CoL-PT", "col-pt"), ("CoL+PER", "col-per"), ("DAPG", "dapg"),
     ("DDPG", "ddpg"), ("BC", "bc"), ("BC+DDPG", "bc-ddpg"), ("CoL-BC", "col-bc"),
 ])
-# Methods from outside the paper -> the name of their configs (deploy/configs/<name>-<env>.toml).
-EXTRA_METHODS = OrderedDict([("CoL+Q-filter", "col-qfilter")])
-ALL_METHODS = OrderedDict(list(METHODS.items()) + list(EXTRA_METHODS.items()))
 # The paper's Table 1 (dense LunarLanderContinuous-v2, average reward after pre-training,
 # 3 seeds; BC over 100 evaluation episodes): ../shared/notes/col-facts.md.
 PAPER_TABLE1 = OrderedDict([
@@ -69,7 +64,6 @@ FIGURES = OrderedDict([
                    ("fig3-sparse", "sparse", ["CoL", "CoL-PT", "CoL-BC", "BC+DDPG"], [])]),
     ("buffers", [("fig4-dense", "dense", ["CoL", "CoL+PER"], []),
                  ("fig4-sparse", "sparse", ["CoL", "CoL+PER"], [])]),
-    ("qfilter", [(f"qfilter-{e}", e, ["CoL", "CoL+Q-filter"], ["BC"]) for e in ENVS]),
 ])
 GRIDS = OrderedDict([
     ("table1", [("dense", m) for m in METHODS]),
@@ -77,7 +71,6 @@ GRIDS = OrderedDict([
     ("quadrotor", [("quadrotor", m) for m in ("CoL", "DDPG", "DAPG", "BC")]),
     ("ablations", [(e, m) for e in ("dense", "sparse") for m in ("CoL", "CoL-PT", "CoL-BC", "BC+DDPG")]),
     ("buffers", [(e, m) for e in ("dense", "sparse") for m in ("CoL", "CoL+PER")]),
-    ("qfilter", [(e, m) for e in ENVS for m in ("CoL", "CoL+Q-filter", "BC")]),
 ])
 NO_DEMOS = {"DDPG"}  # methods that learn without demonstrations
 BC_EVAL_EPISODES = 100  # the paper evaluated BC over 100 episodes
@@ -109,9 +102,9 @@ def parse_sets(items):
         lhs, eq, value = item.partition("=")
         variants, colon, key = lhs.rpartition(":")
         only = variants.split(",") if colon else None
-        if not eq or not key or (only and any(v not in ALL_METHODS.values() for v in only)):
+        if not eq or not key or (only and any(v not in METHODS.values() for v in only)):
             fail(f"--set {item!r}: expected KEY=VALUE or VARIANT[,VARIANT...]:KEY=VALUE with "
-                 "VARIANT one of " + ", ".join(ALL_METHODS.values()))
+                 "VARIANT one of " + ", ".join(METHODS.values()))
         out.append((only, key, value))
     return out
 
@@ -121,7 +114,7 @@ class Run:
 
     def __init__(self, a, env, method, seed, demos):
         self.env, self.method, self.seed = env, method, seed
-        variant = ALL_METHODS[method]
+        variant = METHODS[method]
         _, suffix, default_steps = ENVS[env]
         self.dir = os.path.join(a.out, "runs", env, f"{variant}-s{seed}")
         self.steps = a.env_steps if a.env_steps is not None else default_steps
@@ -333,7 +326,7 @@ def report(a, experiments, runs_by_key, seeds, log):
              "(BC: its one evaluation, over 100 episodes), mean +- standard error over seeds.", ""]
     curves = {}
     for env in ENVS:
-        rows = [(m, runs_by_key.get((env, m), [])) for m in ALL_METHODS]
+        rows = [(m, runs_by_key.get((env, m), [])) for m in METHODS]
         rows = [(m, rs) for m, rs in rows if rs]
         if not rows:
             continue
@@ -349,11 +342,9 @@ def report(a, experiments, runs_by_key, seeds, log):
             line = (f"| {m} | {len(done)} of {len(rs)} | {fmt(*plot.mean_stderr(values))} | "
                     f"{fmt(*plot.mean_stderr(first))} | {fmt(*plot.mean_stderr(last))} | "
                     + (f"{min(minutes):.1f}-{max(minutes):.1f}" if minutes else "-") + " |")
-            if env == "dense" and m in PAPER_TABLE1:
+            if env == "dense":
                 pm, pe = PAPER_TABLE1[m]
                 line += f" {pm:.1f} +- {pe:.1f} |"
-            elif env == "dense":
-                line += " not in the paper |"
             lines.append(line)
             curves[(env, m)] = [read_rows(r.dir) for r in done]
         lines.append("")

@@ -48,8 +48,6 @@ TEST(ConfigsTest, EveryShippedConfigResolvesToItsVariant) {
     const std::string stem = entry.path().stem().string();
     EXPECT_EQ(stem.rfind(c.learner.variant + "-", 0), 0u)
         << stem << " has variant " << c.learner.variant;
-    // The option from outside the paper has its own configs, named for it.
-    EXPECT_EQ(c.learner.q_filter, stem.find("-qfilter-") != std::string::npos) << stem;
     if (c.learner.variant == "dapg") {
       EXPECT_FALSE(c.demos.empty()) << stem;
       EXPECT_EQ(c.noise, "policy") << stem;
@@ -66,7 +64,7 @@ TEST(ConfigsTest, EveryShippedConfigResolvesToItsVariant) {
       EXPECT_EQ(c.learner.batch_size, 512) << stem;
     }
   }
-  EXPECT_EQ(n, 27);  // 8 variants x 3 tasks, and CoL with the Q-filter on each
+  EXPECT_EQ(n, 24);  // 8 variants x 3 tasks
 }
 
 // Found by toml_config_fuzz: a string value with backslashes was written back to
