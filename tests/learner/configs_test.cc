@@ -48,6 +48,8 @@ TEST(ConfigsTest, EveryShippedConfigResolvesToItsVariant) {
     const std::string stem = entry.path().stem().string();
     EXPECT_EQ(stem.rfind(c.learner.variant + "-", 0), 0u)
         << stem << " has variant " << c.learner.variant;
+    // The option from outside the paper has its own config, named for it.
+    EXPECT_EQ(c.learner.q_filter, stem.find("-qfilter-") != std::string::npos) << stem;
     if (c.learner.variant == "dapg") {
       EXPECT_FALSE(c.demos.empty()) << stem;
       EXPECT_EQ(c.noise, "policy") << stem;
@@ -64,7 +66,7 @@ TEST(ConfigsTest, EveryShippedConfigResolvesToItsVariant) {
       EXPECT_EQ(c.learner.batch_size, 512) << stem;
     }
   }
-  EXPECT_EQ(n, 24);  // 8 variants x 3 tasks
+  EXPECT_EQ(n, 25);  // 8 variants x 3 tasks, and CoL with the Q-filter on dense LunarLander
 }
 
 // Found by toml_config_fuzz: a string value with backslashes was written back to
