@@ -56,12 +56,10 @@ ActorLossValue ActorLoss(const nn::Mlp& actor, const nn::Mlp& critic, const Trai
           batch.bc_mask.array() * (q_data.row(0).array() > q.row(0).array()).cast<float>();
       bc_mask = &ws->bc_mask;
     }
-    if (grad != nullptr && weights.a != 0.0f) {
-      ws->d_q.setConstant(1, n, -weights.a / static_cast<float>(n));
-      critic.Backward(&ws->critic, ws->d_q, nullptr, &ws->d_action, nullptr);
-    } else if (grad != nullptr) {
-      ws->d_action.setZero();
-    }
+  }
+  if (grad != nullptr && weights.a != 0.0f) {
+    ws->d_q.setConstant(1, n, -weights.a / static_cast<float>(n));
+    critic.Backward(&ws->critic, ws->d_q, nullptr, &ws->d_action, nullptr);
   } else if (grad != nullptr) {
     ws->d_action.setZero();
   }
